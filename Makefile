@@ -1,0 +1,33 @@
+# certify — one entry point for setting up and running.
+PY ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: setup example test lint proofs bench clean
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+## Set up and run the main job: certify the bundled paper example (as printed: exits 1, not certified).
+example: $(STAMP)
+	$(BIN)/certify check examples/paper_as_printed.json; test $$? -le 1
+
+## Set up and run the whole test suite (what CI runs).
+test: $(STAMP)
+	$(BIN)/python -m pytest -n 2 -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check certify
+	$(BIN)/mypy certify
+
+proofs: $(STAMP)
+	$(BIN)/certify proofs
+
+clean:
+	rm -rf $(VENV) .pytest_cache .mypy_cache .hypothesis

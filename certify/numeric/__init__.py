@@ -1,0 +1,1 @@
+"""Rigorous arithmetic: three-valued truth, ball helpers, exact rationals, linear algebra."""

@@ -1,0 +1,148 @@
+"""The validated, exact description of one plant file (``certify/plant@1``).
+
+Everything here is exact: rationals (:class:`fractions.Fraction`) read from the file's text.
+Objects are frozen; build them only through :func:`certify.spec.reader.read_plant`.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Final, Literal, TypeAlias
+
+__all__ = [
+    "AUTO",
+    "Auto",
+    "Param",
+    "QuantMode",
+    "QuantType",
+    "Floor",
+    "Quantizer",
+    "Design",
+    "U0Constant",
+    "U0Samples",
+    "U0Expression",
+    "U0",
+    "Initial",
+    "Simulation",
+    "Plant",
+    "Matrix",
+    "Vector",
+]
+
+Auto: TypeAlias = Literal["auto"]
+AUTO: Final[Auto] = "auto"
+Param: TypeAlias = Fraction | Auto
+Vector: TypeAlias = tuple[Fraction, ...]
+Matrix: TypeAlias = tuple[tuple[Fraction, ...], ...]
+
+
+class QuantMode(enum.Enum):
+    """Which signal is quantized: Theorem 1 (state: X and u) or Theorem 2 (input: U)."""
+
+    STATE = "state"
+    INPUT = "input"
+
+    @property
+    def theorem(self) -> int:
+        return 1 if self is QuantMode.STATE else 2
+
+
+class QuantType(enum.Enum):
+    UNIFORM = "uniform"  # eq. quantizer_simus: saturate at M, round to the step Delta
+    ABSTRACT = "abstract"  # user-stated (M, Delta, M_hat) of P1-P3, recorded as an assumption
+
+
+class Floor(enum.Enum):
+    STANDARD = "standard"  # floor(h) = max{k : k <= h}
+    PAPER = "paper"  # the paper's floor(h) = max{k : k < h} (differs at integers)
+
+
+@dataclass(frozen=True)
+class Quantizer:
+    mode: QuantMode
+    type: QuantType
+    M: Fraction
+    Delta: Fraction
+    M_hat: Fraction | None
+    floor: Floor
+    layer: Fraction | None
+
+
+@dataclass(frozen=True)
+class Design:
+    lam: Param  # lambda of eq. small_gain
+    sigma: Param
+    M_sigma: Param
+    epsilon: Param
+    nu: Param
+    mu0: Fraction
+    tau: Fraction
+
+
+@dataclass(frozen=True)
+class U0Constant:
+    value: Fraction
+
+
+@dataclass(frozen=True)
+class U0Samples:
+    """Piecewise-linear u0 through (x_i, u_i); x strictly increasing from 0 to D."""
+
+    x: Vector
+    u: Vector
+
+
+@dataclass(frozen=True)
+class U0Expression:
+    """An expression in ``x`` read by certify's own grammar (never evaluated as code)."""
+
+    text: str
+    tree: object = field(compare=False, repr=False)
+
+
+U0: TypeAlias = U0Constant | U0Samples | U0Expression
+
+
+@dataclass(frozen=True)
+class Initial:
+    X0: Vector
+    u0: U0
+
+
+@dataclass(frozen=True)
+class Simulation:
+    horizon: Fraction
+    dt: Fraction
+    overrides: tuple[tuple[str, Fraction], ...]  # sorted (name, value) pairs
+
+    def override(self, name: str) -> Fraction | None:
+        for k, v in self.overrides:
+            if k == name:
+                return v
+        return None
+
+
+@dataclass(frozen=True)
+class Plant:
+    name: str
+    A: Matrix
+    B: Vector
+    K: Vector
+    D: Fraction
+    quantizer: Quantizer
+    design: Design
+    initial: Initial
+    simulation: Simulation
+    source: str  # file name as given (for messages)
+    sha256: str  # of the file's bytes
+    document: object = field(compare=False, repr=False)  # the parsed JSON, for the certificate
+
+    @property
+    def n(self) -> int:
+        return len(self.A)
+
+    @property
+    def theorem(self) -> int:
+        return self.quantizer.mode.theorem

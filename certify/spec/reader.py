@@ -1,0 +1,410 @@
+"""Read and validate a ``certify/plant@1`` file into an exact :class:`~certify.spec.plant.Plant`.
+
+Validation happens here, before any numerics.  Every problem raises :class:`SpecError` naming
+the file, the field (a JSON pointer), the value and what was expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import os
+import stat
+from collections.abc import Callable
+from fractions import Fraction
+from typing import Any, Final
+
+from certify.errors import SpecError
+from certify.spec import expr as u0expr
+from certify.spec.numbers import NumberText, parse_exact
+from certify.spec.plant import (
+    AUTO,
+    Design,
+    Floor,
+    Initial,
+    Matrix,
+    Param,
+    Plant,
+    QuantMode,
+    Quantizer,
+    QuantType,
+    Simulation,
+    U0,
+    U0Constant,
+    U0Expression,
+    U0Samples,
+    Vector,
+)
+
+__all__ = [
+    "FORMAT",
+    "MAX_FILE_BYTES",
+    "MAX_DEPTH",
+    "MAX_DIMENSION",
+    "MAX_SAMPLES",
+    "MAX_NAME_CHARS",
+    "MAX_SIMULATION_STEPS",
+    "read_plant",
+    "parse_plant_bytes",
+]
+
+FORMAT: Final = "certify/plant@1"
+#: Largest plant file accepted (bytes).
+MAX_FILE_BYTES: Final = 1 << 20
+#: Deepest JSON nesting accepted (objects and arrays).
+MAX_DEPTH: Final = 8
+#: Largest state dimension n.
+MAX_DIMENSION: Final = 64
+#: Most samples of a piecewise-linear u0.
+MAX_SAMPLES: Final = 10_000
+#: Longest plant name.
+MAX_NAME_CHARS: Final = 200
+#: Most time steps of a simulation (horizon / dt).
+MAX_SIMULATION_STEPS: Final = 10_000_000
+
+_TOP_KEYS: Final = ("format", "name", "A", "B", "K", "D", "quantizer", "design", "initial",
+                    "simulation")
+_REQUIRED_TOP: Final = ("format", "A", "B", "K", "D", "quantizer", "design", "initial")
+_QUANT_KEYS: Final = ("mode", "type", "M", "Delta", "M_hat", "floor", "layer")
+_DESIGN_KEYS: Final = ("lambda", "sigma", "M_sigma", "epsilon", "nu", "mu0", "tau")
+_INITIAL_KEYS: Final = ("X0", "u0")
+_SIM_KEYS: Final = ("horizon", "dt", "overrides")
+_OVERRIDE_KEYS: Final = ("Mbar", "Mbar1", "Omega", "T")
+
+
+class _Obj(dict[str, Any]):
+    """A JSON object that remembers keys it saw twice."""
+
+    duplicates: list[str]
+
+
+def _pairs_hook(pairs: list[tuple[str, Any]]) -> _Obj:
+    obj = _Obj()
+    obj.duplicates = []
+    for k, v in pairs:
+        if k in obj:
+            obj.duplicates.append(k)
+        obj[k] = v
+    return obj
+
+
+def _reject_constant(name: str) -> Any:
+    raise ValueError(f"non-finite number {name}")
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, NumberText):
+        text = str(value)
+    elif isinstance(value, str):
+        text = json.dumps(value, ensure_ascii=True)
+    elif isinstance(value, bool):
+        text = "true" if value else "false"
+    elif value is None:
+        text = "null"
+    elif isinstance(value, dict):
+        text = "{...}"
+    elif isinstance(value, list):
+        text = f"[...] ({len(value)} items)"
+    else:
+        text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _ptr(base: str, key: str | int) -> str:
+    k = str(key).replace("~", "~0").replace("/", "~1")
+    return f"{base}/{k}"
+
+
+class _Reader:
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def fail(self, pointer: str, value: Any, expected: str) -> SpecError:
+        return SpecError(self.source, pointer, _show(value), expected)
+
+    # -- structure ---------------------------------------------------------------------------
+    def obj(self, v: Any, p: str, allowed: tuple[str, ...], required: tuple[str, ...]) -> _Obj:
+        if not isinstance(v, dict):
+            raise self.fail(p, v, "an object")
+        assert isinstance(v, _Obj)  # produced by our hook; internal invariant, not validation
+        if v.duplicates:
+            k = v.duplicates[0]
+            raise self.fail(_ptr(p, k), v[k], "each key once (this key appears twice)")
+        for k in v:
+            if k not in allowed:
+                hint = difflib.get_close_matches(k, allowed, n=1)
+                more = f"; did you mean {hint[0]!r}?" if hint else ""
+                raise self.fail(_ptr(p, k), v[k],
+                                f"a known key ({', '.join(allowed)}){more}")
+        for k in required:
+            if k not in v:
+                raise self.fail(_ptr(p, k), "(missing)", "a required key")
+        return v
+
+    def number(self, v: Any, p: str) -> Fraction:
+        if isinstance(v, bool) or v is None or isinstance(v, (dict, list)):
+            raise self.fail(p, v, "a number (JSON number or exact string such as \"1/3\")")
+        if isinstance(v, (NumberText, str)):
+            q = parse_exact(str(v))
+            if isinstance(q, str):
+                raise self.fail(p, v, q)
+            return q
+        raise self.fail(p, v, "a number")
+
+    def positive(self, v: Any, p: str, what: str) -> Fraction:
+        q = self.number(v, p)
+        if q <= 0:
+            raise self.fail(p, v, f"{what} must be > 0")
+        return q
+
+    def param(self, v: Any, p: str, what: str) -> Param:
+        if isinstance(v, str) and not isinstance(v, NumberText) and v == AUTO:
+            return AUTO
+        return self.positive(v, p, what)
+
+    def vector(self, v: Any, p: str, n: int | None, what: str) -> Vector:
+        if not isinstance(v, list):
+            raise self.fail(p, v, f"{what}: a list of numbers")
+        if len(v) == 0:
+            raise self.fail(p, v, f"{what}: a non-empty list")
+        if n is not None and len(v) != n:
+            raise self.fail(p, v, f"{what}: a list of {n} numbers (n = {n} from A)")
+        return tuple(self.number(x, _ptr(p, i)) for i, x in enumerate(v))
+
+    def square(self, v: Any, p: str) -> Matrix:
+        if not isinstance(v, list) or len(v) == 0:
+            raise self.fail(p, v, "a non-empty n x n nested list of numbers")
+        n = len(v)
+        if n > MAX_DIMENSION:
+            raise self.fail(p, v, f"a state dimension of at most {MAX_DIMENSION}")
+        rows = []
+        for i, row in enumerate(v):
+            if not isinstance(row, list):
+                raise self.fail(_ptr(p, i), row, f"a row of {n} numbers (A must be n x n)")
+            if len(row) != n:
+                raise self.fail(_ptr(p, i), row,
+                                f"a row of {n} numbers (A must be square, n = {n})")
+            rows.append(tuple(self.number(x, _ptr(_ptr(p, i), j)) for j, x in enumerate(row)))
+        return tuple(rows)
+
+    def column(self, v: Any, p: str, n: int) -> Vector:
+        """B: n numbers or an n x 1 nested list (scalar input only)."""
+        if isinstance(v, list) and v and all(isinstance(r, list) for r in v):
+            if len(v) != n:
+                raise self.fail(p, v, f"an n x 1 matrix with n = {n} rows")
+            out = []
+            for i, r in enumerate(v):
+                if len(r) != 1:
+                    raise self.fail(_ptr(p, i), r,
+                                    "a row with exactly one entry (certify handles scalar "
+                                    "input: B is n x 1)")
+                out.append(self.number(r[0], _ptr(_ptr(p, i), 0)))
+            return tuple(out)
+        return self.vector(v, p, n, "B")
+
+    def row(self, v: Any, p: str, n: int) -> Vector:
+        """K: n numbers or a 1 x n nested list."""
+        if isinstance(v, list) and len(v) == 1 and isinstance(v[0], list):
+            return self.vector(v[0], _ptr(p, 0), n, "K")
+        if isinstance(v, list) and v and all(isinstance(r, list) for r in v):
+            raise self.fail(p, v, "a 1 x n matrix (certify handles scalar input: K is 1 x n)")
+        return self.vector(v, p, n, "K")
+
+    def text(self, v: Any, p: str, allowed: tuple[str, ...]) -> str:
+        if not isinstance(v, str) or isinstance(v, NumberText) or v not in allowed:
+            raise self.fail(p, v, "one of " + ", ".join(json.dumps(a) for a in allowed))
+        return v
+
+    # -- sections ----------------------------------------------------------------------------
+    def quantizer(self, v: Any, p: str) -> Quantizer:
+        q = self.obj(v, p, _QUANT_KEYS, ("mode", "type", "M", "Delta"))
+        mode = QuantMode(self.text(q["mode"], _ptr(p, "mode"), ("state", "input")))
+        qtype = QuantType(self.text(q["type"], _ptr(p, "type"), ("uniform", "abstract")))
+        M = self.positive(q["M"], _ptr(p, "M"), "the quantizer range M")
+        Delta = self.positive(q["Delta"], _ptr(p, "Delta"), "the quantizer error Delta")
+        M_hat: Fraction | None = None
+        if "M_hat" in q:
+            M_hat = self.positive(q["M_hat"], _ptr(p, "M_hat"), "M_hat")
+            if M_hat >= M:
+                raise self.fail(_ptr(p, "M_hat"), q["M_hat"], "M_hat must be < M")
+        elif qtype is QuantType.ABSTRACT:
+            raise self.fail(_ptr(p, "M_hat"), "(missing)",
+                            "a required key for an abstract quantizer (P3's M_hat)")
+        floor = Floor(self.text(q.get("floor", "standard"), _ptr(p, "floor"),
+                                ("standard", "paper")))
+        layer: Fraction | None = None
+        if "layer" in q:
+            if qtype is not QuantType.UNIFORM:
+                raise self.fail(_ptr(p, "layer"), q["layer"],
+                                "no layer: it applies to the uniform quantizer only")
+            layer = self.positive(q["layer"], _ptr(p, "layer"), "the layer width")
+            if layer >= Delta:
+                raise self.fail(_ptr(p, "layer"), q["layer"],
+                                "a layer narrower than the step Delta")
+        return Quantizer(mode, qtype, M, Delta, M_hat, floor, layer)
+
+    def design(self, v: Any, p: str) -> Design:
+        d = self.obj(v, p, _DESIGN_KEYS, ())
+        def prm(key: str, what: str) -> Param:
+            return self.param(d.get(key, AUTO), _ptr(p, key), what) if key in d else AUTO
+        mu0 = self.positive(d.get("mu0", NumberText("1")), _ptr(p, "mu0"), "mu0")
+        tau = self.positive(d.get("tau", NumberText("1")), _ptr(p, "tau"), "tau")
+        return Design(
+            lam=prm("lambda", "lambda"),
+            sigma=prm("sigma", "sigma"),
+            M_sigma=prm("M_sigma", "M_sigma"),
+            epsilon=prm("epsilon", "epsilon"),
+            nu=prm("nu", "nu"),
+            mu0=mu0,
+            tau=tau,
+        )
+
+    def u0(self, v: Any, p: str, D: Fraction) -> U0:
+        if isinstance(v, NumberText):
+            return U0Constant(self.number(v, p))
+        if isinstance(v, str):
+            q = parse_exact(v)
+            if not isinstance(q, str):
+                return U0Constant(q)
+            return U0Expression(v, u0expr.parse_u0(v, self.source, p, D))
+        if isinstance(v, dict):
+            s = self.obj(v, p, ("x", "u"), ("x", "u"))
+            xs, us = s["x"], s["u"]
+            if isinstance(xs, list) and len(xs) > MAX_SAMPLES:
+                raise self.fail(_ptr(p, "x"), xs, f"at most {MAX_SAMPLES} samples")
+            x = self.vector(xs, _ptr(p, "x"), None, "u0 sample points")
+            u = self.vector(us, _ptr(p, "u"), len(x), "u0 sample values")
+            if len(x) < 2:
+                raise self.fail(_ptr(p, "x"), xs, "at least two sample points")
+            if x[0] != 0 or x[-1] != D:
+                raise self.fail(_ptr(p, "x"), xs, f"sample points from 0 to D = {D}")
+            for i in range(1, len(x)):
+                if x[i] <= x[i - 1]:
+                    raise self.fail(_ptr(_ptr(p, "x"), i), xs[i],
+                                    "strictly increasing sample points")
+            return U0Samples(x, u)
+        raise self.fail(p, v, "a number, {\"x\": [...], \"u\": [...]} or an expression in x")
+
+    def simulation(self, v: Any, p: str, D: Fraction) -> Simulation:
+        if v is None:
+            return Simulation(Fraction(20), D / 100, ())
+        s = self.obj(v, p, _SIM_KEYS, ())
+        horizon = self.positive(s.get("horizon", NumberText("20")), _ptr(p, "horizon"),
+                                "the horizon")
+        dt = self.positive(s["dt"], _ptr(p, "dt"), "dt") if "dt" in s else D / 100
+        if horizon / dt > MAX_SIMULATION_STEPS:
+            raise self.fail(_ptr(p, "dt"), s.get("dt", str(dt)),
+                            f"at most {MAX_SIMULATION_STEPS} steps (horizon / dt)")
+        overrides: list[tuple[str, Fraction]] = []
+        if "overrides" in s:
+            o = self.obj(s["overrides"], _ptr(p, "overrides"), _OVERRIDE_KEYS, ())
+            for k in sorted(o):
+                overrides.append((k, self.positive(o[k], _ptr(_ptr(p, "overrides"), k), k)))
+        return Simulation(horizon, dt, tuple(overrides))
+
+
+def _depth(v: Any, limit: int) -> bool:
+    """True when ``v`` nests deeper than ``limit`` (iterative: no recursion on hostile input)."""
+    stack: list[tuple[Any, int]] = [(v, 1)]
+    while stack:
+        x, d = stack.pop()
+        if isinstance(x, (dict, list)):
+            if d > limit:
+                return True
+            items = x.values() if isinstance(x, dict) else x
+            stack.extend((y, d + 1) for y in items)
+    return False
+
+
+def parse_plant_bytes(data: bytes, source: str) -> Plant:
+    """Validate the bytes of a plant file; raises SpecError on any problem."""
+    if len(data) > MAX_FILE_BYTES:
+        raise SpecError(source, "", f"{len(data)} bytes", f"a file of at most {MAX_FILE_BYTES} bytes")
+    if data.startswith(b"\xef\xbb\xbf"):
+        raise SpecError(source, "", "byte-order mark", "UTF-8 without a byte-order mark")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SpecError(source, "", f"byte {exc.start}", "UTF-8 text") from None
+    # Nesting is checked on the raw text first, so json never recurses deeply on hostile input.
+    depth = 0
+    in_str = False
+    esc = False
+    for ch in text:
+        if in_str:
+            if esc:
+                esc = False
+            elif ch == "\\":
+                esc = True
+            elif ch == '"':
+                in_str = False
+        elif ch == '"':
+            in_str = True
+        elif ch in "[{":
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise SpecError(source, "", f"depth > {MAX_DEPTH}",
+                                f"JSON nested at most {MAX_DEPTH} levels deep")
+        elif ch in "]}":
+            depth -= 1
+    try:
+        doc = json.loads(
+            text,
+            object_pairs_hook=_pairs_hook,
+            parse_float=NumberText,
+            parse_int=NumberText,
+            parse_constant=_reject_constant,
+        )
+    except ValueError as exc:
+        msg = str(exc)
+        if msg.startswith("non-finite"):
+            raise SpecError(source, "", msg.split()[-1], "a finite number") from None
+        if "Extra data" in msg:
+            raise SpecError(source, "", "several JSON documents", "exactly one JSON object") from None
+        raise SpecError(source, "", "not JSON", f"valid JSON ({msg})") from None
+    r = _Reader(source)
+    top = r.obj(doc, "", _TOP_KEYS, _REQUIRED_TOP)
+    r.text(top["format"], "/format", (FORMAT,))
+    name = top.get("name", "")
+    if not isinstance(name, str) or isinstance(name, NumberText):
+        raise r.fail("/name", name, "a string")
+    if len(name) > MAX_NAME_CHARS:
+        raise r.fail("/name", name, f"a name of at most {MAX_NAME_CHARS} characters")
+    A = r.square(top["A"], "/A")
+    n = len(A)
+    B = r.column(top["B"], "/B", n)
+    K = r.row(top["K"], "/K", n)
+    D = r.positive(top["D"], "/D", "the delay")
+    quant = r.quantizer(top["quantizer"], "/quantizer")
+    design = r.design(top["design"], "/design")
+    ini = r.obj(top["initial"], "/initial", _INITIAL_KEYS, _INITIAL_KEYS)
+    X0 = r.vector(ini["X0"], "/initial/X0", n, "X0")
+    u0 = r.u0(ini["u0"], "/initial/u0", D)
+    sim = r.simulation(top.get("simulation"), "/simulation", D)
+    return Plant(
+        name=name, A=A, B=B, K=K, D=D, quantizer=quant, design=design,
+        initial=Initial(X0, u0), simulation=sim, source=source,
+        sha256=hashlib.sha256(data).hexdigest(), document=doc,
+    )
+
+
+def read_plant(path: str, *, opener: Callable[[str], bytes] | None = None) -> Plant:
+    """Read a plant file from ``path``; directories, FIFOs and devices are refused at once."""
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        raise SpecError(path, "", "(file)", f"a readable file ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise SpecError(path, "", "(not a regular file)", "a regular file")
+    if st.st_size > MAX_FILE_BYTES:
+        raise SpecError(path, "", f"{st.st_size} bytes", f"a file of at most {MAX_FILE_BYTES} bytes")
+    try:
+        if opener is not None:
+            data = opener(path)
+        else:
+            with open(path, "rb") as fh:
+                data = fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise SpecError(path, "", "(file)", f"a readable file ({exc.strerror})") from None
+    return parse_plant_bytes(data, path)
