@@ -1,0 +1,91 @@
+"""The in-memory result of ``certify check``: constants, checks, verdict, evidence.
+
+This is what the certificate writer (:mod:`certify.certificate`), the reports and the simulator
+read.  Everything rigorous is stored exactly (Fractions); ``mid`` floats are for display only.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from certify.numeric.truth import Truth
+from certify.spec.plant import Plant
+
+__all__ = ["Verdict", "Enclosure", "CheckItem", "CheckResult", "Basis"]
+
+
+class Verdict(enum.Enum):
+    CERTIFIED = "certified"
+    NOT_CERTIFIED = "not-certified"
+    INCONCLUSIVE = "inconclusive"
+
+    @property
+    def exit_code(self) -> int:
+        return {Verdict.CERTIFIED: 0, Verdict.NOT_CERTIFIED: 1, Verdict.INCONCLUSIVE: 3}[self]
+
+
+class Basis(enum.Enum):
+    """How a check was decided."""
+
+    EXACT = "exact"  # rational arithmetic
+    BALL = "ball"  # Arb ball arithmetic with outward rounding
+    ASSUMED = "assumed"  # a user-stated property (abstract quantizer), recorded as an assumption
+    SKIPPED = "skipped"  # not decidable because an earlier hypothesis failed
+
+
+@dataclass(frozen=True)
+class Enclosure:
+    """One constant of the paper: a rigorous [lower, upper] or a reason it is meaningless."""
+
+    name: str
+    paper_ref: str
+    lower: Fraction | None
+    upper: Fraction | None
+    mid: float | None
+    reason: str = ""  # non-empty iff not meaningful (then lower = upper = mid = None)
+
+    @property
+    def meaningful(self) -> bool:
+        return self.lower is not None
+
+
+@dataclass(frozen=True)
+class CheckItem:
+    """One hypothesis of the theorem, decided three-valued.
+
+    ``margin`` is an enclosure of (right side - left side) of the hypothesis written as
+    ``left < right`` (positive margin: holds); None where a margin has no meaning (exact
+    structural checks).
+    """
+
+    id: str
+    paper_ref: str
+    verdict: Truth
+    basis: Basis
+    detail: str
+    margin_lower: Fraction | None = None
+    margin_upper: Fraction | None = None
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    plant: Plant
+    theorem: int
+    params: dict[str, Fraction]  # every parameter used, exact (after "auto" choices)
+    param_sources: dict[str, str]  # name -> "user" | "auto" | "derived"
+    constants: dict[str, Enclosure]
+    checks: tuple[CheckItem, ...]
+    verdict: Verdict
+    reason: str
+    precision_bits: int
+    evidence: dict[str, object] = field(default_factory=dict)
+    suggestions: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
+
+    def check(self, check_id: str) -> CheckItem:
+        for c in self.checks:
+            if c.id == check_id:
+                return c
+        raise KeyError(check_id)
