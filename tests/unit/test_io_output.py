@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import errno
-import json
+import hashlib
 import os
 import signal
 import subprocess
@@ -403,7 +403,6 @@ def test_kill_9_leaves_no_torn_files(tmp_path: Path, delay: float) -> None:
     for k in ("a.bin", "sub/b.bin"):
         assert _uniform(finals[k]), k
     if "certificate.txt" in finals:
-        import hashlib
         want = (hashlib.sha256(finals["a.bin"]).hexdigest() + " "
                 + hashlib.sha256(finals["sub/b.bin"]).hexdigest())
         assert finals["certificate.txt"].decode() == want  # it vouches for exactly these files
