@@ -1,0 +1,190 @@
+"""Rigorous induced 2-norms (largest singular values) of exact and ball matrices.
+
+DESIGN.md fixes |A| as the induced 2-norm for every matrix of the paper (A, B, K, A+BK, e^{Ft} in
+eq. expABK, ...).  A rigorous |M| needs both bounds:
+
+* **lower**: ``|M q| / |q|`` for any nonzero vector ``q`` (Arb ball arithmetic, so the lower
+  endpoint is below the norm of every matrix in the ball);
+* **upper**: with ``G = M^T M`` and an (approximately) orthogonal exact dyadic ``Q``,
+  ``x^T G x = y^T H y`` for ``H = Q^T G Q`` and ``y = Q^{-1} x``; since
+  ``|x|^2 = y^T (Q^T Q) y >= (1 - e) |y|^2`` with ``e >= |Q^T Q - I|_F`` (< 1),
+  ``lambda_max(G) <= max(0, g) / (1 - e)`` where ``g`` is the Gershgorin bound of ``H``.
+
+``Q`` only steers the tightness, never the soundness: it comes from a float ``eigh`` refined
+by two Ogita–Aishima steps (quadratically convergent, cluster-safe) at the working precision
+plus 64 bits, so that the off-diagonal part of ``H`` and ``e`` are far below the precision and
+the enclosure is tight to the working precision (relative width ~ 2^-prec).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+from flint import arb, arb_mat, ctx, fmpq, fmpq_mat
+
+__all__ = ["enclose_norm2", "upper_norm2", "arb_mat_q", "fmpq_mat_q"]
+
+_EXTRA_BITS = 64
+_REFINE_STEPS = 2
+
+
+def fmpq_mat_q(M: tuple[tuple[Fraction, ...], ...]) -> fmpq_mat:
+    """An exact fmpq_mat from a tuple-of-tuples of Fractions (certify.spec.plant.Matrix)."""
+    rows = len(M)
+    cols = len(M[0]) if rows else 0
+    return fmpq_mat(rows, cols, [fmpq(x.numerator, x.denominator) for row in M for x in row])
+
+
+def arb_mat_q(M: tuple[tuple[Fraction, ...], ...]) -> arb_mat:
+    """An arb_mat enclosing the exact rational matrix M at the current precision."""
+    return arb_mat(fmpq_mat_q(M))
+
+
+def _interval(lo: arb, hi: arb) -> arb:
+    """The smallest ball containing the exact points lo.lower() and hi.upper()."""
+    return arb(lo.lower()).union(arb(hi.upper()))
+
+
+def _frobenius_upper(M: arb_mat) -> arb:
+    """sqrt(sum M_ij^2): an upper bound of |M|_2 (exact-ish for vectors)."""
+    s = arb(0)
+    for x in M.entries():
+        s += x * x
+    return s.nonnegative_part().sqrt()
+
+
+def upper_norm2(M: arb_mat) -> arb:
+    """A cheap sound enclosure of |M|_2 whose upper end is min(|M|_F, sqrt(|M|_1 |M|_inf)).
+
+    The lower end is 0 (up to rounding) and carries no information.
+
+    Use when only an upper bound is needed and the Frobenius / Hölder bound suffices.
+    """
+    r, c = M.nrows(), M.ncols()
+    fro = _frobenius_upper(M)
+    row_sums = [arb(0)] * r
+    col_sums = [arb(0)] * c
+    for i in range(r):
+        for j in range(c):
+            a = abs(M[i, j])
+            row_sums[i] += a
+            col_sums[j] += a
+    n_inf = row_sums[0]
+    for x in row_sums[1:]:
+        n_inf = n_inf.max(x)
+    n_1 = col_sums[0]
+    for x in col_sums[1:]:
+        n_1 = n_1.max(x)
+    holder = (n_1 * n_inf).sqrt()
+    up = fro.upper().min(holder.upper())
+    return _interval(arb(0), up)
+
+
+def _to_numpy(M: arb_mat) -> np.ndarray:
+    """Float midpoints (for steering only: never used to decide)."""
+    return np.array([[float(M[i, j].mid()) for j in range(M.ncols())] for i in range(M.nrows())])
+
+
+def _from_numpy(X: np.ndarray) -> arb_mat:
+    """Exact dyadic arb_mat of a float array (each double is an exact binary number)."""
+    rows, cols = X.shape
+    return arb_mat(rows, cols, [arb(float(v)) for v in X.ravel()])
+
+
+def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
+    """One eigenvector refinement step (Ogita & Aishima 2018, RefSyEv) in midpoint arithmetic."""
+    n = G.nrows()
+    ident = arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    R = (ident - X.transpose() * X).mid()
+    S = (X.transpose() * G * X).mid()
+    lam = [(S[i, i] / (1 - R[i, i])).mid() for i in range(n)]
+    # delta separates clusters: 2 (|S - diag(lam)|_F + |G|_F |R|_F), midpoints only
+    off = arb(0)
+    for i in range(n):
+        for j in range(n):
+            d = S[i, j] - (lam[i] if i == j else 0)
+            off += d * d
+    delta = (2 * (off.sqrt() + _frobenius_upper(G) * _frobenius_upper(R))).mid()
+    E = arb_mat(n, n)
+    for i in range(n):
+        for j in range(n):
+            if i == j:
+                E[i, j] = (R[i, i] / 2).mid()
+                continue
+            gap = lam[j] - lam[i]
+            if abs(gap).mid() > delta:
+                E[i, j] = ((S[i, j] + lam[j] * R[i, j]) / gap).mid()
+            else:
+                E[i, j] = (R[i, j] / 2).mid()
+    return (X + X * E).mid()
+
+
+def _approx_eigvecs(G: arb_mat) -> arb_mat | None:
+    """Approximately orthonormal eigenvectors of the symmetric G, or None when floats fail."""
+    n = G.nrows()
+    Gf = _to_numpy(G)
+    if not np.all(np.isfinite(Gf)):
+        return None
+    scale = float(np.max(np.abs(Gf)))
+    if scale == 0.0:
+        return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    _, V = np.linalg.eigh((Gf + Gf.T) / (2.0 * scale))
+    if not np.all(np.isfinite(V)):
+        return None
+    X = _from_numpy(V)
+    for _ in range(_REFINE_STEPS):
+        X = _ogita_aishima(G, X)
+    return X
+
+
+def enclose_norm2(M: arb_mat) -> arb:
+    """A rigorous two-sided enclosure of |M|_2 (largest singular value) at ``ctx.prec``.
+
+    Valid for every matrix in the ball ``M``; for exact (rational or dyadic) input the relative
+    width is about 2^-prec (tested: < 1e-30 at 128 bits up to 32x32).
+    """
+    r, c = M.nrows(), M.ncols()
+    if r == 0 or c == 0:
+        raise ValueError(f"enclose_norm2: empty matrix {r}x{c}")
+    prec = ctx.prec
+    N = M.transpose() if r < c else M  # G = N^T N is min(r, c) square
+    k = N.ncols()
+    cheap = upper_norm2(N)
+    with ctx.workprec(prec + _EXTRA_BITS):
+        Gmid = (N.mid().transpose() * N.mid()).mid()
+        Q = _approx_eigvecs(Gmid)
+        if Q is None:
+            return cheap
+        ident = arb_mat(k, k, [1 if i == j else 0 for i in range(k) for j in range(k)])
+        e = _frobenius_upper(Q.transpose() * Q - ident)
+        one_minus_e = 1 - arb(e.upper())
+        NQ = N * Q
+        H = NQ.transpose() * NQ
+        g = arb(0)
+        top = 0
+        best = arb(0)
+        for i in range(k):
+            radius = arb(0)
+            for j in range(k):
+                if j != i:
+                    radius += abs(H[i, j])
+            disk = H[i, i] + radius
+            g = g.max(disk)
+            if H[i, i].mid() > best.mid():
+                best, top = H[i, i], i
+        # lower: |N q| / |q| for the column q of Q with the largest Rayleigh quotient
+        num = arb(0)
+        den = arb(0)
+        for i in range(N.nrows()):
+            num += NQ[i, top] * NQ[i, top]
+        for i in range(k):
+            den += Q[i, top] * Q[i, top]
+        lower = (num / den).nonnegative_part().sqrt() if den > 0 else arb(0)
+        if one_minus_e > 0:
+            upper = (arb(g.upper()).max(arb(0)) / one_minus_e).sqrt()
+            up = arb(upper.upper()).min(arb(cheap.upper()))
+        else:
+            up = arb(cheap.upper())
+        lo = lower.lower().max(arb(0))
+    return _interval(lo, up)

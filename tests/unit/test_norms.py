@@ -1,0 +1,139 @@
+"""Rigorous |M|_2 (certify.numeric.norms): containment of a 200-digit mpmath SVD and tightness."""
+
+from __future__ import annotations
+
+import random
+from fractions import Fraction
+
+import mpmath
+import pytest
+from flint import arb, arb_mat, ctx
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from certify.numeric.balls import lower_q, upper_q
+from certify.numeric.norms import arb_mat_q, enclose_norm2, upper_norm2
+
+Matrix = tuple[tuple[Fraction, ...], ...]
+
+
+def _ref_norm(M: Matrix) -> Fraction:
+    """Largest singular value by mpmath's SVD at 200 digits (independent of flint)."""
+    with mpmath.workdps(200):
+        mm = mpmath.matrix([[mpmath.mpf(x.numerator) / x.denominator for x in row] for row in M])
+        s = mpmath.svd_r(mm, compute_uv=False)
+        top = max(s[i] for i in range(len(s)))
+        return Fraction(mpmath.nstr(top, 190, min_fixed=-mpmath.inf, max_fixed=mpmath.inf))
+
+
+def _check(M: Matrix, prec: int = 128, max_rel: Fraction = Fraction(1, 10**30)) -> None:
+    with ctx.workprec(prec):
+        b = enclose_norm2(arb_mat_q(M))
+        # endpoints are rounded at the current precision: read them inside the scope
+        lo, hi = lower_q(b), upper_q(b)
+    ref = _ref_norm(M)
+    # the reference has 190 correct digits: a margin of 1e-180 relative keeps it honest
+    slack = abs(ref) * Fraction(1, 10**180)
+    assert lo <= ref + slack and ref - slack <= hi, (M, lo, ref, hi)
+    if ref == 0:
+        assert hi == 0
+    else:
+        assert (hi - lo) / ref < max_rel, (M, float((hi - lo) / ref))
+
+
+def _q(rows: list[list[int | Fraction]]) -> Matrix:
+    return tuple(tuple(Fraction(x) for x in r) for r in rows)
+
+
+def test_paper_A_is_golden_ratio() -> None:
+    with ctx.workprec(128):
+        b = enclose_norm2(arb_mat_q(_q([[-1, 1], [0, 1]])))
+        phi = (1 + arb(5).sqrt()) / 2
+        assert b.overlaps(phi)
+        assert b.rad() / b.mid() < arb(10) ** -30
+    _check(_q([[-1, 1], [0, 1]]))
+
+
+def test_paper_A_plus_BK() -> None:
+    _check(_q([[-1, 1], [0, -2]]))
+
+
+@pytest.mark.parametrize(
+    "M",
+    [
+        _q([[1, 0, 0], [0, 1, 0], [0, 0, 1]]),  # identity: triple singular value
+        _q([[0, 0], [0, 0]]),  # zero matrix
+        _q([[Fraction(3, 5), Fraction(-4, 5)], [Fraction(4, 5), Fraction(3, 5)]]),  # rotation
+        _q([[0, 1, 0], [0, 0, 1], [1, 0, 0]]),  # permutation
+        _q([[2, 0], [0, -2]]),  # repeated with a sign
+        _q([[1], [2], [2]]),  # column vector: Euclidean norm 3
+        _q([[1, 2, 2]]),  # row vector
+        _q([[Fraction(1, 3)]]),
+        _q([[1, 2, 3], [4, 5, 6]]),  # rectangular
+        _q([[1, 10**6], [0, 1]]),  # badly conditioned
+    ],
+)
+def test_special_matrices(M: Matrix) -> None:
+    _check(M)
+
+
+def test_vectors_exact_value() -> None:
+    with ctx.workprec(128):
+        assert enclose_norm2(arb_mat_q(_q([[1], [2], [2]]))).overlaps(arb(3))
+        b = enclose_norm2(arb_mat_q(_q([[1, 1]])))
+        assert b.overlaps(arb(2).sqrt())
+
+
+def test_32x32_random_tight() -> None:
+    rng = random.Random(20261213)
+    n = 32
+    M = tuple(
+        tuple(Fraction(rng.randint(-100, 100), rng.randint(1, 50)) for _ in range(n))
+        for _ in range(n)
+    )
+    _check(M)
+
+
+def test_ball_input_contains_every_member() -> None:
+    # a ball matrix [1 +/- 1e-10]*I: every member has norm in [1 - 1e-10, 1 + 1e-10]
+    with ctx.workprec(128):
+        r = arb(1) / 10**10
+        M = arb_mat(2, 2, [arb(1).union(arb(1) + r), 0, 0, arb(1) - r])
+        b = enclose_norm2(M)
+        assert b.contains(arb(1)) and b.contains(arb(1) + r)
+        assert b.rad() < r * 2
+
+
+def test_lower_precision_still_contains() -> None:
+    _check(_q([[-1, 1], [0, 1]]), prec=53, max_rel=Fraction(1, 10**14))
+
+
+def test_upper_norm2_is_an_upper_bound() -> None:
+    M = _q([[-1, 1], [0, 1]])
+    with ctx.workprec(128):
+        u = upper_q(upper_norm2(arb_mat_q(M)))
+        assert lower_q(upper_norm2(arb_mat_q(M))) <= 0  # one-sided: the lower end carries nothing
+    assert u >= _ref_norm(M)
+
+
+def test_empty_matrix_rejected() -> None:
+    with pytest.raises(ValueError, match="empty"):
+        enclose_norm2(arb_mat(0, 0))
+
+
+_entry = st.fractions(min_value=-20, max_value=20, max_denominator=30)
+
+
+@st.composite
+def _rational_matrices(draw: st.DrawFn) -> Matrix:
+    r = draw(st.integers(1, 6))
+    c = draw(st.integers(1, 6))
+    return tuple(tuple(draw(_entry) for _ in range(c)) for _ in range(r))
+
+
+@settings(
+    max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
+@given(_rational_matrices())
+def test_random_rational_matrices(M: Matrix) -> None:
+    _check(M)
