@@ -26,7 +26,7 @@ from flint import arb, arb_mat, ctx, fmpq, fmpq_mat
 __all__ = ["enclose_norm2", "upper_norm2", "arb_mat_q", "fmpq_mat_q"]
 
 _EXTRA_BITS = 64
-_REFINE_STEPS = 2
+_REFINE_STEPS = 3
 
 
 def fmpq_mat_q(M: tuple[tuple[Fraction, ...], ...]) -> fmpq_mat:
@@ -135,6 +135,11 @@ def _approx_eigvecs(G: arb_mat) -> arb_mat | None:
     X = _from_numpy(V)
     for _ in range(_REFINE_STEPS):
         X = _ogita_aishima(G, X)
+    # Newton-Schulz re-orthonormalisation: keeps e = |X^T X - I| tiny even when tight clusters
+    # of eigenvalues (rank-deficient G) slow the eigenvector refinement down
+    ident = arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    for _ in range(2):
+        X = (X * (3 * ident - X.transpose() * X) / 2).mid()
     return X
 
 
