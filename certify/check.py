@@ -1,0 +1,257 @@
+"""``run_check``: decide whether Theorem 1 (state) or Theorem 2 (input) covers a plant.
+
+Order of work: exact structural decisions (stabilizable, Hurwitz, A != 0), quantizer constants,
+the "auto" design choices (a float search proposes exact rationals), the exponential bound
+(M_sigma, proved for all t >= 0), then every constant and hypothesis in ball arithmetic at
+adaptive precision (64 bits, doubling up to the cap while a decision is UNKNOWN).  Constants are
+finally re-enclosed at no less than 128 bits for the report and certificate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+from flint import arb
+
+from certify.constants.enclose import ExactDesign, Perturb, enclose_all
+from certify.hypotheses.conditions import (
+    BallDecisions,
+    decide_ball_conditions,
+    meaningless_reasons,
+)
+from certify.hypotheses.structural import decide_hurwitz, decide_stabilizable
+from certify.numeric.balls import is_finite, lower_q, upper_q, workprec
+from certify.numeric.exact import closed_loop
+from certify.numeric.truth import Truth
+from certify.quantizers.pair import PairConstants, pair_constants
+from certify.result import Basis, CheckItem, CheckResult, Enclosure, Verdict
+from certify.spec.plant import AUTO, Plant
+from certify.tuning.search import SearchResult, SearchSpace, estimate_best_parameters
+
+__all__ = ["run_check", "DEFAULT_PREC_CAP", "START_PREC", "REPORT_PREC", "CHECK_ORDER"]
+
+DEFAULT_PREC_CAP = 4096
+START_PREC = 64
+REPORT_PREC = 128
+
+CHECK_ORDER = (
+    "stabilizable", "hurwitz", "norm_A_positive", "exp_bound", "small_gain", "phi_lt_1",
+    "varphi1_lt_1", "small_gain2", "quantizer_P1", "quantizer_P2", "quantizer_P3", "M_gt_Delta",
+    "delta_over_M", "Omega_lt_1",
+)
+
+#: reported constants: name -> paper reference
+CONSTANT_REFS = {
+    "norm_A": "|A| (induced 2-norm)", "norm_B": "|B|", "norm_K": "|K|",
+    "norm_Acl": "|A+BK|", "M1": "eq. (M1)", "M2": "eq. (M2)", "M3": "eq. (M3)",
+    "Mbar": "eq. (M)", "Mbar1": "eq. (Mbar)", "M_sigma": "eq. (expABK)",
+    "small_gain_lhs": "eq. (small_gain), left side", "phi": "eq. (phi and psy)",
+    "varphi1": "eq. (phi and psy)", "small_gain2_lhs": "eq. (small_gain2), left side",
+    "C0": "proof of Lemma 2", "C1": "proof of Lemma 2", "M0": "eq. (M0)", "Omega": "eq. (Omega)",
+    "delta1": "DESIGN.md delta rule (eqXw2)", "delta2": "DESIGN.md delta rule (eqWd)",
+    "delta": "Lemma 2: delta = min(delta1, delta2)", "T": "eq. (T)",
+    "rate": "ln(Omega)/T (exponent of the bound)", "p": "2 - ln(Omega)/(T|A|)",
+    "threshold": "right side of eq. (conditionMDelta) / (conditionMDeltainput)",
+    "Mbar2": "proof of Theorem 1", "Mbar3": "proof of Theorem 1",
+    "gamma": "Theorem 1 gamma / Theorem 2 gamma-bar", "t0_bound": "Lemma 1 eq. (t0) / Lemma 3",
+    "Delta_P": "P1-P3 constant of the pair (X, u) (DESIGN.md)",
+    "norm_initial": "|X0| + ||u0||_inf", "bound_paper_t0": "gamma N0^p (the printed bound at t=0)",
+    "bound_coefficient": "corrected bound coefficient for this N0 (proofs/errata.md E4)",
+}
+
+
+@dataclass(frozen=True)
+class _Exact:
+    stabilizable: CheckItem
+    hurwitz: CheckItem
+    norm_A_positive: CheckItem
+
+
+def _exact_checks(plant: Plant) -> _Exact:
+    Acl = closed_loop(plant.A, plant.B, plant.K)
+    s = decide_stabilizable(plant.A, plant.B)
+    h = decide_hurwitz(Acl)
+    nonzero = any(x != 0 for row in plant.A for x in row)
+    a = CheckItem("norm_A_positive", "Lemma 1, eq. (t0) divides by |A|; zoom-out grows like "
+                  "e^{2|A| j tau}", Truth.from_exact(nonzero), Basis.EXACT,
+                  "A != 0, so |A| > 0" if nonzero else
+                  "A = 0: the zoom-out mu stays Mbar1 mu0 and Lemma 1 fails (proofs/errata.md)")
+    return _Exact(
+        CheckItem("stabilizable", "Theorem 1/2: (A, B) stabilizable", s.truth, Basis.EXACT,
+                  s.detail),
+        CheckItem("hurwitz", "Lemma 2: A + BK Hurwitz", h.truth, Basis.EXACT, h.detail),
+        a,
+    )
+
+
+def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
+    """Float data for the parameter search (estimates only)."""
+    A = np.array([[float(x) for x in r] for r in plant.A])
+    B = np.array([float(x) for x in plant.B])
+    K = np.array([float(x) for x in plant.K])
+    Acl = A + np.outer(B, K)
+    with workprec(64):
+        n0 = 0.0
+        try:
+            from certify.constants.enclose import enclose_norm_initial
+
+            b = enclose_norm_initial(plant, 64)
+            n0 = float(b.mid()) if is_finite(b) else 1.0
+        except Exception:  # estimate only: a failure here just weakens the search start
+            n0 = 1.0
+    delta_p = float(pair.scale) * ((math.sqrt(pair.root) + 1) if pair.root > 0 else 1.0)
+    return {
+        "norm_A": float(np.linalg.norm(A, 2)), "norm_B": float(np.linalg.norm(B)),
+        "norm_K": float(np.linalg.norm(K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
+        "D": float(plant.D), "mu0": float(plant.design.mu0), "tau": float(plant.design.tau),
+        "M": float(pair.M), "Delta_P": delta_p, "norm_initial": n0,
+    }
+
+
+def _decay_rate_estimate(Acl: tuple[tuple[Fraction, ...], ...]) -> float:
+    m = np.array([[float(x) for x in r] for r in Acl])
+    return float(-np.max(np.linalg.eigvals(m).real))
+
+
+def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
+                    notes: list[str]) -> tuple[ExactDesign, dict[str, str], SearchResult | None]:
+    d = plant.design
+    Acl = closed_loop(plant.A, plant.B, plant.K)
+    sources = {"mu0": "user", "tau": "user"}
+    free = [k for k, v in (("lambda", d.lam), ("sigma", d.sigma), ("epsilon", d.epsilon),
+                           ("nu", d.nu), ("M_sigma", d.M_sigma)) if v == AUTO]
+    for k in ("lambda", "sigma", "epsilon", "nu", "M_sigma"):
+        sources[k] = "auto" if k in free else "user"
+    if not free:
+        assert not isinstance(d.lam, str) and not isinstance(d.sigma, str)  # all Fractions here
+        assert not isinstance(d.epsilon, str) and not isinstance(d.nu, str)
+        assert not isinstance(d.M_sigma, str)
+        return ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau), sources, None
+    decay = _decay_rate_estimate(Acl) if hurwitz is Truth.TRUE else 1.0
+    space = SearchSpace(
+        lam=None if d.lam == AUTO else d.lam,  # type: ignore[arg-type]
+        sigma=None if d.sigma == AUTO else d.sigma,  # type: ignore[arg-type]
+        epsilon=None if d.epsilon == AUTO else d.epsilon,  # type: ignore[arg-type]
+        nu=None if d.nu == AUTO else d.nu,  # type: ignore[arg-type]
+        sigma_max=0.95 * decay if decay > 0 else 1.0,
+    )
+    fixed = _float_inputs(plant, pair)
+    ms_fixed = None if d.M_sigma == AUTO else float(d.M_sigma)  # type: ignore[arg-type]
+
+    from certify.constants import exp_bound as eb
+
+    def est(sig: float) -> float:
+        if hurwitz is not Truth.TRUE:
+            return float("inf")
+        return float(eb.estimate_exp_sup(Acl, Fraction(sig)))
+
+    res = estimate_best_parameters(plant.theorem, space, fixed, est, ms_fixed)
+    notes.append(f"auto parameters: {res.note}")
+    sigma = res.sigma
+    if d.M_sigma == AUTO:
+        auto = eb.auto_M_sigma(Acl, sigma) if hurwitz is Truth.TRUE else None
+        if auto is None:
+            M_sigma = Fraction(10**9)
+            notes.append("M_sigma = auto: no finite certified M_sigma for this sigma; a "
+                         "placeholder is used and exp_bound will fail")
+        else:
+            M_sigma = auto[0]
+    else:
+        M_sigma = d.M_sigma  # type: ignore[assignment]
+    return (ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, d.tau), sources,
+            res)
+
+
+def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth,
+                    evidence: dict[str, object]) -> CheckItem:
+    from certify.constants import exp_bound as eb
+
+    Acl = closed_loop(plant.A, plant.B, plant.K)
+    r = eb.prove_exp_bound(Acl, design.sigma, design.M_sigma, prec=REPORT_PREC)
+    evidence["exp_bound"] = r.evidence
+    return CheckItem("exp_bound", "eq. (expABK): |e^{(A+BK)t}| <= M_sigma e^{-sigma t}, t >= 0",
+                     r.truth, Basis.BALL, r.detail, r.margin_lower, r.margin_upper)
+
+
+def _enclosure(name: str, value: arb, reason: str) -> Enclosure:
+    ref = CONSTANT_REFS.get(name, "")
+    if reason:
+        return Enclosure(name, ref, None, None, None, reason)
+    if not is_finite(value):
+        return Enclosure(name, ref, None, None, None, "not finite at this precision")
+    return Enclosure(name, ref, lower_q(value), upper_q(value), float(value.mid()))
+
+
+def _evaluate(plant: Plant, design: ExactDesign, pair: PairConstants, prec: int,
+              perturb: Perturb | None) -> tuple[dict[str, arb], BallDecisions]:
+    with workprec(prec):
+        values = enclose_all(plant, design, pair, prec, perturb)
+        decisions = decide_ball_conditions(values, pair, plant.theorem)
+    return values, decisions
+
+
+def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int = START_PREC,
+              perturb: Perturb | None = None) -> CheckResult:
+    """Decide the hypotheses of Theorem 1 (state mode) or 2 (input mode) for ``plant``."""
+    notes: list[str] = []
+    exact = _exact_checks(plant)
+    pair = pair_constants(plant.quantizer, plant.n)
+    design, sources, search = _resolve_design(plant, pair, exact.hurwitz.verdict, notes)
+    evidence: dict[str, object] = {}
+    exp_item = _exp_bound_item(plant, design, exact.hurwitz.verdict, evidence)
+
+    prec = start_prec
+    values, decisions = _evaluate(plant, design, pair, prec, perturb)
+    while decisions.unknown() and prec * 2 <= prec_cap:
+        prec *= 2
+        values, decisions = _evaluate(plant, design, pair, prec, perturb)
+    decided_prec = prec
+    if prec < REPORT_PREC:
+        values, _ = _evaluate(plant, design, pair, REPORT_PREC, perturb)
+        prec = REPORT_PREC
+
+    items = dict(decisions.items)
+    items["stabilizable"] = exact.stabilizable
+    items["hurwitz"] = exact.hurwitz
+    items["norm_A_positive"] = exact.norm_A_positive
+    items["exp_bound"] = exp_item
+    checks = tuple(items[k] for k in CHECK_ORDER)
+    truths = {k: v.verdict for k, v in items.items()}
+    truths["mmbar"] = decisions.mmbar_gt_2delta
+    constants: dict[str, Enclosure] = {}
+    for name in CONSTANT_REFS:
+        if name in values:
+            constants[name] = _enclosure(name, values[name], meaningless_reasons(name, truths))
+
+    if any(c.verdict is Truth.FALSE for c in checks):
+        verdict = Verdict.NOT_CERTIFIED
+        failed = [c.id for c in checks if c.verdict is Truth.FALSE]
+        reason = "hypotheses that fail: " + ", ".join(failed)
+    elif all(c.verdict is Truth.TRUE for c in checks):
+        verdict = Verdict.CERTIFIED
+        reason = f"every hypothesis of Theorem {plant.theorem} holds"
+    else:
+        verdict = Verdict.INCONCLUSIVE
+        und = [c.id for c in checks if c.verdict is Truth.UNKNOWN]
+        reason = (f"undecided at {decided_prec} bits (cap {prec_cap}): " + ", ".join(und))
+    if exp_item.verdict is Truth.FALSE:
+        notes.append("M_sigma does not satisfy eq. (expABK): constants that use it are computed "
+                     "from the stated value and do not instantiate the theorem")
+    params = {
+        "lambda": design.lam, "sigma": design.sigma, "M_sigma": design.M_sigma,
+        "epsilon": design.epsilon, "nu": design.nu, "mu0": design.mu0, "tau": design.tau,
+        "M": pair.M, "Delta": plant.quantizer.Delta, "M_hat": pair.M_hat, "D": plant.D,
+    }
+    sources.update({"M": "user", "Delta": "user", "D": "user",
+                    "M_hat": "user" if plant.quantizer.M_hat is not None else "derived"})
+    from certify.advice import suggestions_for
+
+    result = CheckResult(
+        plant=plant, theorem=plant.theorem, params=params, param_sources=sources,
+        constants=constants, checks=checks, verdict=verdict, reason=reason,
+        precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
+    )
+    return CheckResult(**{**result.__dict__, "suggestions": tuple(suggestions_for(result, search))})

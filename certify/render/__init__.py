@@ -1,0 +1,1 @@
+"""Human-readable renderings of a CheckResult (text, Markdown); user text is always escaped."""
