@@ -1,0 +1,143 @@
+"""``certify simulate FILE``: simulate the closed loop of a plant file (float estimate).
+
+Exit codes: 0 success, 2 usage or input error (one stderr line), 4 an output could not be
+written.  stdout: the summary (text or JSON, sorted keys); with ``--out DIR`` also
+``summary.json``, ``trajectory.npz`` and (``--plot``) ``figure.png`` written atomically.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from certify.errors import CertifyError
+from certify.laws.registry import Law
+from certify.simulate.constants import SwitchingConstants, from_overrides, from_theorem
+from certify.simulate.discretize import float_plant
+from certify.simulate.from_plant import simulate_plant, switched_law_for
+from certify.simulate.output import figure_png, npz_bytes, summary_dict, summary_json
+from certify.simulate.run import Scheme, Trajectories, summarize
+from certify.spec.plant import Plant
+from certify.spec.reader import read_plant
+
+__all__ = ["add_parser", "run", "resolve_constants"]
+
+_LAWS = ("switched", "fixed", "nominal", "unquantized")
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("simulate", help="simulate the closed loop (float estimate)",
+                       description=__doc__.splitlines()[0] if __doc__ else None)
+    p.add_argument("file")
+    p.add_argument("--law", choices=_LAWS, default="switched",
+                   help="switched: Theorem 1 or 2 law by quantizer mode; fixed (alias nominal):"
+                        " the quantized law with a fixed --mu (Figs. 3-4); unquantized: "
+                        "eq. nominalU")
+    p.add_argument("--mu", type=float, default=None, help="the fixed zoom of --law fixed")
+    p.add_argument("--as-printed", action="store_true",
+                   help="switching constants from simulation.overrides, not the theorem")
+    p.add_argument("--tau", type=float, default=None, help="override design.tau")
+    p.add_argument("--scheme", choices=[s.value for s in Scheme],
+                   default=Scheme.CHARACTERISTICS.value)
+    p.add_argument("--N", type=int, default=None, help="space cells on [0, D]")
+    p.add_argument("--horizon", type=float, default=None)
+    p.add_argument("--out", default=None, help="directory for summary, data, figure")
+    p.add_argument("--plot", action="store_true", help="write figure.png into --out")
+    p.add_argument("--progress", action="store_true", help="progress bar even without a TTY")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.set_defaults(run=run)
+
+
+def _fail(msg: str) -> int:
+    sys.stderr.write(f"certify simulate: {msg}\n")
+    return 2
+
+
+def resolve_constants(plant: Plant, as_printed: bool) -> SwitchingConstants:
+    """Overrides when asked, else the theorem's constants (raises ConstantsUnavailable)."""
+    if as_printed:
+        return from_overrides(plant, float_plant(plant))
+    return from_theorem(plant)
+
+
+def _law(plant: Plant, name: str) -> Law:
+    if name == "switched":
+        return switched_law_for(plant)
+    if name in ("fixed", "nominal"):
+        return Law.FIXED
+    return Law.UNQUANTIZED
+
+
+def _text(d: dict[str, Any]) -> str:
+    lines = [f"law        {d['law']}  (scheme {d['scheme']}, N = {d['N']}, dt = {d['dt']:g})"]
+    if d.get("constants_source"):
+        lines.append(f"constants  from {d['constants_source']}")
+    lines.append(f"t0         {d['t0'] if d['t0'] is not None else 'never (event not met)'}")
+    sw = d["switch_times"]
+    lines.append(f"switches   {len(sw)}" + (f": {', '.join(f'{v:g}' for v in sw[:12])}"
+                                             + (" ..." if len(sw) > 12 else "") if sw else ""))
+    lines.append(f"mu_final   {d['mu_final']:.6g}")
+    lines.append(f"norm_max   {d['norm_max']:.6g}")
+    lines.append(f"norm_final {d['norm_final']:.6g}  at t = {d['horizon']:g}")
+    lines.append(f"converged  {'yes' if d['converged'] else 'no'} (heuristic, float estimate)")
+    return "\n".join(lines) + "\n"
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.N is not None and args.N < 2:
+        return _fail(f"--N = {args.N}: needs at least 2 cells")
+    if args.horizon is not None and not (args.horizon > 0 and math.isfinite(args.horizon)):
+        return _fail(f"--horizon = {args.horizon}: must be a positive number")
+    if args.tau is not None and not (args.tau > 0 and math.isfinite(args.tau)):
+        return _fail(f"--tau = {args.tau}: must be a positive number")
+    if args.plot and args.out is None:
+        return _fail("--plot needs --out DIR")
+    plant = read_plant(args.file)
+    law = _law(plant, args.law)
+    mu: float | None = None
+    constants: SwitchingConstants | None = None
+    if law is Law.FIXED:
+        if args.mu is None or not (args.mu > 0 and math.isfinite(args.mu)):
+            return _fail(f"--law {args.law} needs --mu > 0 (got {args.mu})")
+        mu = args.mu
+    elif args.mu is not None:
+        return _fail("--mu applies only to --law fixed / nominal")
+    if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
+        try:
+            constants = resolve_constants(plant, args.as_printed)
+        except CertifyError as exc:
+            return _fail(str(exc))
+    scheme = Scheme(args.scheme)
+    if scheme is Scheme.LAX_FRIEDRICHS and args.N is not None:
+        if float(plant.simulation.dt) > float(plant.D) / args.N:
+            return _fail(f"--N = {args.N}: Lax-Friedrichs needs dt <= dx = D/N (CFL)")
+    show = args.progress or sys.stderr.isatty()
+    if show:
+        sys.stderr.write("certify simulate: running (first run compiles the kernel)...\n")
+    try:
+        tr: Trajectories = simulate_plant(plant, law, constants=constants, mu=mu, N=args.N,
+                                          scheme=scheme, horizon=args.horizon, tau=args.tau)
+    except ValueError as exc:
+        return _fail(str(exc))
+    name = {Law.SWITCHED_STATE: "switched-state", Law.SWITCHED_INPUT: "switched-input",
+            Law.FIXED: "fixed", Law.UNQUANTIZED: "unquantized"}[law]
+    summ = summarize(tr, 0, name)
+    d = summary_dict(summ, tr, {"plant": plant.name, "plant_sha256": plant.sha256,
+                                "tau": args.tau if args.tau is not None
+                                else float(plant.design.tau)})
+    if args.out is not None:
+        from certify.io.output import OutputDir
+
+        with OutputDir(args.out) as out:
+            out.write_text("summary.json", summary_json(d))
+            out.write_bytes("trajectory.npz", npz_bytes(tr))
+            if args.plot:
+                line = None
+                if constants is not None:
+                    line = constants.M * constants.Mbar
+                title = f"{plant.name}: {name} law" + (f", mu = {mu:g}" if mu else "")
+                out.write_bytes("figure.png", figure_png(tr, title, 0, line))
+    sys.stdout.write(summary_json(d) if args.format == "json" else _text(d))
+    return 0

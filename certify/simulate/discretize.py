@@ -1,0 +1,132 @@
+"""Float model of a plant and the exact one-step matrices of the characteristics scheme.
+
+Everything here is an *estimate* (IEEE doubles) for simulation; nothing is decided from it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import scipy.linalg
+
+from certify.errors import SpecError
+from certify.spec.plant import Floor, Plant, U0Constant, U0Expression, U0Samples
+
+__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "sample_u0", "estimate_norm2"]
+
+F64 = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class FloatPlant:
+    """A, B, K, D and the quantizer of a plant file as doubles (for simulation only)."""
+
+    A: F64
+    B: F64
+    K: F64
+    D: float
+    M: float
+    step: float  # the step Delta of eq. quantizer_simus (not the P1 constant Delta_P)
+    paper_floor: bool
+    layer: float
+
+    @property
+    def n(self) -> int:
+        return int(self.A.shape[0])
+
+
+def float_plant(plant: Plant) -> FloatPlant:
+    q = plant.quantizer
+    return FloatPlant(
+        A=np.array([[float(v) for v in row] for row in plant.A], dtype=np.float64),
+        B=np.array([float(v) for v in plant.B], dtype=np.float64),
+        K=np.array([float(v) for v in plant.K], dtype=np.float64),
+        D=float(plant.D), M=float(q.M), step=float(q.Delta),
+        paper_floor=q.floor is Floor.PAPER,
+        layer=float(q.layer) if q.layer is not None else 0.0)
+
+
+def estimate_norm2(A: F64) -> float:
+    """Induced 2-norm (largest singular value), float estimate."""
+    return float(np.linalg.norm(A, 2))
+
+
+@dataclass(frozen=True)
+class Steps:
+    """One step of length h: X+ = Phi X + Gam0 u(0,t) + Gam1 u(0,t+h) (u linear in between);
+    E = e^{A h}; G[i] = e^{A(D - i h)} B for i = 0..N; KeAD = K e^{AD}."""
+
+    Phi: F64
+    Gam0: F64
+    Gam1: F64
+    E: F64
+    G: F64
+    KeAD: F64
+
+
+def exact_steps(fp: FloatPlant, N: int, h: float | None = None) -> Steps:
+    """Exact ODE step for a piecewise-linear input via the augmented matrix exponential.
+
+    With tau = s/h in [0, 1], (X, v, w)' = (h A X + h B v, w, 0) and v(0) = u_a, w = u_b - u_a
+    gives X(h) = e^{Ah} X + P_v u_a + P_w (u_b - u_a).  ``h`` defaults to dx = D/N.
+    """
+    n = fp.n
+    dx = fp.D / N
+    if h is None:
+        h = dx
+    Maug = np.zeros((n + 2, n + 2))
+    Maug[:n, :n] = fp.A * h
+    Maug[:n, n] = fp.B * h
+    Maug[n, n + 1] = 1.0
+    Ex = scipy.linalg.expm(Maug)
+    Phi = Ex[:n, :n].copy()
+    Pv = Ex[:n, n].copy()
+    Pw = Ex[:n, n + 1].copy()
+    E = scipy.linalg.expm(fp.A * dx)
+    G = np.empty((N + 1, n))
+    G[N] = fp.B
+    anchor = 64  # re-anchor the recursion G_{i-1} = E G_i with an exact exponential
+    for i in range(N - 1, -1, -1):
+        if (N - i) % anchor == 0:
+            G[i] = scipy.linalg.expm(fp.A * (fp.D - i * dx)) @ fp.B
+        else:
+            G[i] = E @ G[i + 1]
+    KeAD = fp.K @ scipy.linalg.expm(fp.A * fp.D)
+    return Steps(Phi=Phi, Gam0=Pv - Pw, Gam1=Pw, E=E, G=G, KeAD=KeAD)
+
+
+def _expr_evaluator() -> Callable[[object, F64], F64] | None:
+    try:
+        from certify.spec import expr as expr_mod
+    except ImportError:  # pragma: no cover - the module ships with the reader
+        return None
+    fn: Any = getattr(expr_mod, "evaluate_float", None)
+    return fn if callable(fn) else None
+
+
+def sample_u0(plant: Plant, x: F64) -> F64:
+    """u0 at the points x in [0, D] (constant, piecewise-linear samples, or an expression)."""
+    u0 = plant.initial.u0
+    if isinstance(u0, U0Constant):
+        return np.full(x.shape, float(u0.value))
+    if isinstance(u0, U0Samples):
+        xs = np.array([float(v) for v in u0.x])
+        us = np.array([float(v) for v in u0.u])
+        return np.asarray(np.interp(x, xs, us), dtype=np.float64)
+    if isinstance(u0, U0Expression):
+        ev = _expr_evaluator()
+        if ev is None:
+            raise SpecError(plant.source, "/initial/u0", repr(u0.text)[:60],
+                            "a number or samples: this build cannot evaluate u0 expressions yet")
+        vals = np.asarray(ev(u0.tree, x), dtype=np.float64)
+        if vals.shape != x.shape:
+            vals = np.broadcast_to(vals, x.shape).astype(np.float64)
+        if not np.all(np.isfinite(vals)):
+            raise SpecError(plant.source, "/initial/u0", repr(u0.text)[:60],
+                            "an expression finite on [0, D]")
+        return vals
+    raise TypeError(type(u0))  # pragma: no cover - Plant only holds the three kinds
