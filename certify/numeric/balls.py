@@ -159,11 +159,23 @@ def _decimal(q: Fraction, digits: int, up: bool) -> str:
         n += 1
     s = str(n)
     exp10 = e - (digits - 1)
-    # render n * 10^exp10 without float
     mant = s.rstrip("0") or "0"
     exp10 += len(s) - len(mant)
-    text = f"{mant}e{exp10}" if exp10 != 0 else mant
-    return ("-" if sign < 0 else "") + text
+    return ("-" if sign < 0 else "") + _render(mant, exp10)
+
+
+def _render(mant: str, exp10: int) -> str:
+    """int(mant) * 10**exp10 as a plain decimal when short, else as d.ddd e N (exact)."""
+    sci = exp10 + len(mant) - 1
+    if -6 <= sci <= 20:
+        if exp10 >= 0:
+            return mant + "0" * exp10
+        point = len(mant) + exp10
+        if point > 0:
+            return mant[:point] + "." + mant[point:]
+        return "0." + "0" * (-point) + mant
+    body = mant[0] + ("." + mant[1:] if len(mant) > 1 else "")
+    return f"{body}e{sci}"
 
 
 def decimal_down(q: Fraction, digits: int = 40) -> str:
