@@ -41,10 +41,14 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_USAGE)
 
 
-def _build() -> argparse.ArgumentParser:
-    parser = _Parser(prog="certify", description=__doc__.splitlines()[0] if __doc__ else None)
+def _build(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser; with ``only``, import just that subcommand's module (fast start-up: the
+    simulator's numba is not loaded by ``certify check``)."""
+    parser = _Parser(prog="certify", description="Rigorous certificates for switched predictor "
+                     "feedback under quantization (Koudohode & Bekiaris-Liberis).")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for modname in _COMMANDS.values():
+    names = [only] if only is not None else list(_COMMANDS)
+    for modname in (_COMMANDS[n] for n in names):
         try:
             mod = importlib.import_module(modname)
         except ModuleNotFoundError as exc:
@@ -56,9 +60,11 @@ def _build() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = _build()
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    first = args_list[0] if args_list else None
+    parser = _build(first if first in _COMMANDS else None)
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(args_list)
     except SystemExit as exc:
         return int(exc.code) if isinstance(exc.code, int) else EXIT_USAGE
     try:
