@@ -7,6 +7,7 @@ the file, the field (a JSON pointer), the value and what was expected.
 from __future__ import annotations
 
 import difflib
+import errno
 import hashlib
 import json
 import os
@@ -17,20 +18,29 @@ from typing import Any, Final
 
 from certify.errors import SpecError
 from certify.spec import expr as u0expr
-from certify.spec.numbers import NumberText, parse_exact
+from certify.spec.jsonload import Obj, escape, load_document, ptr, show
+from certify.spec.limits import (
+    MAX_DEPTH,
+    MAX_DIMENSION,
+    MAX_FILE_BYTES,
+    MAX_NAME_CHARS,
+    MAX_SAMPLES,
+    MAX_SIMULATION_STEPS,
+)
+from certify.spec.numbers import NonFinite, NumberText, parse_exact
 from certify.spec.plant import (
     AUTO,
+    U0,
     Design,
     Floor,
     Initial,
     Matrix,
     Param,
     Plant,
-    QuantMode,
     Quantizer,
+    QuantMode,
     QuantType,
     Simulation,
-    U0,
     U0Constant,
     U0Expression,
     U0Samples,
@@ -50,18 +60,6 @@ __all__ = [
 ]
 
 FORMAT: Final = "certify/plant@1"
-#: Largest plant file accepted (bytes).
-MAX_FILE_BYTES: Final = 1 << 20
-#: Deepest JSON nesting accepted (objects and arrays).
-MAX_DEPTH: Final = 8
-#: Largest state dimension n.
-MAX_DIMENSION: Final = 64
-#: Most samples of a piecewise-linear u0.
-MAX_SAMPLES: Final = 10_000
-#: Longest plant name.
-MAX_NAME_CHARS: Final = 200
-#: Most time steps of a simulation (horizon / dt).
-MAX_SIMULATION_STEPS: Final = 10_000_000
 
 _TOP_KEYS: Final = ("format", "name", "A", "B", "K", "D", "quantizer", "design", "initial",
                     "simulation")
@@ -71,49 +69,8 @@ _DESIGN_KEYS: Final = ("lambda", "sigma", "M_sigma", "epsilon", "nu", "mu0", "ta
 _INITIAL_KEYS: Final = ("X0", "u0")
 _SIM_KEYS: Final = ("horizon", "dt", "overrides")
 _OVERRIDE_KEYS: Final = ("Mbar", "Mbar1", "Omega", "T")
-
-
-class _Obj(dict[str, Any]):
-    """A JSON object that remembers keys it saw twice."""
-
-    duplicates: list[str]
-
-
-def _pairs_hook(pairs: list[tuple[str, Any]]) -> _Obj:
-    obj = _Obj()
-    obj.duplicates = []
-    for k, v in pairs:
-        if k in obj:
-            obj.duplicates.append(k)
-        obj[k] = v
-    return obj
-
-
-def _reject_constant(name: str) -> Any:
-    raise ValueError(f"non-finite number {name}")
-
-
-def _show(value: Any) -> str:
-    if isinstance(value, NumberText):
-        text = str(value)
-    elif isinstance(value, str):
-        text = json.dumps(value, ensure_ascii=True)
-    elif isinstance(value, bool):
-        text = "true" if value else "false"
-    elif value is None:
-        text = "null"
-    elif isinstance(value, dict):
-        text = "{...}"
-    elif isinstance(value, list):
-        text = f"[...] ({len(value)} items)"
-    else:
-        text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _ptr(base: str, key: str | int) -> str:
-    k = str(key).replace("~", "~0").replace("/", "~1")
-    return f"{base}/{k}"
+_NUMBER_HINT: Final = "a number (JSON number or exact string such as \"1/3\")"
+_ptr = ptr
 
 
 class _Reader:
@@ -121,13 +78,12 @@ class _Reader:
         self.source = source
 
     def fail(self, pointer: str, value: Any, expected: str) -> SpecError:
-        return SpecError(self.source, pointer, _show(value), expected)
+        return SpecError(self.source, escape(pointer), show(value), expected)
 
     # -- structure ---------------------------------------------------------------------------
-    def obj(self, v: Any, p: str, allowed: tuple[str, ...], required: tuple[str, ...]) -> _Obj:
-        if not isinstance(v, dict):
+    def obj(self, v: Any, p: str, allowed: tuple[str, ...], required: tuple[str, ...]) -> Obj:
+        if not isinstance(v, Obj):  # every JSON object comes through our hook as an Obj
             raise self.fail(p, v, "an object")
-        assert isinstance(v, _Obj)  # produced by our hook; internal invariant, not validation
         if v.duplicates:
             k = v.duplicates[0]
             raise self.fail(_ptr(p, k), v[k], "each key once (this key appears twice)")
@@ -143,14 +99,14 @@ class _Reader:
         return v
 
     def number(self, v: Any, p: str) -> Fraction:
-        if isinstance(v, bool) or v is None or isinstance(v, (dict, list)):
-            raise self.fail(p, v, "a number (JSON number or exact string such as \"1/3\")")
-        if isinstance(v, (NumberText, str)):
+        if isinstance(v, NonFinite):
+            raise self.fail(p, v, "a finite number")
+        if isinstance(v, str):  # a NumberText (JSON number) or an exact string
             q = parse_exact(str(v))
             if isinstance(q, str):
                 raise self.fail(p, v, q)
             return q
-        raise self.fail(p, v, "a number")
+        raise self.fail(p, v, _NUMBER_HINT)  # booleans, null, objects, lists are not numbers
 
     def positive(self, v: Any, p: str, what: str) -> Fraction:
         q = self.number(v, p)
@@ -247,7 +203,7 @@ class _Reader:
     def design(self, v: Any, p: str) -> Design:
         d = self.obj(v, p, _DESIGN_KEYS, ())
         def prm(key: str, what: str) -> Param:
-            return self.param(d.get(key, AUTO), _ptr(p, key), what) if key in d else AUTO
+            return self.param(d[key], _ptr(p, key), what) if key in d else AUTO
         mu0 = self.positive(d.get("mu0", NumberText("1")), _ptr(p, "mu0"), "mu0")
         tau = self.positive(d.get("tau", NumberText("1")), _ptr(p, "tau"), "tau")
         return Design(
@@ -261,13 +217,13 @@ class _Reader:
         )
 
     def u0(self, v: Any, p: str, D: Fraction) -> U0:
-        if isinstance(v, NumberText):
+        if isinstance(v, (NumberText, NonFinite)):
             return U0Constant(self.number(v, p))
         if isinstance(v, str):
             q = parse_exact(v)
             if not isinstance(q, str):
                 return U0Constant(q)
-            return U0Expression(v, u0expr.parse_u0(v, self.source, p, D))
+            return U0Expression(v, u0expr.parse_u0(v, self.source, escape(p), D))
         if isinstance(v, dict):
             s = self.obj(v, p, ("x", "u"), ("x", "u"))
             xs, us = s["x"], s["u"]
@@ -287,15 +243,15 @@ class _Reader:
         raise self.fail(p, v, "a number, {\"x\": [...], \"u\": [...]} or an expression in x")
 
     def simulation(self, v: Any, p: str, D: Fraction) -> Simulation:
-        if v is None:
-            return Simulation(Fraction(20), D / 100, ())
         s = self.obj(v, p, _SIM_KEYS, ())
         horizon = self.positive(s.get("horizon", NumberText("20")), _ptr(p, "horizon"),
                                 "the horizon")
         dt = self.positive(s["dt"], _ptr(p, "dt"), "dt") if "dt" in s else D / 100
         if horizon / dt > MAX_SIMULATION_STEPS:
-            raise self.fail(_ptr(p, "dt"), s.get("dt", str(dt)),
-                            f"at most {MAX_SIMULATION_STEPS} steps (horizon / dt)")
+            key = "dt" if "dt" in s else "horizon"
+            raise self.fail(_ptr(p, key), s.get(key, NumberText(str(horizon))),
+                            f"at most {MAX_SIMULATION_STEPS} time steps (horizon / dt = "
+                            f"{horizon // dt}{'' if 'dt' in s else ', dt = D/100'})")
         overrides: list[tuple[str, Fraction]] = []
         if "overrides" in s:
             o = self.obj(s["overrides"], _ptr(p, "overrides"), _OVERRIDE_KEYS, ())
@@ -304,70 +260,14 @@ class _Reader:
         return Simulation(horizon, dt, tuple(overrides))
 
 
-def _depth(v: Any, limit: int) -> bool:
-    """True when ``v`` nests deeper than ``limit`` (iterative: no recursion on hostile input)."""
-    stack: list[tuple[Any, int]] = [(v, 1)]
-    while stack:
-        x, d = stack.pop()
-        if isinstance(x, (dict, list)):
-            if d > limit:
-                return True
-            items = x.values() if isinstance(x, dict) else x
-            stack.extend((y, d + 1) for y in items)
-    return False
-
-
 def parse_plant_bytes(data: bytes, source: str) -> Plant:
     """Validate the bytes of a plant file; raises SpecError on any problem."""
-    if len(data) > MAX_FILE_BYTES:
-        raise SpecError(source, "", f"{len(data)} bytes", f"a file of at most {MAX_FILE_BYTES} bytes")
-    if data.startswith(b"\xef\xbb\xbf"):
-        raise SpecError(source, "", "byte-order mark", "UTF-8 without a byte-order mark")
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise SpecError(source, "", f"byte {exc.start}", "UTF-8 text") from None
-    # Nesting is checked on the raw text first, so json never recurses deeply on hostile input.
-    depth = 0
-    in_str = False
-    esc = False
-    for ch in text:
-        if in_str:
-            if esc:
-                esc = False
-            elif ch == "\\":
-                esc = True
-            elif ch == '"':
-                in_str = False
-        elif ch == '"':
-            in_str = True
-        elif ch in "[{":
-            depth += 1
-            if depth > MAX_DEPTH:
-                raise SpecError(source, "", f"depth > {MAX_DEPTH}",
-                                f"JSON nested at most {MAX_DEPTH} levels deep")
-        elif ch in "]}":
-            depth -= 1
-    try:
-        doc = json.loads(
-            text,
-            object_pairs_hook=_pairs_hook,
-            parse_float=NumberText,
-            parse_int=NumberText,
-            parse_constant=_reject_constant,
-        )
-    except ValueError as exc:
-        msg = str(exc)
-        if msg.startswith("non-finite"):
-            raise SpecError(source, "", msg.split()[-1], "a finite number") from None
-        if "Extra data" in msg:
-            raise SpecError(source, "", "several JSON documents", "exactly one JSON object") from None
-        raise SpecError(source, "", "not JSON", f"valid JSON ({msg})") from None
+    doc = load_document(data, source)
     r = _Reader(source)
     top = r.obj(doc, "", _TOP_KEYS, _REQUIRED_TOP)
     r.text(top["format"], "/format", (FORMAT,))
     name = top.get("name", "")
-    if not isinstance(name, str) or isinstance(name, NumberText):
+    if not isinstance(name, str) or isinstance(name, (NumberText, NonFinite)):
         raise r.fail("/name", name, "a string")
     if len(name) > MAX_NAME_CHARS:
         raise r.fail("/name", name, f"a name of at most {MAX_NAME_CHARS} characters")
@@ -381,7 +281,13 @@ def parse_plant_bytes(data: bytes, source: str) -> Plant:
     ini = r.obj(top["initial"], "/initial", _INITIAL_KEYS, _INITIAL_KEYS)
     X0 = r.vector(ini["X0"], "/initial/X0", n, "X0")
     u0 = r.u0(ini["u0"], "/initial/u0", D)
-    sim = r.simulation(top.get("simulation"), "/simulation", D)
+    if "simulation" in top:
+        sim = r.simulation(top["simulation"], "/simulation", D)
+    else:
+        sim = Simulation(Fraction(20), D / 100, ())
+        if Fraction(20) / sim.dt > MAX_SIMULATION_STEPS:
+            raise r.fail("/D", top["D"], f"a delay D with horizon / (D/100) at most "
+                         f"{MAX_SIMULATION_STEPS} steps (give /simulation/dt)")
     return Plant(
         name=name, A=A, B=B, K=K, D=D, quantizer=quant, design=design,
         initial=Initial(X0, u0), simulation=sim, source=source,
@@ -389,22 +295,49 @@ def parse_plant_bytes(data: bytes, source: str) -> Plant:
     )
 
 
+def _refuse(path: str, value: str, expected: str) -> SpecError:
+    return SpecError(escape(path), "", value, expected)
+
+
 def read_plant(path: str, *, opener: Callable[[str], bytes] | None = None) -> Plant:
-    """Read a plant file from ``path``; directories, FIFOs and devices are refused at once."""
-    try:
-        st = os.stat(path)
-    except OSError as exc:
-        raise SpecError(path, "", "(file)", f"a readable file ({exc.strerror})") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise SpecError(path, "", "(not a regular file)", "a regular file")
-    if st.st_size > MAX_FILE_BYTES:
-        raise SpecError(path, "", f"{st.st_size} bytes", f"a file of at most {MAX_FILE_BYTES} bytes")
-    try:
-        if opener is not None:
+    """Read a plant file from ``path``; directories, FIFOs and devices are refused at once.
+
+    The file is opened without blocking (a FIFO would otherwise wait for a writer) and checked
+    with ``fstat`` on the open descriptor, so a swap after the check cannot smuggle one in.
+    """
+    if opener is not None:
+        try:
             data = opener(path)
-        else:
-            with open(path, "rb") as fh:
-                data = fh.read(MAX_FILE_BYTES + 1)
+        except OSError as exc:
+            raise _refuse(path, "(file)", f"a readable file ({exc.strerror})") from None
+        return parse_plant_bytes(data, escape(path))
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0)
+                     | getattr(os, "O_NOCTTY", 0))
     except OSError as exc:
-        raise SpecError(path, "", "(file)", f"a readable file ({exc.strerror})") from None
-    return parse_plant_bytes(data, path)
+        if exc.errno == errno.EISDIR:
+            raise _refuse(path, "(a directory)", "a regular file") from None
+        raise _refuse(path, "(file)", f"a readable file ({exc.strerror})") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            kind = ("a directory" if stat.S_ISDIR(st.st_mode) else
+                    "a FIFO" if stat.S_ISFIFO(st.st_mode) else
+                    "a device" if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode) else
+                    "a socket" if stat.S_ISSOCK(st.st_mode) else "not a regular file")
+            raise _refuse(path, f"({kind})", "a regular file")
+        if st.st_size > MAX_FILE_BYTES:
+            raise _refuse(path, f"{st.st_size} bytes", f"a file of at most {MAX_FILE_BYTES} bytes")
+        chunks: list[bytes] = []
+        total = 0
+        while total <= MAX_FILE_BYTES:  # the size may lie (/proc, a growing file)
+            chunk = os.read(fd, MAX_FILE_BYTES + 1 - total)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+    except OSError as exc:
+        raise _refuse(path, "(file)", f"a readable file ({exc.strerror})") from None
+    finally:
+        os.close(fd)
+    return parse_plant_bytes(b"".join(chunks), escape(path))
