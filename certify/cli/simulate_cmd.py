@@ -56,7 +56,7 @@ def _fail(msg: str) -> int:
 
 
 def resolve_constants(plant: Plant, as_printed: bool) -> SwitchingConstants:
-    """Overrides when asked, else the theorem's constants (raises ConstantsUnavailable)."""
+    """Overrides when asked, else the theorem's constants (raises ConstantsUnavailableError)."""
     if as_printed:
         return from_overrides(plant, float_plant(plant))
     return from_theorem(plant)
@@ -110,9 +110,9 @@ def run(args: argparse.Namespace) -> int:
         except CertifyError as exc:
             return _fail(str(exc))
     scheme = Scheme(args.scheme)
-    if scheme is Scheme.LAX_FRIEDRICHS and args.N is not None:
-        if float(plant.simulation.dt) > float(plant.D) / args.N:
-            return _fail(f"--N = {args.N}: Lax-Friedrichs needs dt <= dx = D/N (CFL)")
+    if (scheme is Scheme.LAX_FRIEDRICHS and args.N is not None
+            and float(plant.simulation.dt) > float(plant.D) / args.N):
+        return _fail(f"--N = {args.N}: Lax-Friedrichs needs dt <= dx = D/N (CFL)")
     show = args.progress or sys.stderr.isatty()
     if show:
         sys.stderr.write("certify simulate: running (first run compiles the kernel)...\n")

@@ -10,11 +10,10 @@ certify.quantizers.pair.  The dynamic quantizer is q_mu(h) = mu q(h / mu) (eq. q
 
 from __future__ import annotations
 
-import math
-
+import numpy as np
 from numba import njit
 
-__all__ = ["estimate_q", "estimate_q_mu"]
+__all__ = ["estimate_q", "estimate_q_mu", "estimate_q_mu_inv"]
 
 
 @njit(cache=True, inline="always")
@@ -24,17 +23,19 @@ def estimate_q(h: float, M: float, step: float, paper_floor: bool, layer: float)
         return M
     if h < -M:
         return -M
-    s = h / step + 0.5
+    # h * (1/step): the reciprocal is loop-invariant and hoisted by the compiler (a division
+    # per call would dominate the kernel); the rounding differs from h/step only at exact ties
+    s = h * (1.0 / step) + 0.5
     if layer > 0.0:
         # distance to the nearest threshold (integers of s) in units of h
-        k = math.floor(s + 0.5)  # nearest integer of s: the threshold kind
+        k = np.floor(s + 0.5)  # nearest integer of s: the threshold kind
         d = (s - k) * step  # signed distance in h to threshold k
         half = 0.5 * layer
         if -half < d < half:
-            return step * ((k - 1) + (d + half) / layer)
+            return float(step * ((k - 1.0) + (d + half) / layer))
     if paper_floor:
-        return step * (math.ceil(s) - 1.0)
-    return step * math.floor(s)
+        return float(step * (np.ceil(s) - 1.0))
+    return float(step * np.floor(s))
 
 
 @njit(cache=True, inline="always")
@@ -42,3 +43,10 @@ def estimate_q_mu(v: float, mu: float, M: float, step: float, paper_floor: bool,
                   layer: float) -> float:
     """mu q(v / mu), eq. quantizer."""
     return mu * estimate_q(v / mu, M, step, paper_floor, layer)
+
+
+@njit(cache=True, inline="always")
+def estimate_q_mu_inv(v: float, mu: float, inv_mu: float, M: float, step: float,
+                      paper_floor: bool, layer: float) -> float:
+    """mu q(v inv_mu) with inv_mu = 1/mu precomputed (the kernels' hot path)."""
+    return mu * estimate_q(v * inv_mu, M, step, paper_floor, layer)

@@ -20,10 +20,10 @@ from certify.errors import CertifyError
 from certify.simulate.discretize import FloatPlant, estimate_norm2
 from certify.spec.plant import Plant, QuantMode
 
-__all__ = ["SwitchingConstants", "from_overrides", "from_theorem", "ConstantsUnavailable"]
+__all__ = ["SwitchingConstants", "from_overrides", "from_theorem", "ConstantsUnavailableError"]
 
 
-class ConstantsUnavailable(CertifyError, ValueError):
+class ConstantsUnavailableError(CertifyError, ValueError):
     """The switching constants cannot be formed (missing overrides, meaningless constant)."""
 
 
@@ -35,7 +35,7 @@ class SwitchingConstants:
     Mbar1: float
     Omega: float
     T: float
-    norm_A: float
+    norm_A: float  # noqa: N815 - the paper's |A|
     M3: float
     M: float
     Delta: float  # the Delta of the events (Delta_P from the theorem, the printed step otherwise)
@@ -72,7 +72,7 @@ def from_overrides(plant: Plant, fp: FloatPlant) -> SwitchingConstants:
         else:
             vals[name] = float(v)
     if missing:
-        raise ConstantsUnavailable(
+        raise ConstantsUnavailableError(
             f"{plant.source}: /simulation/overrides lacks {', '.join(missing)}: "
             "--as-printed needs Mbar, Mbar1, Omega and T")
     return SwitchingConstants(Mbar=vals["Mbar"], Mbar1=vals["Mbar1"], Omega=vals["Omega"],
@@ -85,13 +85,13 @@ def from_theorem(plant: Plant) -> SwitchingConstants:
     try:
         from certify.check import run_check
     except ImportError as exc:
-        raise ConstantsUnavailable(
+        raise ConstantsUnavailableError(
             "the theorem's constants are not available in this build (certify.check): "
             "use --as-printed with simulation.overrides") from exc
     try:
         result = run_check(plant)
     except ImportError as exc:  # parts of certify.check still being built
-        raise ConstantsUnavailable(
+        raise ConstantsUnavailableError(
             f"the theorem's constants are not available in this build ({exc}): "
             "use --as-printed with simulation.overrides") from exc
     need = {"Mbar": "Mbar", "Mbar1": "Mbar1", "Omega": "Omega", "T": "T", "norm_A": "norm_A",
@@ -101,7 +101,7 @@ def from_theorem(plant: Plant) -> SwitchingConstants:
         enc = result.constants.get(cname)
         if enc is None or enc.mid is None:
             why = enc.reason if enc is not None else "not computed"
-            raise ConstantsUnavailable(
+            raise ConstantsUnavailableError(
                 f"{plant.source}: the theorem's {cname} is meaningless here ({why}); "
                 "pass --as-printed to use simulation.overrides")
         vals[field] = float(enc.mid)

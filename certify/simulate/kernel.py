@@ -27,15 +27,16 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws import fixed, switched_input, switched_state, unquantized
-from certify.laws.quantizer import estimate_q, estimate_q_mu
+from certify.laws.quantizer import estimate_q, estimate_q_mu, estimate_q_mu_inv
 from certify.laws.zoom import (
+    GRID_EPS,
     estimate_zoom_in_index,
     estimate_zoom_out_index,
     zoom_in_mu,
     zoom_out_mu,
 )
 
-__all__ = ["run_characteristics"]
+__all__ = ["run_characteristics", "run_characteristics_serial"]
 
 _UNQ = unquantized.CODE
 _FIX = fixed.CODE
@@ -66,41 +67,332 @@ def _requantize(R: np.ndarray, Q: np.ndarray, mu: float, M: float, step: float, 
 
 @njit(cache=True)
 def _w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray,
-           Kv: np.ndarray, dx: float, I: np.ndarray, Y: np.ndarray, tmp: np.ndarray) -> float:
+           Kv: np.ndarray, dx: float, Icum: np.ndarray, Y: np.ndarray,
+           tmp: np.ndarray) -> float:
     """||w||_inf of eq. backstepping_direct_transformation on the nodes (trapezoid per cell)."""
     n = X.shape[0]
     L = R.shape[0]
     for a in range(n):
-        I[a] = 0.0
+        Icum[a] = 0.0
         Y[a] = X[a]
     best = 0.0
     u_prev = 0.0
     for i in range(L):
         u = R[(head + i) % L]
         if i > 0:
-            # I <- e^{A dx} (I + dx/2 B u_prev) + dx/2 B u ;  Y <- e^{A dx} Y
+            # Icum <- e^{A dx} (Icum + dx/2 B u_prev) + dx/2 B u ;  Y <- e^{A dx} Y
             for a in range(n):
-                tmp[a] = I[a] + 0.5 * dx * Bv[a] * u_prev
+                tmp[a] = Icum[a] + 0.5 * dx * Bv[a] * u_prev
             for a in range(n):
                 s = 0.0
                 s2 = 0.0
                 for b in range(n):
                     s += E[a, b] * tmp[b]
                     s2 += E[a, b] * Y[b]
-                I[a] = s + 0.5 * dx * Bv[a] * u
+                Icum[a] = s + 0.5 * dx * Bv[a] * u
                 tmp[a] = s2
             for a in range(n):
                 Y[a] = tmp[a]
         w = u
         for a in range(n):
-            w -= Kv[a] * (I[a] + Y[a])
+            w -= Kv[a] * (Icum[a] + Y[a])
         if abs(w) > best:
             best = abs(w)
         u_prev = u
     return best
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy")
+def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
+                        Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, E: np.ndarray,
+                        G: np.ndarray, Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray,
+                        qpar: np.ndarray, zpar: np.ndarray, plant_of: np.ndarray,
+                        X0: np.ndarray, U0: np.ndarray,
+                        rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
+                        rec_norm: np.ndarray, rec_w: np.ndarray, t0_out: np.ndarray,
+                        norm_max: np.ndarray, sw_t: np.ndarray, sw_mu: np.ndarray,
+                        sw_n: np.ndarray, X_end: np.ndarray, u_end: np.ndarray,
+                        want_w: bool) -> None:
+    """One trajectory b of :func:`run_characteristics`."""
+    n = X0.shape[1]
+    N1 = U0.shape[1]  # N + 1 nodes
+    N = N1 - 1
+    cap = N1 + 1
+    maxsw = sw_t.shape[1]
+    p = plant_of[b]
+    M = qpar[p, 0]
+    step_q = qpar[p, 1]
+    pf = qpar[p, 2] > 0.5
+    layer = qpar[p, 3]
+    mu0 = zpar[p, 0]
+    Mbar1 = zpar[p, 1]
+    normA = zpar[p, 2]
+    tau = zpar[p, 3]
+    Omega = zpar[p, 4]
+    T = zpar[p, 5]
+    rhs = zpar[p, 6]
+    quant_buf = law == _FIX or law == _SWS  # noqa: SIM109 - plain int tests for numba
+    switched = law == _SWS or law == _SWI  # noqa: SIM109 - plain int tests for numba
+    R = np.empty(N1)
+    Q = np.empty(N1)
+    dmax = np.empty(cap, dtype=np.int64)
+    dmin = np.empty(cap, dtype=np.int64)
+    dmaxv = np.empty(cap)
+    dminv = np.empty(cap)
+    rec_left = 0
+    X = np.empty(n)
+    Xn = np.empty(n)
+    S = np.empty(n)
+    Sp = np.empty(n)
+    qX = np.empty(n)
+    Icum = np.empty(n)
+    Y = np.empty(n)
+    tmp = np.empty(n)
+    for a in range(n):
+        X[a] = X0[b, a]
+    for i in range(N1):
+        R[i] = U0[b, i]
+    # zoom state
+    closed = not switched
+    if switched:
+        jz = estimate_zoom_out_index(0.0, tau)
+        mu = zoom_out_mu(jz, Mbar1, normA, tau, mu0)
+    else:
+        jz = 0
+        mu = mu0
+    iz = 1
+    mu_t0 = mu
+    t0 = -1.0
+    nsw = 0
+    if quant_buf:
+        _requantize(R, Q, mu, M, step_q, pf, layer)
+    else:
+        for i in range(N1):
+            Q[i] = R[i]
+    head = 0  # ring slot of node 0 (stream index k); node i sits at (head + i) mod N1
+    _full_sum(S, G[p], Q, head, N1, dx)
+    # monotone deques over the stream: values and stream indices, ring of cap slots
+    hmax = 0
+    nmax = 0
+    hmin = 0
+    nmin = 0
+    for j in range(N1):
+        v = R[j]
+        while nmax > 0:
+            pos = hmax + nmax - 1
+            if pos >= cap:
+                pos -= cap
+            if dmaxv[pos] <= v:
+                nmax -= 1
+            else:
+                break
+        pos = hmax + nmax
+        if pos >= cap:
+            pos -= cap
+        dmaxv[pos] = v
+        dmax[pos] = j
+        nmax += 1
+        while nmin > 0:
+            pos = hmin + nmin - 1
+            if pos >= cap:
+                pos -= cap
+            if dminv[pos] >= v:
+                nmin -= 1
+            else:
+                break
+        pos = hmin + nmin
+        if pos >= cap:
+            pos -= cap
+        dminv[pos] = v
+        dmin[pos] = j
+        nmin += 1
+    U_last = R[N]
+    nm = 0.0
+    since_sync = 0
+    for k in range(steps + 1):
+        if k > 0:
+            old = head  # slot of stream k-1 (leaving)
+            head = old + 1
+            if head == N1:
+                head = 0
+            # 1. exact ODE step with u(0, .) linear between s_{k-1} and s_k
+            u_a = R[old]
+            u_b = R[head]
+            for a in range(n):
+                s = Gam0[p, a] * u_a + Gam1[p, a] * u_b
+                for c in range(n):
+                    s += Phi[p, a, c] * X[c]
+                Xn[a] = s
+            for a in range(n):
+                X[a] = Xn[a]
+            # 2. slide the predictor sum: drop node 0 (stream k-1), advance by e^{A dx}
+            qout = dx * Q[old]
+            for a in range(n):
+                tmp[a] = S[a] - G[p, 0, a] * qout
+            for a in range(n):
+                s = 0.0
+                for c in range(n):
+                    s += E[p, a, c] * tmp[c]
+                Sp[a] = s
+            if nmax > 0 and dmax[hmax] < k:
+                hmax += 1
+                nmax -= 1
+                if hmax == cap:
+                    hmax = 0
+            if nmin > 0 and dmin[hmin] < k:
+                hmin += 1
+                nmin -= 1
+                if hmin == cap:
+                    hmin = 0
+            t = k * dx
+            # 3. zoom schedule (eq. switching_parameter)
+            changed = False
+            if switched and not closed:
+                j_new = jz
+                if t >= (jz - GRID_EPS) * tau:  # cheap pre-test of floor(t/tau) + 1 > jz
+                    j_new = estimate_zoom_out_index(t, tau)
+                if j_new != jz:
+                    jz = j_new
+                    mu = zoom_out_mu(jz, Mbar1, normA, tau, mu0)
+                    changed = True
+                    if nsw < maxsw:
+                        sw_t[b, nsw] = (jz - 1) * tau
+                        sw_mu[b, nsw] = mu
+                    nsw += 1
+            elif switched and closed:
+                i_new = iz
+                if t > t0 + (iz + GRID_EPS) * T:  # pre-test of ceil((t - t0)/T) > iz
+                    i_new = estimate_zoom_in_index(t, t0, T)
+                if i_new != iz:
+                    iz = i_new
+                    mu = zoom_in_mu(iz, mu_t0, Omega)
+                    changed = True
+                    if nsw < maxsw:
+                        sw_t[b, nsw] = t0 + (iz - 1) * T
+                        sw_mu[b, nsw] = mu
+                    nsw += 1
+            since_sync += 1
+            if changed and quant_buf:
+                _requantize(R, Q, mu, M, step_q, pf, layer)
+                _full_sum(Sp, G[p], Q, head, N, dx)
+                since_sync = 0
+            elif since_sync >= N:
+                _full_sum(Sp, G[p], Q, head, N, dx)  # re-synchronise the sliding sum
+                since_sync = 0
+            # 4. the control (trapezoid: Sp minus half the end weights; y = D uses U(t-dt))
+            slot = old  # node N at t_k reuses the slot just freed
+            prev = slot - 1 if slot > 0 else N  # node N-1: U(t_{k-1})
+            q_end = Q[prev]
+            Q0 = Q[head]
+            KJ = 0.0
+            KeX = 0.0
+            for a in range(n):
+                Ja = Sp[a] - 0.5 * dx * G[p, 0, a] * Q0 + 0.5 * dx * Bm[p, a] * q_end
+                KJ += Km[p, a] * Ja
+            imu = 1.0 / mu
+            if law == _SWS or law == _FIX:  # noqa: SIM109 - plain int tests for numba
+                for a in range(n):
+                    KeX += KeAD[p, a] * estimate_q_mu_inv(X[a], mu, imu, M, step_q, pf,
+                                                          layer)
+            else:
+                for a in range(n):
+                    KeX += KeAD[p, a] * X[a]
+            if law == _UNQ:
+                U = unquantized.estimate_control(KeX, KJ)
+            elif law == _FIX:
+                U = fixed.estimate_control(KeX, KJ)
+            elif law == _SWS:
+                U = switched_state.estimate_control(closed, KeX, KJ)
+            else:
+                U = switched_input.estimate_control(closed, KeX + KJ, mu, M, step_q, pf,
+                                                    layer)
+            U_last = U
+            # 5. store U(t_k) at node N (stream index k + N)
+            R[slot] = U
+            if quant_buf:
+                Q[slot] = estimate_q_mu_inv(U, mu, imu, M, step_q, pf, layer)
+            else:
+                Q[slot] = U
+            for a in range(n):
+                S[a] = Sp[a] + dx * Bm[p, a] * Q[slot]
+            jn = k + N
+            while nmax > 0:
+                pos = hmax + nmax - 1
+                if pos >= cap:
+                    pos -= cap
+                if dmaxv[pos] <= U:
+                    nmax -= 1
+                else:
+                    break
+            pos = hmax + nmax
+            if pos >= cap:
+                pos -= cap
+            dmaxv[pos] = U
+            dmax[pos] = jn
+            nmax += 1
+            while nmin > 0:
+                pos = hmin + nmin - 1
+                if pos >= cap:
+                    pos -= cap
+                if dminv[pos] >= U:
+                    nmin -= 1
+                else:
+                    break
+            pos = hmin + nmin
+            if pos >= cap:
+                pos -= cap
+            dminv[pos] = U
+            dmin[pos] = jn
+            nmin += 1
+        t = k * dx
+        umax = dmaxv[hmax]
+        umin = dminv[hmin]
+        sup_u = max(abs(umax), abs(umin))
+        nx = 0.0
+        for a in range(n):
+            nx += X[a] * X[a]
+        nx = math.sqrt(nx)
+        # 6. event first_time_t0 / bound_in_time_t0input, from the complete window at t_k
+        if switched and not closed:
+            if law == _SWS:
+                nq = 0.0
+                for a in range(n):
+                    qX[a] = estimate_q(X[a] / mu, M, step_q, pf, layer)
+                    nq += qX[a] * qX[a]
+                sup_q = max(abs(estimate_q(umax / mu, M, step_q, pf, layer)),
+                            abs(estimate_q(umin / mu, M, step_q, pf, layer)))
+                hit = switched_state.estimate_event(math.sqrt(nq), sup_q, mu, rhs)
+            else:
+                hit = switched_input.estimate_event(nx, sup_u, mu, rhs)
+            if hit:
+                closed = True
+                t0 = t
+                mu_t0 = mu
+                iz = 1
+        norm = nx + sup_u
+        if norm > nm or k == 0:
+            nm = norm
+        if rec_left == 0 or k == 0:
+            r = k // rec_every
+            for a in range(n):
+                rec_X[b, r, a] = X[a]
+            rec_U[b, r] = U_last
+            rec_mu[b, r] = mu
+            rec_norm[b, r] = norm
+            if want_w:
+                rec_w[b, r] = _w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
+            rec_left = rec_every
+        rec_left -= 1
+    t0_out[b] = t0
+    norm_max[b] = nm
+    sw_n[b] = nsw
+    for a in range(n):
+        X_end[b, a] = X[a]
+    for i in range(N1):
+        u_end[b, i] = R[(head + i) % N1]
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
 def run_characteristics(law: int, steps: int, rec_every: int, dx: float,
                         Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, E: np.ndarray,
                         G: np.ndarray, Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray,
@@ -117,216 +409,25 @@ def run_characteristics(law: int, steps: int, rec_every: int, dx: float,
     Bm = B, Km = K, KeAD = K e^{AD}; qpar[p] = (M, step, paper_floor, layer); zpar[p] =
     (mu_fixed_or_mu0, Mbar1, norm_A, tau, Omega, T, event_rhs).  Outputs are filled in place.
     """
-    nb = X0.shape[0]
-    n = X0.shape[1]
-    N1 = U0.shape[1]  # N + 1 nodes
-    N = N1 - 1
-    cap = N1 + 1
-    maxsw = sw_t.shape[1]
-    for b in prange(nb):
-        p = plant_of[b]
-        M = qpar[p, 0]
-        step_q = qpar[p, 1]
-        pf = qpar[p, 2] > 0.5
-        layer = qpar[p, 3]
-        mu0 = zpar[p, 0]
-        Mbar1 = zpar[p, 1]
-        normA = zpar[p, 2]
-        tau = zpar[p, 3]
-        Omega = zpar[p, 4]
-        T = zpar[p, 5]
-        rhs = zpar[p, 6]
-        quant_buf = law == _FIX or law == _SWS
-        switched = law == _SWS or law == _SWI
-        R = np.empty(N1)
-        Q = np.empty(N1)
-        dmax = np.empty(cap, dtype=np.int64)
-        dmin = np.empty(cap, dtype=np.int64)
-        X = np.empty(n)
-        Xn = np.empty(n)
-        S = np.empty(n)
-        Sp = np.empty(n)
-        qX = np.empty(n)
-        I = np.empty(n)
-        Y = np.empty(n)
-        tmp = np.empty(n)
-        for a in range(n):
-            X[a] = X0[b, a]
-        for i in range(N1):
-            R[i] = U0[b, i]
-        # zoom state
-        closed = not switched
-        if switched:
-            jz = estimate_zoom_out_index(0.0, tau)
-            mu = zoom_out_mu(jz, Mbar1, normA, tau, mu0)
-        else:
-            jz = 0
-            mu = mu0
-        iz = 1
-        mu_t0 = mu
-        t0 = -1.0
-        nsw = 0
-        if quant_buf:
-            _requantize(R, Q, mu, M, step_q, pf, layer)
-        else:
-            for i in range(N1):
-                Q[i] = R[i]
-        head = 0  # ring slot of node 0 = stream index k
-        _full_sum(S, G[p], Q, head, N1, dx)
-        # deques over stream indices
-        hmax = 0
-        tmax = 0
-        hmin = 0
-        tmin = 0
-        for j in range(N1):
-            v = R[j % N1]
-            while tmax > hmax and R[dmax[(tmax - 1) % cap] % N1] <= v:
-                tmax -= 1
-            dmax[tmax % cap] = j
-            tmax += 1
-            while tmin > hmin and R[dmin[(tmin - 1) % cap] % N1] >= v:
-                tmin -= 1
-            dmin[tmin % cap] = j
-            tmin += 1
-        U_last = R[N]
-        nm = 0.0
-        for k in range(steps + 1):
-            if k > 0:
-                # 1. exact ODE step with u(0, .) linear between s_{k-1} and s_k
-                u_a = R[(k - 1) % N1]
-                u_b = R[k % N1]
-                for a in range(n):
-                    s = Gam0[p, a] * u_a + Gam1[p, a] * u_b
-                    for c in range(n):
-                        s += Phi[p, a, c] * X[c]
-                    Xn[a] = s
-                for a in range(n):
-                    X[a] = Xn[a]
-                # 2. slide the predictor sum: drop node 0 (stream k-1), advance by e^{A dx}
-                qout = dx * Q[(k - 1) % N1]
-                for a in range(n):
-                    tmp[a] = S[a] - G[p, 0, a] * qout
-                for a in range(n):
-                    s = 0.0
-                    for c in range(n):
-                        s += E[p, a, c] * tmp[c]
-                    Sp[a] = s
-                head = k % N1
-                if hmax < tmax and dmax[hmax % cap] < k:
-                    hmax += 1
-                if hmin < tmin and dmin[hmin % cap] < k:
-                    hmin += 1
-                t = k * dx
-                # 3. zoom schedule (eq. switching_parameter)
-                changed = False
-                if switched and not closed:
-                    j_new = estimate_zoom_out_index(t, tau)
-                    if j_new != jz:
-                        jz = j_new
-                        mu = zoom_out_mu(jz, Mbar1, normA, tau, mu0)
-                        changed = True
-                        if nsw < maxsw:
-                            sw_t[b, nsw] = (jz - 1) * tau
-                            sw_mu[b, nsw] = mu
-                        nsw += 1
-                elif switched and closed:
-                    i_new = estimate_zoom_in_index(t, t0, T)
-                    if i_new != iz:
-                        iz = i_new
-                        mu = zoom_in_mu(iz, mu_t0, Omega)
-                        changed = True
-                        if nsw < maxsw:
-                            sw_t[b, nsw] = t0 + (iz - 1) * T
-                            sw_mu[b, nsw] = mu
-                        nsw += 1
-                if changed and quant_buf:
-                    _requantize(R, Q, mu, M, step_q, pf, layer)
-                    _full_sum(Sp, G[p], Q, head, N, dx)
-                elif k % N == 0:
-                    _full_sum(Sp, G[p], Q, head, N, dx)  # re-synchronise the sliding sum
-                # 4. the control (trapezoid: Sp minus half the end weights; y = D uses U(t-dt))
-                q_end = Q[(k + N - 1) % N1]
-                Q0 = Q[head]
-                KJ = 0.0
-                KeX = 0.0
-                for a in range(n):
-                    Ja = Sp[a] - 0.5 * dx * G[p, 0, a] * Q0 + 0.5 * dx * Bm[p, a] * q_end
-                    KJ += Km[p, a] * Ja
-                if law == _SWS or law == _FIX:
-                    for a in range(n):
-                        KeX += KeAD[p, a] * estimate_q_mu(X[a], mu, M, step_q, pf, layer)
-                else:
-                    for a in range(n):
-                        KeX += KeAD[p, a] * X[a]
-                if law == _UNQ:
-                    U = unquantized.estimate_control(KeX, KJ)
-                elif law == _FIX:
-                    U = fixed.estimate_control(KeX, KJ)
-                elif law == _SWS:
-                    U = switched_state.estimate_control(closed, KeX, KJ)
-                else:
-                    U = switched_input.estimate_control(closed, KeX + KJ, mu, M, step_q, pf,
-                                                        layer)
-                U_last = U
-                # 5. store U(t_k) at node N (stream index k + N)
-                slot = (k + N) % N1
-                R[slot] = U
-                if quant_buf:
-                    Q[slot] = estimate_q_mu(U, mu, M, step_q, pf, layer)
-                else:
-                    Q[slot] = U
-                for a in range(n):
-                    S[a] = Sp[a] + dx * Bm[p, a] * Q[slot]
-                jn = k + N
-                while tmax > hmax and R[dmax[(tmax - 1) % cap] % N1] <= U:
-                    tmax -= 1
-                dmax[tmax % cap] = jn
-                tmax += 1
-                while tmin > hmin and R[dmin[(tmin - 1) % cap] % N1] >= U:
-                    tmin -= 1
-                dmin[tmin % cap] = jn
-                tmin += 1
-            t = k * dx
-            umax = R[dmax[hmax % cap] % N1]
-            umin = R[dmin[hmin % cap] % N1]
-            sup_u = max(abs(umax), abs(umin))
-            nx = 0.0
-            for a in range(n):
-                nx += X[a] * X[a]
-            nx = math.sqrt(nx)
-            # 6. event first_time_t0 / bound_in_time_t0input, from the complete window at t_k
-            if switched and not closed:
-                if law == _SWS:
-                    nq = 0.0
-                    for a in range(n):
-                        qX[a] = estimate_q(X[a] / mu, M, step_q, pf, layer)
-                        nq += qX[a] * qX[a]
-                    sup_q = max(abs(estimate_q(umax / mu, M, step_q, pf, layer)),
-                                abs(estimate_q(umin / mu, M, step_q, pf, layer)))
-                    hit = switched_state.estimate_event(math.sqrt(nq), sup_q, mu, rhs)
-                else:
-                    hit = switched_input.estimate_event(nx, sup_u, mu, rhs)
-                if hit:
-                    closed = True
-                    t0 = t
-                    mu_t0 = mu
-                    iz = 1
-            norm = nx + sup_u
-            if norm > nm or k == 0:
-                nm = norm
-            if k % rec_every == 0:
-                r = k // rec_every
-                for a in range(n):
-                    rec_X[b, r, a] = X[a]
-                rec_U[b, r] = U_last
-                rec_mu[b, r] = mu
-                rec_norm[b, r] = norm
-                if want_w:
-                    rec_w[b, r] = _w_sup(R, head, X, E[p], Bm[p], Km[p], dx, I, Y, tmp)
-        t0_out[b] = t0
-        norm_max[b] = nm
-        sw_n[b] = nsw
-        for a in range(n):
-            X_end[b, a] = X[a]
-        for i in range(N1):
-            u_end[b, i] = R[(head + i) % N1]
+    for b in prange(X0.shape[0]):
+        _trajectory(b, law, steps, rec_every, dx, Phi, Gam0, Gam1, E, G, Bm, Km, KeAD, qpar,
+                    zpar, plant_of, X0, U0, rec_X, rec_U, rec_mu, rec_norm, rec_w, t0_out,
+                    norm_max, sw_t, sw_mu, sw_n, X_end, u_end, want_w)
+
+
+@njit(cache=True, error_model="numpy")
+def run_characteristics_serial(law: int, steps: int, rec_every: int, dx: float,
+                        Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, E: np.ndarray,
+                        G: np.ndarray, Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray,
+                        qpar: np.ndarray, zpar: np.ndarray, plant_of: np.ndarray,
+                        X0: np.ndarray, U0: np.ndarray,
+                        rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
+                        rec_norm: np.ndarray, rec_w: np.ndarray, t0_out: np.ndarray,
+                        norm_max: np.ndarray, sw_t: np.ndarray, sw_mu: np.ndarray,
+                        sw_n: np.ndarray, X_end: np.ndarray, u_end: np.ndarray,
+                        want_w: bool) -> None:
+    """:func:`run_characteristics` on one thread (no thread-pool start-up)."""
+    for b in range(X0.shape[0]):
+        _trajectory(b, law, steps, rec_every, dx, Phi, Gam0, Gam1, E, G, Bm, Km, KeAD, qpar,
+                    zpar, plant_of, X0, U0, rec_X, rec_U, rec_mu, rec_norm, rec_w, t0_out,
+                    norm_max, sw_t, sw_mu, sw_n, X_end, u_end, want_w)

@@ -61,8 +61,8 @@ def run_lax_friedrichs(law: int, steps: int, rec_every: int, dx: float, dt: floa
         Omega = zpar[p, 4]
         T = zpar[p, 5]
         rhs = zpar[p, 6]
-        quant = law == _FIX or law == _SWS
-        switched = law == _SWS or law == _SWI
+        quant = law == _FIX or law == _SWS  # noqa: SIM109 - plain int tests for numba
+        switched = law == _SWS or law == _SWI  # noqa: SIM109 - plain int tests for numba
         u = U0[b].copy()
         un = np.empty(N1)
         X = X0[b].copy()

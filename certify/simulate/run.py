@@ -133,8 +133,9 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     X0c = np.ascontiguousarray(X0, dtype=np.float64)
     U0c = np.ascontiguousarray(u0_nodes, dtype=np.float64)
     if scheme is Scheme.CHARACTERISTICS:
-        from certify.simulate.kernel import run_characteristics
-        run_characteristics(int(law), steps, rec_every, dx, mats["Phi"], mats["Gam0"],
+        from certify.simulate.kernel import run_characteristics, run_characteristics_serial
+        kern = run_characteristics if nb > 1 else run_characteristics_serial
+        kern(int(law), steps, rec_every, dx, mats["Phi"], mats["Gam0"],
                             mats["Gam1"], mats["E"], mats["G"], mats["B"], mats["K"],
                             mats["KeAD"], qpar, zpar, po, X0c, U0c, out["rec_X"], out["rec_U"],
                             out["rec_mu"], out["rec_norm"], out["rec_w"], out["t0"],
@@ -143,8 +144,9 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     else:
         from certify.simulate.lax_friedrichs import run_lax_friedrichs
         run_lax_friedrichs(int(law), steps, rec_every, dx, step_dt, mats["Phi"], mats["Gam0"],
-                           mats["Gam1"], mats["G"], mats["B"], mats["K"], mats["KeAD"], qpar, zpar, po, X0c,
-                           U0c, out["rec_X"], out["rec_U"], out["rec_mu"], out["rec_norm"],
+                           mats["Gam1"], mats["G"], mats["B"], mats["K"], mats["KeAD"], qpar,
+                           zpar, po, X0c, U0c, out["rec_X"], out["rec_U"], out["rec_mu"],
+                           out["rec_norm"],
                            out["t0"], out["norm_max"], out["sw_t"], out["sw_mu"], out["sw_n"],
                            out["X_end"], out["u_end"])
     t0 = np.where(out["t0"] < 0, np.nan, out["t0"])
@@ -156,7 +158,8 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
         notes = ("switch log truncated",)
     return Trajectories(
         law=law, scheme=scheme, dt=step_dt, dx=dx, N=N, steps=steps,
-        t=np.arange(R) * rec_every * step_dt, X=out["rec_X"], U=out["rec_U"], mu=out["rec_mu"],
+        t=np.arange(R, dtype=np.float64) * (rec_every * step_dt), X=out["rec_X"],
+        U=out["rec_U"], mu=out["rec_mu"],
         norm=out["rec_norm"], w_sup=out["rec_w"], t0=t0, norm_max=out["norm_max"],
         switch_times=sw_t, switch_mu=sw_mu, X_end=out["X_end"], u_end=out["u_end"],
         constants=cs[0], mu_fixed=mu, notes=notes)
@@ -185,7 +188,7 @@ def summarize(tr: Trajectories, b: int = 0, law_name: str | None = None) -> Summ
     final = float(norm[-1])
     finite = bool(np.all(np.isfinite(norm)))
     last = float(np.max(norm[R - q:]))
-    before = float(np.max(norm[max(0, R - 2 * q):R - q])) if R > q else last
+    before = float(np.max(norm[max(0, R - 2 * q):R - q])) if q < R else last
     converged = finite and last <= 0.5 * before and last < float(norm[0])
     t0v = float(tr.t0[b])
     return Summary(
