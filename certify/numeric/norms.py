@@ -120,19 +120,26 @@ def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
     return (X + X * E).mid()
 
 
-def _approx_eigvecs(G: arb_mat) -> arb_mat | None:
-    """Approximately orthonormal eigenvectors of the symmetric G, or None when floats fail."""
+def _approx_eigvecs(G: arb_mat, N: arb_mat, refine: bool) -> arb_mat | None:
+    """Approximately orthonormal eigenvectors of G = N^T N, or None when floats fail.
+
+    The float start is the right singular vectors of N (an SVD: more accurate than eigh of G,
+    and much less sensitive to BLAS thread contention).
+    """
     n = G.nrows()
-    Gf = _to_numpy(G)
-    if not np.all(np.isfinite(Gf)):
+    Nf = _to_numpy(N)
+    if not np.all(np.isfinite(Nf)):
         return None
-    scale = float(np.max(np.abs(Gf)))
+    scale = float(np.max(np.abs(Nf)))
     if scale == 0.0:
         return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
-    _, V = np.linalg.eigh((Gf + Gf.T) / (2.0 * scale))
+    _, _, Vt = np.linalg.svd(Nf / scale, full_matrices=False)
+    V = Vt.T
     if not np.all(np.isfinite(V)):
         return None
     X = _from_numpy(V)
+    if not refine:
+        return X
     for _ in range(_REFINE_STEPS):
         X = _ogita_aishima(G, X)
     # Newton-Schulz re-orthonormalisation: keeps e = |X^T X - I| tiny even when tight clusters
@@ -143,11 +150,13 @@ def _approx_eigvecs(G: arb_mat) -> arb_mat | None:
     return X
 
 
-def enclose_norm2(M: arb_mat) -> arb:
+def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
     """A rigorous two-sided enclosure of |M|_2 (largest singular value) at ``ctx.prec``.
 
     Valid for every matrix in the ball ``M``; for exact (rational or dyadic) input the relative
-    width is about 2^-prec (tested: < 1e-30 at 128 bits up to 32x32).
+    width is about 2^-prec (tested: < 1e-30 at 128 bits up to 32x32).  ``tight=False`` skips the
+    eigenvector refinement (float eigenvectors only): still rigorous, relative width about
+    n 1e-15, several times faster (for sweeps that need ~1e-9).
     """
     r, c = M.nrows(), M.ncols()
     if r == 0 or c == 0:
@@ -156,9 +165,9 @@ def enclose_norm2(M: arb_mat) -> arb:
     N = M.transpose() if r < c else M  # G = N^T N is min(r, c) square
     k = N.ncols()
     cheap = upper_norm2(N)
-    with ctx.workprec(prec + _EXTRA_BITS):
+    with ctx.workprec(prec + (_EXTRA_BITS if tight else 0)):
         Gmid = (N.mid().transpose() * N.mid()).mid()
-        Q = _approx_eigvecs(Gmid)
+        Q = _approx_eigvecs(Gmid, N, tight)
         if Q is None:
             return cheap
         ident = arb_mat(k, k, [1 if i == j else 0 for i in range(k) for j in range(k)])
