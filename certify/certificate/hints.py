@@ -1,0 +1,224 @@
+"""Generator-side hints that let the checker re-derive norms and eq. (expABK) exactly.
+
+Nothing here decides anything: every hint is a proposal that the independent checker
+(:mod:`certify.checker`) verifies in exact rational arithmetic, so a poor hint can only make the
+checker reject, never accept something false.  Hints are computed with python-flint at
+``HINT_PREC`` bits and float estimates; the exp_bound partition is sized against the checker's
+own test (a tuning loop, like a SAT solver trimming its proof for drat-trim).
+
+* 2-norm of M: an exact rational c with c^2 I - M^T M PSD, and a rational vector v (|Mv|/|v|
+  is the lower bound).
+* exp_bound TRUE: the spectral projector Pi of G = A + BK + sigma I at eigenvalue 0 (or 0), a
+  Lyapunov matrix P of G - Pi with bounds c_lo I <= P <= c_hi I, a bound on |Pi|, and a
+  partition of [0, T] into segments [h, count] (proofs/certificate-format.md).
+* exp_bound FALSE: a time t and a vector v with |e^{Gt} v| > M_sigma |v|.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from typing import Any
+
+import mpmath
+import numpy as np
+import scipy.linalg
+from flint import fmpq, fmpq_mat, fmpq_poly
+
+from certify.checker import expbound
+from certify.checker.exact import Mat, eye, fro2, is_psd, lin, matmul, tr
+from certify.numeric.balls import lower_q, upper_q, workprec
+from certify.numeric.norms import arb_mat_q, enclose_norm2
+
+__all__ = ["HINT_PREC", "norm_hint", "exp_bound_hint", "qstr"]
+
+HINT_PREC = 256
+_MAX_STEPS = 60000
+
+
+def qstr(q: Fraction) -> str:
+    """An exact rational as "p" or "p/q"."""
+    return str(q)
+
+
+def _dyadic(x: float | mpmath.mpf, bits: int) -> Fraction:
+    return Fraction(int(mpmath.nint(mpmath.mpf(x) * 2**bits)), 1 << bits)
+
+
+def _gram_psd(M: Mat, c: Fraction) -> bool:
+    return is_psd(lin(eye(len(M[0]), c * c), matmul(tr(M), M), Fraction(-1)))
+
+
+def norm_hint(M: tuple[tuple[Fraction, ...], ...]) -> dict[str, Any]:
+    """Hint for the induced 2-norm |M|: {"upper": c, "vector": v}."""
+    Mq: Mat = [list(r) for r in M]
+    n = len(Mq[0])
+    if all(x == 0 for r in Mq for x in r):
+        return {"upper": "0", "vector": ["1"] + ["0"] * (n - 1)}
+    with workprec(HINT_PREC):
+        b = enclose_norm2(arb_mat_q(M))
+        lo, hi = lower_q(b), upper_q(b)
+    mid = (lo + hi) / 2
+    c = hi
+    for k in range(1, 21):  # a short exact value when the norm is a short decimal
+        e = math.floor(math.log10(float(mid))) - k + 1
+        cand = Fraction(round(mid / Fraction(10) ** e)) * Fraction(10) ** e
+        if lo <= cand <= hi and _gram_psd(Mq, cand):
+            c = cand
+            break
+    while not _gram_psd(Mq, c):  # hi is an upper bound of |M|; rounding can only be the cause
+        c += c / (1 << 200)
+    with mpmath.workdps(100):
+        A = mpmath.matrix([[mpmath.mpf(x.numerator) / x.denominator for x in r] for r in Mq])
+        ev, vec = mpmath.eigsy(A.T * A)
+        j = max(range(n), key=lambda i: ev[i])
+        v = [vec[i, j] for i in range(n)]
+        big = max(v, key=abs)
+        v = [x / big for x in v]
+    best = [_dyadic(x, 300) for x in v]
+    for k in range(0, 12):  # an exact rational singular vector, when there is one
+        cand = [Fraction(round(x * 10**k), 10**k) for x in best]
+        w = matmul(Mq, [[x] for x in cand])
+        if any(cand) and fro2(w) == c * c * sum((x * x for x in cand), Fraction(0)):
+            best = cand
+            break
+    return {"upper": qstr(c), "vector": [qstr(x) for x in best]}
+
+
+def _shift(Acl: Mat, sigma: Fraction) -> Mat:
+    return [[x + (sigma if i == j else 0) for j, x in enumerate(r)] for i, r in enumerate(Acl)]
+
+
+def _projector(G: Mat) -> Mat | None:
+    """Pi = q(G)/q(0), q = m/x, when 0 is a simple root of the minimal polynomial m; 0 when
+    m(0) != 0; None when 0 is a multiple root."""
+    n = len(G)
+    F = fmpq_mat(n, n, [fmpq(x.numerator, x.denominator) for r in G for x in r])
+    m = F.minpoly()
+    c = m.coeffs()
+    if c[0] != 0:
+        return [[Fraction(0)] * n for _ in range(n)]
+    if c[1] == 0:
+        return None
+    q = fmpq_poly(c[1:])
+    Q = fmpq_mat(n, n)
+    ident = fmpq_mat(n, n, [int(i == j) for i in range(n) for j in range(n)])
+    for a in reversed(q.coeffs()):
+        Q = Q * F + ident * a
+    Q = Q * (1 / q.coeffs()[0])
+    return [[Fraction(int(Q[i, j].p), int(Q[i, j].q)) for j in range(n)] for i in range(n)]
+
+
+def _floatm(m: Mat) -> np.ndarray:
+    return np.array([[float(x) for x in r] for r in m])
+
+
+def _tail_parts(G: Mat, Pi: Mat) -> dict[str, Any] | None:
+    n = len(G)
+    Gh = _floatm(lin(G, Pi, Fraction(-1)))
+    try:
+        Pf = scipy.linalg.solve_continuous_lyapunov(Gh.T, -np.eye(n))
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    Pf = (Pf + Pf.T) / 2
+    w = np.linalg.eigvalsh(Pf)
+    if not (np.all(np.isfinite(w)) and w[0] > 0):
+        return None
+    Pf = Pf / w[-1]
+    P = [[_dyadic(Pf[i, j] if i <= j else Pf[j, i], 60) for j in range(n)] for i in range(n)]
+    c_lo = _dyadic(w[0] / w[-1] * (1 - 1e-9), 80)
+    c_hi = _dyadic(1 + 1e-9, 40)
+    pn = Fraction(0)
+    if any(x for r in Pi for x in r):
+        pn = Fraction(norm_hint(tuple(tuple(r) for r in Pi))["upper"])
+    return {"Pi": Pi, "pi_norm": pn, "P": P, "c_lo": c_lo, "c_hi": c_hi}
+
+
+def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> list[list[Any]]:
+    """Float sizing of the checker's second-order interval test (expbound.proved)."""
+    n = len(G)
+    Gf, Pif = _floatm(G), _floatm(parts["Pi"])
+    Mf = float(M)
+    g = float(expbound._norm(G)) * (1 + 1e-12)
+    kappa = math.sqrt(float(parts["c_hi"] / parts["c_lo"])) * (1 + 1e-12)
+    pin = float(parts["pi_norm"])
+    GG = Gf + Gf.T
+    E = np.eye(n)
+    hs: list[int] = []
+    jmin = max(0, math.ceil(math.log2(g * 1.001))) if g > 0 else 0
+    j = jmin
+    cache: dict[int, np.ndarray] = {}
+    for _ in range(_MAX_STEPS):
+        d = E - Pif
+        hold = math.sqrt(np.abs(d).sum(axis=1).max() * np.abs(d).sum(axis=0).max())
+        if pin + kappa * min(np.linalg.norm(d), hold) * (1 + 1e-9) + 1e-15 < Mf:
+            break
+        j = max(j - 1, jmin)
+        while True:
+            h = 2.0**-j
+            nE = np.linalg.norm(E, 2) * (1 + 1e-9)
+            egh = math.exp(g * h)
+            r = h * h / 2 * g * g * egh * nE
+            s0 = (Mf - r) ** 2 - h * h * np.linalg.norm(Gf @ E) ** 2
+            ete = E.T @ E
+            lam = max(np.linalg.eigvalsh(ete)[-1], np.linalg.eigvalsh(ete + h * E.T @ GG @ E)[-1])
+            if s0 - lam > safety * Mf * Mf or j >= 40:
+                break
+            j += 1
+        if j >= 40:
+            break
+        if j not in cache:
+            cache[j] = scipy.linalg.expm(Gf * 2.0**-j)
+        E = E @ cache[j]
+        hs.append(j)
+    segs: list[list[Any]] = []
+    for jj in hs:
+        if segs and segs[-1][0] == jj:
+            segs[-1][1] += 1
+        else:
+            segs.append([jj, 1])
+    return [[Fraction(1, 1 << jj), c] for jj, c in segs]
+
+
+def _counterexample(G: Mat, M: Fraction, witness: Fraction | None) -> dict[str, Any] | None:
+    n = len(G)
+    Gf = _floatm(G)
+    times: list[float] = [0.0] + ([float(witness)] if witness is not None else [])
+    times += list(np.linspace(0, 30, 601)) + [2.0**k for k in range(5, 12)]
+    for t in sorted(times, key=lambda s: -np.linalg.norm(scipy.linalg.expm(Gf * s), 2)):
+        E = scipy.linalg.expm(Gf * t)
+        if not np.all(np.isfinite(E)):
+            continue
+        _, _, vt = np.linalg.svd(E)
+        tq = _dyadic(t, 20)
+        v = [_dyadic(x, 60) for x in vt[0]]
+        if any(v) and expbound.refuted(G, M, tq, v):
+            return {"kind": "counterexample", "t": qstr(tq), "v": [qstr(x) for x in v]}
+    return None
+
+
+def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sigma: Fraction,
+                   verdict: str, witness: Fraction | None = None) -> dict[str, Any]:
+    """Evidence for the recorded exp_bound verdict ("true" / "false" / "unknown")."""
+    G = _shift([list(r) for r in Acl], sigma)
+    if verdict == "false":
+        ce = _counterexample(G, M_sigma, witness)
+        return ce if ce is not None else {"kind": "none"}
+    if verdict != "true":
+        return {"kind": "none"}
+    Pi = _projector(G)
+    parts = _tail_parts(G, Pi) if Pi is not None else None
+    if parts is None:
+        return {"kind": "none"}
+    for safety in (1e-9, 1e-6, 1e-4):
+        segs = _partition(G, M_sigma, parts, safety)
+        if expbound.proved(G, M_sigma, {**parts, "segments": segs}):
+            break
+    return {
+        "kind": "proof",
+        "Pi": [[qstr(x) for x in r] for r in parts["Pi"]],
+        "pi_norm": qstr(parts["pi_norm"]),
+        "P": [[qstr(x) for x in r] for r in parts["P"]],
+        "c_lo": qstr(parts["c_lo"]), "c_hi": qstr(parts["c_hi"]),
+        "segments": [[qstr(h), c] for h, c in segs],
+    }
