@@ -181,15 +181,15 @@ class Summary:
 def summarize(tr: Trajectories, b: int = 0, law_name: str | None = None) -> Summary:
     """``converged`` is a heuristic reading of the trajectory, not a proof: every sample is
     finite, and the largest norm over the last quarter of the horizon is below half the largest
-    over the quarter before and below the initial norm."""
+    over the second quarter and below the initial norm."""
     norm = tr.norm[b]
     R = norm.shape[0]
     q = max(1, R // 4)
     final = float(norm[-1])
     finite = bool(np.all(np.isfinite(norm)))
     last = float(np.max(norm[R - q:]))
-    before = float(np.max(norm[max(0, R - 2 * q):R - q])) if q < R else last
-    converged = finite and last <= 0.5 * before and last < float(norm[0])
+    second = float(np.max(norm[q:2 * q])) if 2 * q <= R - q else last
+    converged = finite and last <= 0.5 * second and last < float(norm[0])
     t0v = float(tr.t0[b])
     return Summary(
         law=law_name or tr.law.name.lower(), t0=None if math.isnan(t0v) else t0v,
