@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Final
 
+from certify.errors import SpecError
+
 __all__ = [
     "MAX_FILE_BYTES",
     "MAX_DEPTH",
@@ -28,6 +30,8 @@ __all__ = [
     "MAX_BISECTIONS",
     "MAX_MAGNITUDE_BITS",
     "MAX_PRECISION_BITS",
+    "MIN_PRECISION_BITS",
+    "validate_precision_bits",
 ]
 
 #: Largest plant file accepted (bytes).
@@ -71,3 +75,14 @@ MAX_BISECTIONS: Final = 60
 MAX_MAGNITUDE_BITS: Final = 65536
 #: Highest working precision (bits) any option may request (a future --max-prec).
 MAX_PRECISION_BITS: Final = 65536
+#: Lowest working precision (bits) any option may request.
+MIN_PRECISION_BITS: Final = 64
+
+
+def validate_precision_bits(bits: int, source: str = "--max-prec") -> int:
+    """``bits`` if it is an allowed precision, else a SpecError naming the option."""
+    if isinstance(bits, bool) or not isinstance(bits, int) or not (
+            MIN_PRECISION_BITS <= bits <= MAX_PRECISION_BITS):
+        raise SpecError(source, "", str(bits)[:40], f"a precision between {MIN_PRECISION_BITS} "
+                        f"and {MAX_PRECISION_BITS} bits")
+    return bits

@@ -116,6 +116,15 @@ class Simulation:
     horizon: Fraction
     dt: Fraction
     overrides: tuple[tuple[str, Fraction], ...]  # sorted (name, value) pairs
+    #: True when the file has no "simulation" section (horizon 20, dt = D/100).  The reader
+    #: bounds ``steps`` by MAX_SIMULATION_STEPS only for a given section; a command that
+    #: simulates a defaulted one (or changes the horizon) checks ``steps`` itself.
+    defaulted: bool = False
+
+    @property
+    def steps(self) -> int:
+        """Number of time steps, ceil(horizon / dt), computed exactly."""
+        return -((-self.horizon) // self.dt)
 
     def override(self, name: str) -> Fraction | None:
         for k, v in self.overrides:

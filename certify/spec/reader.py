@@ -284,10 +284,8 @@ def parse_plant_bytes(data: bytes, source: str) -> Plant:
     if "simulation" in top:
         sim = r.simulation(top["simulation"], "/simulation", D)
     else:
-        sim = Simulation(Fraction(20), D / 100, ())
-        if Fraction(20) / sim.dt > MAX_SIMULATION_STEPS:
-            raise r.fail("/D", top["D"], f"a delay D with horizon / (D/100) at most "
-                         f"{MAX_SIMULATION_STEPS} steps (give /simulation/dt)")
+        # No section: check alone needs no simulation, so a tiny D is no input error here.
+        sim = Simulation(Fraction(20), D / 100, (), defaulted=True)
     return Plant(
         name=name, A=A, B=B, K=K, D=D, quantizer=quant, design=design,
         initial=Initial(X0, u0), simulation=sim, source=source,
