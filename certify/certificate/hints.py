@@ -42,7 +42,11 @@ def qstr(q: Fraction) -> str:
 
 
 def _dyadic(x: float | mpmath.mpf, bits: int) -> Fraction:
-    return Fraction(int(mpmath.nint(mpmath.mpf(x) * 2**bits)), 1 << bits)
+    """x rounded to a multiple of 2^-bits (x a float, or an mpf at the caller's precision)."""
+    if isinstance(x, float):
+        return Fraction(round(Fraction(x) * (1 << bits)), 1 << bits)
+    with mpmath.workprec(bits + 64):
+        return Fraction(int(mpmath.nint(x * mpmath.mpf(2) ** bits)), 1 << bits)
 
 
 def _gram_psd(M: Mat, c: Fraction) -> bool:
@@ -74,8 +78,7 @@ def norm_hint(M: tuple[tuple[Fraction, ...], ...]) -> dict[str, Any]:
         j = max(range(n), key=lambda i: ev[i])
         v = [vec[i, j] for i in range(n)]
         big = max(v, key=abs)
-        v = [x / big for x in v]
-    best = [_dyadic(x, 300) for x in v]
+        best = [_dyadic(x / big, 300) for x in v]
     for k in range(0, 12):  # an exact rational singular vector, when there is one
         cand = [Fraction(round(x * 10**k), 10**k) for x in best]
         w = matmul(Mq, [[x] for x in cand])

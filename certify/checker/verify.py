@@ -279,13 +279,20 @@ def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any) -> bool | None:
         v = [num(x, "v") for x in _get(ev, "v", list, "exp_bound")]
         return False if t >= 0 and len(v) == n and expbound.refuted(G, prm["M_sigma"], t, v) \
             else None
-    if kind == "lyapunov":
-        P = [[num(x, "P") for x in r] for r in _get(ev, "P", list, "exp_bound")]
+    if kind == "proof":
+        def mat(key: str) -> Mat:
+            m = [[num(x, key) for x in r] for r in _get(ev, key, list, "/hints/exp_bound")]
+            if len(m) != n or any(len(r) != n for r in m):
+                raise Malformed(f"/hints/exp_bound/{key}: not {n} x {n}")
+            return m
+
         segs = [(num(h, "h"), int(c)) for h, c in _get(ev, "segments", list, "exp_bound")]
-        if len(P) != n or any(len(r) != n for r in P) or len(segs) > 10000:
-            raise Malformed("/hints/exp_bound: bad shape")
-        c = num(_get(ev, "c", str, "exp_bound"), "c")
-        return True if expbound.proved(G, prm["M_sigma"], P, c, segs) else None
+        if len(segs) > 10000 or any(c > 10**6 for _, c in segs):
+            raise Malformed("/hints/exp_bound/segments: too many")
+        data = {"Pi": mat("Pi"), "P": mat("P"), "segments": segs,
+                **{k: num(_get(ev, k, str, "/hints/exp_bound"), k)
+                   for k in ("pi_norm", "c_lo", "c_hi")}}
+        return True if expbound.proved(G, prm["M_sigma"], data) else None
     return None
 
 
