@@ -17,7 +17,17 @@ from certify.errors import SpecError
 from certify.spec.limits import MAX_DEPTH, MAX_FILE_BYTES, MAX_RAW_DEPTH
 from certify.spec.numbers import NonFinite, NumberText
 
-__all__ = ["Obj", "load_document", "show", "ptr", "escape"]
+__all__ = ["Obj", "MISSING", "load_document", "show", "ptr", "escape"]
+
+
+class _Missing:
+    """The value shown for a required key that is absent."""
+
+    def __repr__(self) -> str:
+        return "(missing)"
+
+
+MISSING = _Missing()
 
 
 class Obj(dict[str, Any]):
@@ -54,6 +64,8 @@ def show(value: Any) -> str:
     """A short, escaped rendering of a JSON value for messages."""
     if isinstance(value, (NumberText, NonFinite)):
         text = str(value)
+    elif value is MISSING:
+        text = "(missing)"
     elif isinstance(value, str):
         text = json.dumps(value, ensure_ascii=True)
     elif isinstance(value, bool):

@@ -18,7 +18,7 @@ from typing import Any, Final
 
 from certify.errors import SpecError
 from certify.spec import expr as u0expr
-from certify.spec.jsonload import Obj, escape, load_document, ptr, show
+from certify.spec.jsonload import MISSING, Obj, escape, load_document, ptr, show
 from certify.spec.limits import (
     MAX_DEPTH,
     MAX_DIMENSION,
@@ -95,7 +95,7 @@ class _Reader:
                                 f"a known key ({', '.join(allowed)}){more}")
         for k in required:
             if k not in v:
-                raise self.fail(_ptr(p, k), "(missing)", "a required key")
+                raise self.fail(_ptr(p, k), MISSING, "a required key")
         return v
 
     def number(self, v: Any, p: str) -> Fraction:
@@ -185,7 +185,7 @@ class _Reader:
             if M_hat >= M:
                 raise self.fail(_ptr(p, "M_hat"), q["M_hat"], "M_hat must be < M")
         elif qtype is QuantType.ABSTRACT:
-            raise self.fail(_ptr(p, "M_hat"), "(missing)",
+            raise self.fail(_ptr(p, "M_hat"), MISSING,
                             "a required key for an abstract quantizer (P3's M_hat)")
         floor = Floor(self.text(q.get("floor", "standard"), _ptr(p, "floor"),
                                 ("standard", "paper")))
