@@ -43,7 +43,7 @@ def test_paper_example_is_asymptotic_sqrt2() -> None:
     assert sup.kind is ExpSupKind.ASYMPTOTIC
     assert sup.witness_t is None
     assert sup.upper is not None
-    assert sup.lower <= SQRT2 + EPS50 and SQRT2 - EPS50 <= sup.upper
+    assert sup.lower <= SQRT2 + EPS50 and sup.upper >= SQRT2 - EPS50
     # the brief's tightness requirement: within 1e-6 relative of the true value sqrt(2)
     assert sup.upper / SQRT2 - 1 < Fraction(1, 10**6)
     json.dumps(sup.evidence)  # the evidence is JSON-serialisable
@@ -74,8 +74,8 @@ def test_paper_auto_M_sigma() -> None:
     res = auto_M_sigma(PAPER_ACL, Fraction(1))
     assert res is not None
     M, sup = res
-    assert M >= SQRT2 and M / SQRT2 - 1 < Fraction(1, 10**6)
-    assert sup.upper is not None and M >= sup.upper
+    assert M >= SQRT2 and Fraction(1, 10**6) > M / SQRT2 - 1
+    assert sup.upper is not None and sup.upper <= M
     assert len(str(M.numerator)) <= 13  # a short rational (<= 12 significant digits)
     assert prove_exp_bound(PAPER_ACL, Fraction(1), M).truth is Truth.TRUE
 
@@ -150,7 +150,7 @@ def test_jordan_block_interior_maximum_vs_mpmath() -> None:
     sup = enclose_exp_sup(Acl, Fraction(0))
     assert sup.kind is ExpSupKind.ATTAINED
     assert sup.upper is not None
-    assert sup.lower <= R * (1 + EPS50) and R <= sup.upper
+    assert sup.lower <= R * (1 + EPS50) and sup.upper >= R
     assert sup.upper / R - 1 < Fraction(1, 10**6)
     assert sup.witness_t is not None and abs(float(sup.witness_t) - math.sqrt(3) / 2) < 1e-6
 
@@ -222,7 +222,7 @@ def test_semisimple_zero_with_finite_maximum_above_limit() -> None:
         ref, _ = _mp_sup(_q([[-1, 6], [0, -1]]), 6.0, 60)  # the 2x2 block dominates (> 1)
         R = Fraction(mpmath.nstr(ref, 35, min_fixed=-60, max_fixed=60))
     assert sup.upper is not None
-    assert sup.lower <= R * (1 + Fraction(1, 10**30)) and R <= sup.upper
+    assert sup.lower <= R * (1 + Fraction(1, 10**30)) and sup.upper >= R
     assert sup.upper / R - 1 < Fraction(1, 10**6)
 
 
@@ -331,13 +331,13 @@ def _verify_evidence(Acl: Matrix, sigma: Fraction, M: Fraction, ev: dict[str, ob
     Fh = [[F[i][j] - Pi[i][j] for j in range(n)] for i in range(n)]
     FhT = [list(r) for r in zip(*Fh, strict=True)]
     L1, L2 = _mm(FhT, P), _mm(P, Fh)
-    assert P == [list(r) for r in zip(*P, strict=True)]
+    assert [list(r) for r in zip(*P, strict=True)] == P
     assert _pd([[-(L1[i][j] + L2[i][j]) for j in range(n)] for i in range(n)])
     assert _pd([[P[i][j] - c_lo * Id[i][j] for j in range(n)] for i in range(n)])
     assert _pd([[c_hi * Id[i][j] - P[i][j] for j in range(n)] for i in range(n)])
     e = Fraction(tail["e"])
     assert _fro_up([[G[i][j] - Pi[i][j] for j in range(n)] for i in range(n)]) + eps <= e
-    assert M >= pn and (M - pn) ** 2 * c_lo >= e * e * c_hi
+    assert pn <= M and (M - pn) ** 2 * c_lo >= e * e * c_hi
     return True
 
 
