@@ -34,6 +34,8 @@ __all__ = ["HINT_PREC", "norm_hint", "exp_bound_hint", "qstr"]
 
 HINT_PREC = 256
 _MAX_STEPS = 60000
+#: relative slack of the proved bound M' over the witness value (sets the margin's digits)
+PROOF_SLACK = Fraction(1, 10**4)
 
 
 def qstr(q: Fraction) -> str:
@@ -183,45 +185,74 @@ def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> lis
     return [[Fraction(1, 1 << jj), c] for jj, c in segs]
 
 
-def _counterexample(G: Mat, M: Fraction, witness: Fraction | None) -> dict[str, Any] | None:
-    n = len(G)
+def _witness(G: Mat, seed: Fraction | None) -> tuple[dict[str, Any], Fraction] | None:
+    """(t, v) and a rational w with |e^{Gt} v| >= w |v| (checked by the checker's own test)."""
     Gf = _floatm(G)
-    times: list[float] = [0.0] + ([float(witness)] if witness is not None else [])
-    times += list(np.linspace(0, 30, 601)) + [2.0**k for k in range(5, 12)]
-    for t in sorted(times, key=lambda s: -np.linalg.norm(scipy.linalg.expm(Gf * s), 2)):
+    times: list[float] = [0.0] + ([float(seed)] if seed is not None else [])
+    times += list(np.linspace(0, 30, 601)) + [2.0**k for k in range(5, 9)]
+    best: tuple[float, float] | None = None
+    for t in times:
         E = scipy.linalg.expm(Gf * t)
-        if not np.all(np.isfinite(E)):
-            continue
-        _, _, vt = np.linalg.svd(E)
-        tq = _dyadic(t, 20)
-        v = [_dyadic(x, 60) for x in vt[0]]
-        if any(v) and expbound.refuted(G, M, tq, v):
-            return {"kind": "counterexample", "t": qstr(tq), "v": [qstr(x) for x in v]}
+        if np.all(np.isfinite(E)):
+            val = float(np.linalg.norm(E, 2))
+            if best is None or val > best[0] * (1 + 1e-13):
+                best = (val, t)
+    if best is None:
+        return None
+    val, t = best
+    E = scipy.linalg.expm(Gf * t)
+    _, _, vt = np.linalg.svd(E)
+    tq = _dyadic(t, 20)
+    v = [_dyadic(float(x), 60) for x in vt[0]]
+    cands = [Fraction(round(val * 10**6), 10**6)] + [_dyadic(val * (1 - rel), 60)
+                                                     for rel in (1e-12, 1e-9, 1e-6, 1e-3)]
+    for w in cands:
+        if w > 0 and any(v) and expbound.refuted(G, w, tq, v, strict=False):
+            return {"t": qstr(tq), "v": [qstr(x) for x in v]}, w
     return None
 
 
+def _short_up(q: Fraction, digits: int = 8) -> Fraction:
+    """A short decimal >= q."""
+    e = math.floor(math.log10(float(q))) - digits + 1
+    unit = Fraction(10) ** e
+    return math.ceil(q / unit) * unit
+
+
 def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sigma: Fraction,
-                   verdict: str, witness: Fraction | None = None) -> dict[str, Any]:
-    """Evidence for the recorded exp_bound verdict ("true" / "false" / "unknown")."""
+                   verdict: str, witness: Fraction | None = None
+                   ) -> tuple[dict[str, Any], tuple[Fraction, Fraction] | None]:
+    """Evidence for eq. (expABK) and the margin interval [M - M', M - w] it supports.
+
+    ``upper``: a proof that S = sup |e^{Gt}| <= M' (M' = M when the verdict is true and M is
+    within PROOF_SLACK of S, else about S (1 + PROOF_SLACK)); ``lower``: a witness S > w.
+    """
     G = _shift([list(r) for r in Acl], sigma)
-    if verdict == "false":
-        ce = _counterexample(G, M_sigma, witness)
-        return ce if ce is not None else {"kind": "none"}
-    if verdict != "true":
-        return {"kind": "none"}
+    M = M_sigma
+    lower = _witness(G, witness)
     Pi = _projector(G)
     parts = _tail_parts(G, Pi) if Pi is not None else None
-    if parts is None:
-        return {"kind": "none"}
-    for safety in (1e-9, 1e-6, 1e-4):
-        segs = _partition(G, M_sigma, parts, safety)
-        if expbound.proved(G, M_sigma, {**parts, "segments": segs}):
-            break
-    return {
-        "kind": "proof",
-        "Pi": [[qstr(x) for x in r] for r in parts["Pi"]],
-        "pi_norm": qstr(parts["pi_norm"]),
-        "P": [[qstr(x) for x in r] for r in parts["P"]],
-        "c_lo": qstr(parts["c_lo"]), "c_hi": qstr(parts["c_hi"]),
-        "segments": [[qstr(h), c] for h, c in segs],
-    }
+    upper: dict[str, Any] | None = None
+    bound: Fraction | None = None
+    if parts is not None and lower is not None:
+        w = lower[1]
+        target = _short_up(w * (1 + PROOF_SLACK))
+        if verdict == "true":
+            target = min(target, M)
+        for tries in range(4):
+            segs = _partition(G, target, parts, 1e-9 * 100**tries)
+            if expbound.proved(G, target, {**parts, "segments": segs}):
+                bound = target
+                upper = {
+                    "Pi": [[qstr(x) for x in r] for r in parts["Pi"]],
+                    "pi_norm": qstr(parts["pi_norm"]),
+                    "P": [[qstr(x) for x in r] for r in parts["P"]],
+                    "c_lo": qstr(parts["c_lo"]), "c_hi": qstr(parts["c_hi"]),
+                    "segments": [[qstr(h), c] for h, c in segs],
+                }
+                break
+            if verdict != "true":
+                target = _short_up(target * (1 + PROOF_SLACK))
+    ev = {"upper": upper, "lower": None if lower is None else lower[0]}
+    margin = None if bound is None or lower is None else (M - bound, M - lower[1])
+    return ev, margin

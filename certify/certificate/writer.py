@@ -60,6 +60,8 @@ def decimal_text(q: Fraction, up: bool, digits: int = DIGITS) -> str:
 def _endpoint(lo: Fraction, hi: Fraction, up: bool) -> str:
     """The outward decimal of the ball [lo, hi] at the most digits on which the ball agrees."""
     edge = hi if up else lo
+    if edge == 0 or lo == hi:
+        return decimal_text(edge, up)
     for d in range(DIGITS, 0, -1):
         a, b = decimal_text(lo, up, d), decimal_text(hi, up, d)
         if a == b:
@@ -126,8 +128,11 @@ def _constant(e: Enclosure, exact: Fraction | None) -> dict[str, Any]:
     return {**out, **iv, "mid": mid}
 
 
-def _check(c: CheckItem, exact: dict[str, Fraction], M: Fraction) -> dict[str, Any]:
+def _check(c: CheckItem, exact: dict[str, Fraction], M: Fraction,
+           exp_margin: tuple[Fraction, Fraction] | None) -> dict[str, Any]:
     margin = _interval(c.margin_lower, c.margin_upper)
+    if c.id == "exp_bound":  # the margin the certificate's own evidence proves (a superset)
+        margin = None if exp_margin is None else _interval(*exp_margin)
     if c.id == "M_gt_Delta" and margin is not None and "Delta_P" in exact:
         margin = _interval(M - exact["Delta_P"], M - exact["Delta_P"])
     return {"id": c.id, "paper_ref": c.paper_ref, "verdict": c.verdict.value,
@@ -184,7 +189,7 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
     Acl = closed_loop(plant.A, plant.B, plant.K)
     exp_item = next((c for c in result.checks if c.id == "exp_bound"), None)
     hints: dict[str, Any] = {"norm_A": norm_hint(plant.A), "norm_Acl": norm_hint(Acl)}
-    hints["exp_bound"] = exp_bound_hint(
+    hints["exp_bound"], exp_margin = exp_bound_hint(
         Acl, result.params["sigma"], result.params["M_sigma"],
         exp_item.verdict.value if exp_item is not None else "unknown", _witness(result))
     from certify import __version__
@@ -200,7 +205,7 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
         "params": {k: qstr(v) for k, v in result.params.items()},
         "param_sources": dict(result.param_sources),
         "constants": {k: _constant(e, exact.get(k)) for k, e in result.constants.items()},
-        "checks": [_check(c, exact, result.params["M"]) for c in result.checks],
+        "checks": [_check(c, exact, result.params["M"], exp_margin) for c in result.checks],
         "verdict": result.verdict.value,
         "reason": result.reason,
         "precision_bits": result.precision_bits,

@@ -78,15 +78,17 @@ def expm(G: Mat, t: Fraction) -> Enc:
     return e
 
 
-def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction]) -> bool:
-    """True when |e^{Gt} v| > M |v| is proved."""
+def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = True) -> bool:
+    """True when |e^{Gt} v| > M |v| (strict) or >= M |v| is proved."""
     mid, rad = expm(G, t)
     ev = matmul(mid, [[x] for x in v])
     nv2 = sum((x * x for x in v), Fraction(0))
     if nv2 == 0:
         return False
+    if rad == 0 and M >= 0:  # t = 0: exact
+        return fro2(ev) > M * M * nv2 if strict else fro2(ev) >= M * M * nv2
     lo = R.isqrt_iv(R.iv(fro2(ev)))[0] - rad * R.sqrt_up(nv2)
-    return lo > 0 and lo * lo > M * M * nv2
+    return lo > 0 and (lo * lo > M * M * nv2 if strict else lo * lo >= M * M * nv2)
 
 
 def _inorm(m: list[list[int]]) -> int:

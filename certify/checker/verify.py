@@ -269,35 +269,50 @@ def _truth(m: I | None) -> bool | None:
     return True if m.v[0] > 0 else False if m.v[1] <= 0 else None
 
 
-def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any) -> bool | None:
-    n = p.n
+def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any, margin: I | None) -> bool | None:
+    """eq. (expABK) from the evidence: "upper" proves S <= M - margin.lower (S the sup of
+    |e^{(A+BK+sigma I)t}|), "lower" shows S > M - margin.upper; without a margin, M itself."""
+    n, M, where = p.n, prm["M_sigma"], "checks/exp_bound/margin"
     G = [[p.A[i][j] + p.B[i] * p.K[j] + (prm["sigma"] if i == j else 0) for j in range(n)]
          for i in range(n)]
-    kind = _get(ev, "kind", str, "/hints/exp_bound")
-    if kind == "counterexample":
-        t = num(_get(ev, "t", str, "exp_bound"), "t")
-        v = [num(x, "v") for x in _get(ev, "v", list, "exp_bound")]
-        return False if t >= 0 and len(v) == n and expbound.refuted(G, prm["M_sigma"], t, v) \
-            else None
-    if kind == "proof":
-        def mat(key: str) -> Mat:
-            m = [[num(x, key) for x in r] for r in _get(ev, key, list, "/hints/exp_bound")]
-            if len(m) != n or any(len(r) != n for r in m):
-                raise Malformed(f"/hints/exp_bound/{key}: not {n} x {n}")
-            return m
+    up, lo = ev.get("upper"), ev.get("lower")
 
-        segs = [(num(h, "h"), int(c)) for h, c in _get(ev, "segments", list, "exp_bound")]
+    def mat(key: str) -> Mat:
+        m = [[num(x, key) for x in r] for r in _get(up, key, list, "/hints/exp_bound/upper")]
+        if len(m) != n or any(len(r) != n for r in m):
+            raise Malformed(f"/hints/exp_bound/upper/{key}: not {n} x {n}")
+        return m
+
+    def prove(bound: Fraction) -> bool:
+        if up is None:
+            return False
+        segs = [(num(h, "h"), int(c)) for h, c in _get(up, "segments", list, "exp_bound")]
         if len(segs) > 10000 or any(c > 10**6 for _, c in segs):
-            raise Malformed("/hints/exp_bound/segments: too many")
+            raise Malformed("/hints/exp_bound/upper/segments: too many")
         data = {"Pi": mat("Pi"), "P": mat("P"), "segments": segs,
-                **{k: num(_get(ev, k, str, "/hints/exp_bound"), k)
+                **{k: num(_get(up, k, str, "/hints/exp_bound/upper"), k)
                    for k in ("pi_norm", "c_lo", "c_hi")}}
-        return True if expbound.proved(G, prm["M_sigma"], data) else None
-    return None
+        return expbound.proved(G, bound, data)
+
+    def refute(bound: Fraction, strict: bool = True) -> bool:
+        if lo is None:
+            return False
+        t = num(_get(lo, "t", str, "/hints/exp_bound/lower"), "t")
+        v = [num(x, "v") for x in _get(lo, "v", list, "/hints/exp_bound/lower")]
+        return t >= 0 and len(v) == n and expbound.refuted(G, bound, t, v, strict)
+
+    if margin is None:
+        return True if prove(M) else False if refute(M) else None
+    if not prove(M - margin.v[0]):
+        raise Rejected(where, "the evidence does not prove S <= M_sigma - margin.lower")
+    if not refute(M - margin.v[1], strict=False):
+        raise Rejected(where, "the witness does not show S >= M_sigma - margin.upper")
+    return True if margin.v[0] >= 0 else False if margin.v[1] < 0 else None
 
 
 def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
-                  hints: dict[str, Any]) -> dict[str, tuple[bool | None, I | None]]:
+                  hints: dict[str, Any], exp_margin: I | None
+                  ) -> dict[str, tuple[bool | None, I | None]]:
     n = p.n
     Acl = [[p.A[i][j] + p.B[i] * p.K[j] for j in range(n)] for i in range(n)]
     L = num(p.q["layer"], "layer") if "layer" in p.q else Fraction(0)
@@ -313,7 +328,8 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
         "stabilizable": (stabilizable(p.A, p.B), None),
         "hurwitz": (hurwitz_poly(charpoly(Acl)), None),
         "norm_A_positive": (any(x != 0 for r in p.A for x in r), None),
-        "exp_bound": (_exp_bound(p, prm, hints.get("exp_bound", {"kind": "none"})), None),
+        "exp_bound": (_exp_bound(p, prm, _get(hints, "exp_bound", dict, "/hints"), exp_margin),
+                      None),
         "small_gain": (None, sub("one", "small_gain_lhs")),
         "phi_lt_1": (None, sub("one", "phi")), "varphi1_lt_1": (None, sub("one", "varphi1")),
         "small_gain2": (None, sub("one", "small_gain2_lhs")),
@@ -351,11 +367,13 @@ def _check(cert: dict[str, Any]) -> None:
         if r is not None:
             _contains(r, k[name], f"constants/{name}")
     k["one"], k["M"] = I(1), I(prm["M"])
-    truths = _check_truths(p, prm, k, hints)
     recs = _get(cert, "checks", list, "")
     by_id = {_get(c, "id", str, "/checks"): c for c in recs}
     if len(by_id) != len(recs) or set(by_id) - set(CHECK_IDS):
         raise Malformed("/checks: duplicate or unknown check ids")
+    em = by_id.get("exp_bound", {}).get("margin")
+    truths = _check_truths(p, prm, k, hints, None if em is None else
+                           _interval(em, "checks/exp_bound/margin"))
     verdicts = []
     for cid in CHECK_IDS:
         if cid not in by_id:
