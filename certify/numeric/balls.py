@@ -113,18 +113,23 @@ def _exact_to_fraction(e: arb) -> Fraction:
     return Fraction(m, 1 << (-x))
 
 
-def lower_q(a: arb) -> Fraction:
-    """The exact lower endpoint of a finite ball."""
+def _mid_rad(a: arb) -> tuple[Fraction, Fraction]:
+    """Exact midpoint and radius (``arb.lower()`` would round to the *current* precision)."""
     if not is_finite(a):
-        raise ArithmeticError("lower endpoint of a non-finite ball")
-    return _exact_to_fraction(a.lower())
+        raise ArithmeticError("endpoint of a non-finite ball")
+    return _exact_to_fraction(a.mid()), _exact_to_fraction(a.rad())
+
+
+def lower_q(a: arb) -> Fraction:
+    """The exact lower endpoint mid - rad of a finite ball, whatever the current precision."""
+    m, r = _mid_rad(a)
+    return m - r
 
 
 def upper_q(a: arb) -> Fraction:
-    """The exact upper endpoint of a finite ball."""
-    if not is_finite(a):
-        raise ArithmeticError("upper endpoint of a non-finite ball")
-    return _exact_to_fraction(a.upper())
+    """The exact upper endpoint mid + rad of a finite ball, whatever the current precision."""
+    m, r = _mid_rad(a)
+    return m + r
 
 
 def rel_width(a: arb) -> Fraction | None:

@@ -28,6 +28,8 @@ __all__ = ["SearchSpace", "SearchResult", "estimate_best_parameters", "round_sig
 
 _GRID = 24
 _ZOOMS = 3
+#: candidate sigmas, as fractions of 0.95 x the decay rate of A + BK
+_SIGMA_FRACTIONS = (0.15, 0.3, 0.5, 0.7, 0.85, 1.0)
 
 
 def round_sig(x: float, digits: int = 4) -> Fraction:
@@ -68,7 +70,8 @@ def _evaluate(theorem: int, fixed: dict[str, float], lam: Any, sigma: float, M_s
     c = FloatContext()
     x = Inputs(theorem=theorem, lam=lam, sigma=sigma, M_sigma=M_sigma, epsilon=eps, nu=nu,
                **fixed)
-    return theorem_constants(c, x)
+    with np.errstate(all="ignore"):  # overflow to inf is expected far from the optimum
+        return theorem_constants(c, x)
 
 
 def _score(theorem: int, v: dict[str, Any], Delta_P: float, M: float) -> tuple[Any, Any]:
@@ -92,7 +95,7 @@ def estimate_best_parameters(theorem: int, space: SearchSpace, fixed: dict[str, 
     if space.sigma is not None:
         sigmas = [float(space.sigma)]
     else:
-        sigmas = [space.sigma_max * f for f in (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)]
+        sigmas = [space.sigma_max * f for f in _SIGMA_FRACTIONS]
     best: tuple[float, float, float, float, float] | None = None  # rate, lam, sig, eps, nu
     best_thr = -np.inf
     best_thr_point: tuple[float, float, float, float] | None = None

@@ -79,7 +79,8 @@ def reference(A, B, K, D, theorem, lam, sigma, M_sigma, eps, nu, mu0, tau, M, De
         if mb3 > 0 and "p" in r:
             ex = 1 - r["rate"] / nA
             r["gamma"] = mb2 * max(mb3, 1) * mb3 ** ex
-            r["t0_bound"] = max(0, mp.log(mb3 * N0_mp) / nA)
+            if N0_mp > 0:
+                r["t0_bound"] = max(0, mp.log(mb3 * N0_mp) / nA)
             E = max(1, mb3 * N0_mp)
             r["bound_coefficient"] = mb2 * max(E, N0_mp) * E ** ex
         r["Delta_P"] = Delta_P_mp

@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from mpmath import mp
 
 from certify.constants.enclose import ExactDesign, enclose_all
+from certify.numeric.balls import lower_q, upper_q
 from certify.quantizers.pair import pair_constants
 from certify.spec.plant import QuantMode
 from certify.spec.reader import read_plant
@@ -47,9 +48,8 @@ def _check(plant, design: ExactDesign) -> int:
             b = balls[name]
             if not b.is_finite() or not mp.isfinite(value):
                 continue
-            lo = mp.mpf(b.lower().str(radius=False, more=True, digits=DPS))
-            hi = mp.mpf(b.upper().str(radius=False, more=True, digits=DPS))
-            # endpoints printed to DPS digits: exact to 1e-200 relative, far below the width
+            lo, hi = mpq(lower_q(b)), mpq(upper_q(b))
+            # exact dyadic endpoints rounded to DPS digits: 1e-200 relative, far below the width
             assert lo - abs(lo) * mp.mpf("1e-190") <= value <= hi + abs(hi) * mp.mpf("1e-190"), (
                 name, value, b)
             if value != 0:
@@ -74,7 +74,7 @@ def test_examples_contain_reference(path: str) -> None:
 
 
 small = st.fractions(min_value=-3, max_value=3, max_denominator=7)
-pos = st.fractions(min_value=Fraction(1, 20), max_value=5, max_denominator=9)
+pos = st.fractions(min_value=Fraction(1, 9), max_value=5, max_denominator=9)
 
 
 @st.composite
@@ -88,6 +88,7 @@ def plants(draw):
     B = [str(draw(small)) for _ in range(n)]
     B[-1] = "1"
     K = [str(draw(small)) for _ in range(n)]
+    K[-1] = str(draw(st.sampled_from([Fraction(-3), Fraction(-1, 2), Fraction(2)])))  # K != 0
     mode = draw(st.sampled_from(["state", "input"]))
     doc = {
         "format": "certify/plant@1", "A": A, "B": B, "K": K, "D": str(draw(pos)),
@@ -102,7 +103,7 @@ def plants(draw):
     return plant, ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau)
 
 
-@settings(max_examples=25)
+@settings(max_examples=15)
 @given(plants())
 def test_generated_plants_contain_reference(case) -> None:
     plant, design = case

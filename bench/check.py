@@ -1,0 +1,118 @@
+"""Benchmark of ``certify check`` (not a test: prints times and ratios measured in one run).
+
+For the paper example and random stabilized plants with n = 2, 8, 32:
+- the whole process (``certify check FILE --format text`` in a fresh interpreter),
+- the rigorous constants (``run_check`` in-process, including the certified M_sigma),
+- a float-only computation of the same constants (numpy/scipy, same formulas in the float
+  context, float estimate of M_sigma), and the ratio rigorous / float.
+Targets (issue 2): paper example under 1 s whole process; n = 32 under 10 s.
+
+Usage: .venv/bin/python bench/check.py [--repeat R]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from fractions import Fraction
+
+import numpy as np
+import scipy.linalg as sla
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+from certify.check import run_check  # noqa: E402
+from certify.constants.formulas import FloatContext, Inputs, theorem_constants  # noqa: E402
+from certify.spec.reader import read_plant  # noqa: E402
+
+
+def random_plant(n: int, seed: int) -> dict:
+    """A random A (entries in [-1, 1], 3 decimals), B, and an LQR gain rounded to 6 digits;
+    retried until A + BK is Hurwitz (checked later, exactly, by certify itself)."""
+    rng = np.random.default_rng(seed)
+    while True:
+        A = np.round(rng.uniform(-1, 1, (n, n)), 3)
+        B = np.round(rng.uniform(-1, 1, (n, 1)), 3)
+        P = sla.solve_continuous_are(A, B, np.eye(n), np.eye(1))
+        K = -np.round((B.T @ P).ravel(), 6)
+        if np.max(np.linalg.eigvals(A + B @ K[None, :]).real) < -1e-3:
+            break
+        seed += 1000
+    q = lambda x: str(Fraction(str(x)))  # noqa: E731 - exact decimal text
+    return {
+        "format": "certify/plant@1", "name": f"random n={n}",
+        "A": [[q(x) for x in r] for r in A], "B": [q(x) for x in B.ravel()],
+        "K": [q(x) for x in K], "D": "1/2",
+        "quantizer": {"mode": "state", "type": "uniform", "M": 2, "Delta": "1e-12"},
+        "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
+                   "nu": "auto", "mu0": 1, "tau": 1},
+        "initial": {"X0": ["1"] * n, "u0": "1"},
+    }
+
+
+def float_constants(plant) -> float:
+    """Float-only: same formulas in the float context, float estimate of M_sigma."""
+    from certify.constants import exp_bound as eb
+
+    t = time.perf_counter()
+    A = np.array([[float(x) for x in r] for r in plant.A])
+    B = np.array([float(x) for x in plant.B])
+    K = np.array([float(x) for x in plant.K])
+    Acl = A + np.outer(B, K)
+    sigma = 0.5 * float(-np.max(np.linalg.eigvals(Acl).real))
+    Acl_q = tuple(tuple(r) for r in plant.A)  # shape only; estimate uses the closed loop
+    del Acl_q
+    from certify.numeric.exact import closed_loop
+
+    Ms = eb.estimate_exp_sup(closed_loop(plant.A, plant.B, plant.K), Fraction(sigma))
+    x = Inputs(theorem=plant.theorem, norm_A=np.linalg.norm(A, 2), norm_B=np.linalg.norm(B),
+               norm_K=np.linalg.norm(K), norm_Acl=np.linalg.norm(Acl, 2), D=float(plant.D),
+               lam=100.0, sigma=sigma, M_sigma=Ms, epsilon=0.1, nu=0.1, mu0=1.0, tau=1.0,
+               M=float(plant.quantizer.M), Delta_P=float(plant.quantizer.Delta), norm_initial=1.0)
+    theorem_constants(FloatContext(), x)
+    return time.perf_counter() - t
+
+
+def whole_process(path: str) -> float:
+    exe = os.path.join(ROOT, ".venv", "bin", "certify")
+    cmd = [exe] if os.path.exists(exe) else [sys.executable, "-m", "certify.cli.main"]
+    t = time.perf_counter()
+    subprocess.run(cmd + ["check", path], cwd=ROOT, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL, check=False)
+    return time.perf_counter() - t
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=1)
+    args = ap.parse_args()
+    cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]
+    tmp = tempfile.mkdtemp(prefix="certify-bench-")
+    for n in (2, 8, 32):
+        path = os.path.join(tmp, f"random_{n}.json")
+        with open(path, "w") as fh:
+            json.dump(random_plant(n, seed=n), fh)
+        cases.append((f"random n={n}", path))
+    print(f"{'case':<16} {'process s':>10} {'rigorous s':>11} {'float s':>9} {'ratio':>8}  verdict")
+    for name, path in cases:
+        plant = read_plant(path)
+        proc = min(whole_process(path) for _ in range(args.repeat))
+        best = float("inf")
+        verdict = ""
+        for _ in range(args.repeat):
+            t = time.perf_counter()
+            r = run_check(plant)
+            best = min(best, time.perf_counter() - t)
+            verdict = r.verdict.value
+        fl = min(float_constants(plant) for _ in range(args.repeat))
+        print(f"{name:<16} {proc:>10.3f} {best:>11.3f} {fl:>9.4f} {best / fl:>8.1f}  {verdict}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,108 @@
+"""Each erratum of proofs/errata.md, shown on its minimal case with the rigorous backend."""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+from flint import arb, ctx
+
+from certify.check import run_check
+from certify.numeric.balls import ball, lt
+from certify.numeric.truth import Truth
+from certify.result import Verdict
+from certify.spec.reader import parse_plant_bytes, read_plant
+
+PAPER = "examples/paper_as_printed.json"
+GOOD = "examples/paper_theorem1_holds.json"
+
+
+def _doc(path: str) -> dict:
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def _plant(doc: dict):
+    return parse_plant_bytes(json.dumps(doc).encode(), "errata.json")
+
+
+def test_E1_M_sigma_half_fails_at_t0_and_true_sup_is_sqrt2() -> None:
+    r = run_check(read_plant(PAPER))
+    eb = r.check("exp_bound")
+    assert eb.verdict is Truth.FALSE
+    # the margin M_sigma - sup is at most 0.5 - 1 < 0 (t = 0 already violates it)
+    assert eb.margin_upper is not None and eb.margin_upper <= Fraction(-1, 2)
+    doc = _doc(PAPER)
+    doc["design"]["M_sigma"] = "auto"
+    r2 = run_check(_plant(doc))
+    ms = r2.params["M_sigma"]
+    # auto M_sigma: a certified upper bound within 1e-6 of sqrt(2), the supremum as t -> inf
+    with ctx.workprec(128):
+        s2 = arb(2).sqrt()
+        assert lt(s2, ball(ms)) is Truth.TRUE
+        assert lt(ball(ms), s2 * (1 + ball(Fraction(1, 10**6)))) is Truth.TRUE
+
+
+def test_E2_printed_M1_M2_Mbar_are_not_the_formulas() -> None:
+    r = run_check(read_plant(PAPER))
+    M1, M2 = r.constants["M1"], r.constants["M2"]
+    assert M1.lower is not None and M1.lower > Fraction(16)  # printed: 4.5
+    assert M2.upper is not None and M2.upper < Fraction(33, 1000)  # printed: 0.2
+    # Mbar = M2 / (M1 (1 + M0)) < M2 / M1 <= 0.2 / 4.5 even with the printed values; printed 0.6
+    assert Fraction(2, 10) / Fraction(45, 10) < Fraction(6, 10)
+    doc = _doc(PAPER)
+    doc["design"]["M_sigma"] = "auto"
+    mbar = run_check(_plant(doc)).constants["Mbar"]
+    assert mbar.upper is not None and mbar.upper < Fraction(1, 1000)
+
+
+def test_E3_paper_quantizer_far_too_coarse_for_its_theorem() -> None:
+    doc = _doc(PAPER)
+    for k in ("lambda", "sigma", "M_sigma", "epsilon", "nu"):
+        doc["design"][k] = "auto"
+    r = run_check(_plant(doc))
+    assert r.verdict is Verdict.NOT_CERTIFIED
+    assert r.check("delta_over_M").verdict is Truth.FALSE
+    thr = r.constants["threshold"]
+    assert thr.upper is not None and thr.upper < Fraction(1, 10**4)  # Delta/M = 1/100 printed
+
+
+def test_E4_printed_bound_fails_at_t0_for_small_initial_conditions() -> None:
+    doc = _doc(GOOD)
+    # gamma ~ 1.7e11 and p ~ 2.18 here, so gamma N0^p < N0 once N0 < gamma^(-1/(p-1)) ~ 3e-10
+    doc["initial"] = {"X0": ["1e-12", 0], "u0": 0}
+    r = run_check(_plant(doc))
+    assert r.verdict is Verdict.CERTIFIED
+    bound, n0 = r.constants["bound_paper_t0"], r.constants["norm_initial"]
+    # gamma N0^p < N0 = |X(0)| + ||u(0)||: the printed bound is violated at t = 0
+    assert bound.upper is not None and n0.lower is not None and bound.upper < n0.lower
+    corrected = r.constants["bound_coefficient"]
+    assert corrected.lower is not None and corrected.lower >= n0.upper
+
+
+def test_E5_A_zero_is_not_covered() -> None:
+    doc = {
+        "format": "certify/plant@1", "name": "integrator", "A": [[0]], "B": [1], "K": [-1],
+        "D": 1, "quantizer": {"mode": "state", "type": "uniform", "M": 2, "Delta": "1e-12"},
+        "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
+                   "nu": "auto", "mu0": 1, "tau": 1},
+        "initial": {"X0": [1000], "u0": 0},
+    }
+    r = run_check(_plant(doc))
+    assert r.check("norm_A_positive").verdict is Truth.FALSE
+    assert r.verdict is Verdict.NOT_CERTIFIED
+    assert not r.constants["gamma"].meaningful
+
+
+def test_E6_P1_with_the_step_fails_for_the_pair() -> None:
+    """For eq. quantizer_simus with step Delta and n = 2, P1 with constant Delta fails:
+    X = (-Delta/2, -Delta/2), u = -Delta/2 gives an error of (sqrt 2 + 1) Delta / 2."""
+    Delta = Fraction(1, 50)
+    # standard floor: q(s) = Delta floor(s/Delta + 1/2); q(-Delta/2) = Delta floor(0) = 0
+    err_x_sq = 2 * (Delta / 2) ** 2  # |q1(X) - X|^2
+    err_u = Delta / 2
+    # |q1(X)-X| + ||q2(u)-u|| > Delta  <=>  sqrt(err_x_sq) > Delta - err_u  (both sides >= 0)
+    assert err_x_sq > (Delta - err_u) ** 2
+    r = run_check(read_plant(PAPER))
+    dp = r.constants["Delta_P"]
+    assert dp.lower is not None and dp.lower > Delta
