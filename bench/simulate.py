@@ -18,6 +18,7 @@ import math
 import os
 import subprocess
 import sys
+import tempfile
 import textwrap
 import time
 from pathlib import Path
@@ -68,6 +69,17 @@ def timed(fn, repeat: int = 3) -> float:
     return best
 
 
+def timed_kernel(fn, repeat: int = 3) -> tuple[float, float]:
+    """(best total seconds of the call, best seconds of the compiled loop alone)."""
+    tot = ker = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        tr = fn()
+        tot = min(tot, time.perf_counter() - t)
+        ker = min(ker, tr.kernel_seconds)
+    return tot, ker
+
+
 def numpy_reference(N: int, nb: int, steps: int, X0: np.ndarray, u0: float) -> np.ndarray:
     """Plain numpy, vectorised over the batch: same scheme, direct O(N) trapezoid per step,
     the whole buffer re-quantized every step (switched law, constants as printed, tau = 1)."""
@@ -104,18 +116,22 @@ def numpy_reference(N: int, nb: int, steps: int, X0: np.ndarray, u0: float) -> n
 
 
 JITCDDE_SCRIPT = textwrap.dedent(r'''
-    import json, sys, time, math
+    import json, sys, time, math, warnings
+    warnings.simplefilter('ignore')  # sampling finer than jitcdde's own steps is intended
     import numpy as np, scipy.linalg, symengine
     from jitcdde import jitcdde, y, t
-    A = np.array([[-1.0, 1.0], [0.0, 1.0]]); B = np.array([0.0, 1.0]); K = np.array([0.0, -3.0])
-    D = 1.0; X0 = np.array([10.0, 0.0]); c = float(sys.argv[1]); rtol = float(sys.argv[2])
+    A = np.array(json.loads(sys.argv[3])); B = np.array([0.0, 1.0]); K = np.array([0.0, -3.0])
+    D = 1.0; X0 = np.array([10.0, 5.0]); c = float(sys.argv[1]); rtol = float(sys.argv[2])
     eAD = scipy.linalg.expm(A * D); KeAD = K @ eAD; eADB = eAD @ B
     Mg = np.zeros((3, 3)); Mg[:2, :2] = A * D; Mg[:2, 2] = B * D
     Z0 = scipy.linalg.expm(Mg)[:2, 2] * c
-    U = lambda d: sum(KeAD[i] * y(i, t - d) for i in range(2)) + sum(K[i] * y(2 + i, t - d) for i in range(2))
+    def U(d):
+        return (sum(KeAD[i] * y(i, t - d) for i in range(2))
+                + sum(K[i] * y(2 + i, t - d) for i in range(2)))
     Unow = sum(KeAD[i] * y(i) for i in range(2)) + sum(K[i] * y(2 + i) for i in range(2))
     f = [sum(A[a, b] * y(b) for b in range(2)) + B[a] * U(D) for a in range(2)]
-    f += [sum(A[a, b] * y(2 + b) for b in range(2)) + B[a] * Unow - eADB[a] * U(D) for a in range(2)]
+    f += [sum(A[a, b] * y(2 + b) for b in range(2)) + B[a] * Unow - eADB[a] * U(D)
+          for a in range(2)]
     dde = jitcdde(f, max_delay=D, verbose=False)
     dde.compile_C(verbose=False)
     times = np.arange(0.0, 20.0 + 1e-9, 0.01)
@@ -124,7 +140,7 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
         dde.purge_past(); dde.constant_past([X0[0], X0[1], Z0[0], Z0[1]], time=0.0)
         dde.set_integration_parameters(rtol=rtol, atol=rtol * 1e-3)
         t1 = time.perf_counter()
-        dde.step_on_discontinuities()
+        dde.adjust_diff()
         for tt in times[1:]:
             s = dde.integrate(tt)
         best = min(best, time.perf_counter() - t1)
@@ -132,7 +148,7 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
 ''')
 
 
-def jitcdde_run(c: float, rtols: list[float]) -> list[dict] | str:
+def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A) -> list[dict] | str:
     venv = HERE / ".venv-jitcdde"
     py = venv / "bin" / "python"
     try:
@@ -140,16 +156,22 @@ def jitcdde_run(c: float, rtols: list[float]) -> list[dict] | str:
             subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True,
                            capture_output=True, timeout=300)
             (venv / ".gitignore").write_text("*\n")  # keep the venv out of git
-        chk = subprocess.run([str(py), "-c", "import jitcdde"], capture_output=True)
+        probe = "import jitcdde, symengine, sympy, scipy"
+        chk = subprocess.run([str(py), "-c", probe], capture_output=True)
         if chk.returncode != 0:
-            subprocess.run([str(py), "-m", "pip", "install", "-q", "jitcdde", "numpy", "scipy"],
-                           check=True, capture_output=True, timeout=900)
+            subprocess.run([str(py), "-m", "pip", "install", "-q", "jitcdde", "numpy", "scipy",
+                            "sympy"], check=True, capture_output=True, timeout=900)
         out = []
         for rt in rtols:
-            r = subprocess.run([str(py), "-c", JITCDDE_SCRIPT, repr(c), repr(rt)],
-                               capture_output=True, text=True, timeout=900)
+            # a neutral cwd: jitcdde compiles through setuptools, which would read our
+            # pyproject.toml
+            with tempfile.TemporaryDirectory() as cwd:
+                r = subprocess.run([str(py), "-c", JITCDDE_SCRIPT, repr(c), repr(rt),
+                                    json.dumps(Amat.tolist())],
+                                   capture_output=True, text=True, timeout=900, cwd=cwd)
             if r.returncode != 0:
-                return "jitcdde unavailable (run failed: " + r.stderr.strip().splitlines()[-1] + ")"
+                last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "?"
+                return f"jitcdde unavailable (run failed: {last})"
             d = json.loads(r.stdout.strip().splitlines()[-1])
             d["rtol"] = rt
             out.append(d)
@@ -158,11 +180,48 @@ def jitcdde_run(c: float, rtols: list[float]) -> list[dict] | str:
         return f"jitcdde unavailable ({type(exc).__name__})"
 
 
-def _int_expA_B(t: float) -> np.ndarray:
+def _int_expA_B(t: float, Am: np.ndarray = A) -> np.ndarray:
     Mg = np.zeros((3, 3))
-    Mg[:2, :2] = A * t
+    Mg[:2, :2] = Am * t
     Mg[:2, 2] = B * t
     return np.asarray(scipy.linalg.expm(Mg)[:2, 2])
+
+
+def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool) -> None:
+    """Unquantized law, X0 = (10, 5), compatible u0 = U_nom(0): exact solution known.
+
+    (With the paper's X0 = (10, 0) the compatible u0 is 0 and X2 stays 0: too easy.)"""
+    fp = FloatPlant(A=Am, B=B, K=K, D=D, M=2.0, step=0.02, paper_floor=False, layer=0.0)
+    X0u = np.array([10.0, 5.0])
+    c = float(K @ scipy.linalg.expm(Am * D) @ X0u / (1.0 - K @ _int_expA_B(D, Am)))
+    XD = scipy.linalg.expm(Am * D) @ X0u + _int_expA_B(D, Am) * c
+    exact = scipy.linalg.expm((Am + np.outer(B, K)) * (H - D)) @ XD
+    print(f"\n== unquantized law (eq. nominalU), {label}: exact solution known ==")
+    rows = []
+    for N in (100, 1000, 10000):
+        def go(N: int = N):
+            return simulate([fp], Law.UNQUANTIZED, N=N, horizon=H, X0=X0u[None, :],
+                            u0_nodes=np.full((1, N + 1), c), samples=100, want_w=False)
+        tot, ker = timed_kernel(go)
+        err = float(np.linalg.norm(go().X_end[0] - exact) / np.linalg.norm(exact))
+        rows.append((N, tot, err))
+        print(f"ours N = {N:>5}: {ker * 1e3:8.2f} ms loop, {tot * 1e3:8.2f} ms whole call;"
+              f" relative error at t = 20: {err:.2e}")
+    if not use_jitcdde:
+        print("jitcdde skipped (--no-jitcdde)")
+        return
+    jr = jitcdde_run(c, [1e-6, 1e-9, 1e-12], Am)
+    if isinstance(jr, str):
+        print(jr)
+        return
+    for d in jr:
+        err = float(np.linalg.norm(np.array(d["X20"]) - exact) / np.linalg.norm(exact))
+        better = [(N, s) for N, s, e in rows if e <= err]
+        cmp_ = (f"ours (N = {better[0][0]}, whole call) is {d['seconds'] / better[0][1]:.1f}x"
+                " faster at equal or better accuracy") if better else \
+            "ours is less accurate at every N tried"
+        print(f"jitcdde rtol = {d['rtol']:.0e}: {d['seconds'] * 1e3:8.1f} ms, relative error"
+              f" at t = 20: {err:.2e}; {cmp_}")
 
 
 def main() -> None:
@@ -173,54 +232,36 @@ def main() -> None:
     nb_batch = 100 if a.quick else 1000
     print(f"cores: {os.cpu_count()}; plant: paper Section 5; horizon {H:g}")
     run_ours(20, 2)  # JIT warm-up (cached compile) outside the timed region
+    run_ours(20, 1)  # the serial kernel too
     # reference for the quantized law's accuracy at t = 20: the same scheme at N = 20000
     ref = run_ours(20000, 1).X_end[0]
     print("\n== quantized switched law (Theorem 1, as printed, tau = 1) ==")
-    print(f"{'N':>6} {'batch':>6} {'ours steps/s':>14} {'numpy steps/s':>14} {'ratio':>8}"
-          f" {'|X(20)-ref| ours':>18} {'numpy':>10}")
+    print(f"{'N':>6} {'batch':>6} {'ours steps/s':>14} {'(whole call)':>13}"
+          f" {'numpy steps/s':>14} {'ratio':>8} {'|X(20)-ref| ours':>18} {'numpy':>10}")
     for N in (100, 1000):
         steps = int(H * N / D)
         for nb in (1, nb_batch):
-            sec = timed(lambda N=N, nb=nb: run_ours(N, nb), 2 if a.quick else 3)
+            tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if a.quick else 3)
             rate = steps * nb / sec
             ours_err = float(np.linalg.norm(run_ours(N, 1).X_end[0] - ref))
             nsteps = steps if nb == 1 else max(20, int(2e6 / (N * nb)))
             X0 = batch_X0(nb)
-            nsec = timed(lambda N=N, nb=nb, ns=nsteps, X0=X0:
-                         numpy_reference(N, nb, ns, X0, 10.0), 1)
+            nsec = timed(lambda N=N, nb=nb, ns=nsteps, Xi=X0:
+                         numpy_reference(N, nb, ns, Xi, 10.0), 1)
             nrate = nsteps * nb / nsec
             nerr = "-"
             if nb == 1:
-                nerr = f"{float(np.linalg.norm(numpy_reference(N, 1, steps, X0, 10.0)[0] - ref)):.2e}"
-            print(f"{N:>6} {nb:>6} {rate:>14.3e} {nrate:>14.3e} {rate / nrate:>8.1f}"
+                Xn = numpy_reference(N, 1, steps, X0, 10.0)[0]
+                nerr = f"{float(np.linalg.norm(Xn - ref)):.2e}"
+            print(f"{N:>6} {nb:>6} {rate:>14.3e} {steps * nb / tot:>13.3e}"
+                  f" {nrate:>14.3e} {rate / nrate:>8.1f}"
                   f" {ours_err:>18.2e} {nerr:>10}")
-    # unquantized law, compatible data (u0 = U_nom(0)): exact closed loop after t = D
-    c = float(K @ scipy.linalg.expm(A * D) @ np.array([10.0, 0.0]) / (1.0 - K @ _int_expA_B(D)))
-    XD = scipy.linalg.expm(A * D) @ np.array([10.0, 0.0]) + _int_expA_B(D) * c
-    exact = scipy.linalg.expm((A + np.outer(B, K)) * (H - D)) @ XD
-    print("\n== unquantized law (eq. nominalU), compatible u0, exact solution known ==")
-    rows = []
-    for N in (100, 1000):
-        X0 = np.array([[10.0, 0.0]])
-        sec = timed(lambda N=N: run_ours(N, 1, Law.UNQUANTIZED, u0=c, X0=X0))
-        err = float(np.linalg.norm(run_ours(N, 1, Law.UNQUANTIZED, u0=c, X0=X0).X_end[0]
-                                   - exact))
-        rows.append((N, sec, err))
-        print(f"ours N = {N:>5}: {sec * 1e3:8.2f} ms per trajectory, |X(20) - exact| = {err:.2e}")
-    if a.no_jitcdde:
-        print("jitcdde skipped (--no-jitcdde)")
-        return
-    jr = jitcdde_run(c, [1e-4, 1e-6, 1e-8])
-    if isinstance(jr, str):
-        print(jr)
-        return
-    for d in jr:
-        err = float(np.linalg.norm(np.array(d["X20"]) - exact))
-        better = [(N, s) for N, s, e in rows if e <= err]
-        cmp_ = (f"ours at N = {better[0][0]} is {d['seconds'] / better[0][1]:.0f}x faster at equal"
-                " or better accuracy") if better else "ours is less accurate at every N tried"
-        print(f"jitcdde rtol = {d['rtol']:.0e}: {d['seconds'] * 1e3:8.1f} ms, |X(20) - exact| ="
-              f" {err:.2e}; {cmp_}")
+    print("\njitcdde needs a discrete-delay DDE: the predictor integral becomes Z' = AZ + BU"
+          " - e^{AD} B U(t-D),\nwhose hidden modes are the eigenvalues of A (Mondie & Michiels"
+          " 2003): unstable for the paper's A.")
+    unquantized_vs_jitcdde(A, "paper's A (unstable)", not a.no_jitcdde)
+    unquantized_vs_jitcdde(np.array([[-1.0, 1.0], [0.0, -0.5]]),
+                           "Hurwitz variant A = [[-1, 1], [0, -0.5]]", not a.no_jitcdde)
 
 
 if __name__ == "__main__":

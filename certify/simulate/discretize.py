@@ -5,6 +5,7 @@ Everything here is an *estimate* (IEEE doubles) for simulation; nothing is decid
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -16,7 +17,8 @@ import scipy.linalg
 from certify.errors import SpecError
 from certify.spec.plant import Floor, Plant, U0Constant, U0Expression, U0Samples
 
-__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "sample_u0", "estimate_norm2"]
+__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "sample_u0", "estimate_norm2",
+           "estimate_expm"]
 
 F64 = npt.NDArray[np.float64]
 
@@ -48,6 +50,28 @@ def float_plant(plant: Plant) -> FloatPlant:
         D=float(plant.D), M=float(q.M), step=float(q.Delta),
         paper_floor=q.floor is Floor.PAPER,
         layer=float(q.layer) if q.layer is not None else 0.0)
+
+
+def estimate_expm(M: F64) -> F64:
+    """e^M (float): Taylor of degree 19 after scaling to |M|_inf <= 1/4, then squaring.
+
+    For the small matrices here this is several times faster than scipy.linalg.expm, whose
+    LAPACK calls also stall erratically when other threads hold the cores; the truncation error
+    (1/4)^20 / 20! is far below double rounding.  Larger matrices go to scipy."""
+    n = M.shape[0]
+    if n > 12:
+        return np.asarray(scipy.linalg.expm(M), dtype=np.float64)
+    nrm = float(np.abs(M).sum(axis=1).max())
+    s = max(0, math.ceil(math.log2(nrm / 0.25))) if nrm > 0.25 else 0
+    X = M / (2.0 ** s)
+    E = np.eye(n)
+    term = np.eye(n)
+    for k in range(1, 20):
+        term = term @ X / k
+        E = E + term
+    for _ in range(s):
+        E = E @ E
+    return E
 
 
 def estimate_norm2(A: F64) -> float:
@@ -82,20 +106,19 @@ def exact_steps(fp: FloatPlant, N: int, h: float | None = None) -> Steps:
     Maug[:n, :n] = fp.A * h
     Maug[:n, n] = fp.B * h
     Maug[n, n + 1] = 1.0
-    Ex = scipy.linalg.expm(Maug)
+    Ex = estimate_expm(Maug)
     Phi = Ex[:n, :n].copy()
     Pv = Ex[:n, n].copy()
     Pw = Ex[:n, n + 1].copy()
-    E = scipy.linalg.expm(fp.A * dx)
-    G = np.empty((N + 1, n))
-    G[N] = fp.B
-    anchor = 64  # re-anchor the recursion G_{i-1} = E G_i with an exact exponential
-    for i in range(N - 1, -1, -1):
-        if (N - i) % anchor == 0:
-            G[i] = scipy.linalg.expm(fp.A * (fp.D - i * dx)) @ fp.B
-        else:
-            G[i] = E @ G[i + 1]
-    KeAD = fp.K @ scipy.linalg.expm(fp.A * fp.D)
+    E = estimate_expm(fp.A * dx)
+    # G[N - m] = e^{A m dx} B, m = 0..N, by doubling: rows m in [L, 2L) are e^{A L dx} times
+    # rows [0, L); log2(N) matrix exponentials, each row through at most log2(N) products
+    rows = fp.B[None, :].copy()
+    while rows.shape[0] < N + 1:
+        L = rows.shape[0]
+        rows = np.vstack([rows, rows @ estimate_expm(fp.A * (L * dx)).T])
+    G = np.ascontiguousarray(rows[N::-1])
+    KeAD = fp.K @ estimate_expm(fp.A * fp.D)
     return Steps(Phi=Phi, Gam0=Pv - Pw, Gam1=Pw, E=E, G=G, KeAD=KeAD)
 
 

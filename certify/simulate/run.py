@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import enum
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -54,6 +55,7 @@ class Trajectories:
     constants: SwitchingConstants | None
     mu_fixed: float | None = None
     notes: tuple[str, ...] = field(default=())
+    kernel_seconds: float = 0.0  # wall time of the compiled loop alone (for benchmarks)
 
     @property
     def horizon(self) -> float:
@@ -132,6 +134,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     }
     X0c = np.ascontiguousarray(X0, dtype=np.float64)
     U0c = np.ascontiguousarray(u0_nodes, dtype=np.float64)
+    tk = time.perf_counter()
     if scheme is Scheme.CHARACTERISTICS:
         from certify.simulate.kernel import run_characteristics, run_characteristics_serial
         kern = run_characteristics if nb > 1 else run_characteristics_serial
@@ -149,6 +152,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
                            out["rec_norm"],
                            out["t0"], out["norm_max"], out["sw_t"], out["sw_mu"], out["sw_n"],
                            out["X_end"], out["u_end"])
+    tk = time.perf_counter() - tk
     t0 = np.where(out["t0"] < 0, np.nan, out["t0"])
     sw_n = out["sw_n"]
     sw_t = [list(map(float, out["sw_t"][b, : min(int(sw_n[b]), maxsw)])) for b in range(nb)]
@@ -162,7 +166,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
         U=out["rec_U"], mu=out["rec_mu"],
         norm=out["rec_norm"], w_sup=out["rec_w"], t0=t0, norm_max=out["norm_max"],
         switch_times=sw_t, switch_mu=sw_mu, X_end=out["X_end"], u_end=out["u_end"],
-        constants=cs[0], mu_fixed=mu, notes=notes)
+        constants=cs[0], mu_fixed=mu, notes=notes, kernel_seconds=tk)
 
 
 @dataclass(frozen=True)
