@@ -132,14 +132,14 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
         return ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau), sources, None
     decay = _decay_rate_estimate(Acl) if hurwitz is Truth.TRUE else 1.0
     space = SearchSpace(
-        lam=None if d.lam == AUTO else d.lam,  # type: ignore[arg-type]
-        sigma=None if d.sigma == AUTO else d.sigma,  # type: ignore[arg-type]
-        epsilon=None if d.epsilon == AUTO else d.epsilon,  # type: ignore[arg-type]
-        nu=None if d.nu == AUTO else d.nu,  # type: ignore[arg-type]
+        lam=None if d.lam == AUTO else d.lam,
+        sigma=None if d.sigma == AUTO else d.sigma,
+        epsilon=None if d.epsilon == AUTO else d.epsilon,
+        nu=None if d.nu == AUTO else d.nu,
         sigma_max=0.95 * decay if decay > 0 else 1.0,
     )
     fixed = _float_inputs(plant, pair)
-    ms_fixed = None if d.M_sigma == AUTO else float(d.M_sigma)  # type: ignore[arg-type]
+    ms_fixed = None if d.M_sigma == AUTO else float(d.M_sigma)
 
     from certify.constants import exp_bound as eb
 
@@ -160,7 +160,7 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
         else:
             M_sigma = auto[0]
     else:
-        M_sigma = d.M_sigma  # type: ignore[assignment]
+        M_sigma = d.M_sigma
     return (ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, d.tau), sources,
             res)
 

@@ -8,10 +8,10 @@ equation label in the paper.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
-from collections.abc import Callable
-from typing import Any, Generic, Protocol, TypeVar
+from typing import Any, Protocol
 
 import numpy as np
 from flint import arb
@@ -20,10 +20,11 @@ from certify.numeric.balls import ball
 
 __all__ = ["Ctx", "ArbContext", "FloatContext", "Inputs", "theorem_constants", "NAMES"]
 
-N = TypeVar("N")
+#: A number of the context: an Arb ball, or a float / numpy array (operators only).
+N = Any
 
 
-class Ctx(Protocol[N]):
+class Ctx(Protocol):
     def q(self, x: Fraction) -> N: ...
     def exp(self, x: N) -> N: ...
     def log(self, x: N) -> N: ...
@@ -72,7 +73,7 @@ class FloatContext:
 
 
 @dataclass(frozen=True)
-class Inputs(Generic[N]):
+class Inputs:
     """Everything the formulas need, already in the context's number type."""
 
     theorem: int  # 1: state quantization, 2: input quantization
@@ -101,7 +102,7 @@ NAMES = (
 )
 
 
-def theorem_constants(c: Ctx[N], x: Inputs[N],
+def theorem_constants(c: Ctx, x: Inputs,
                       hook: Callable[[str, N], N] | None = None) -> dict[str, N]:
     """All constants; no guard here (a failed hypothesis may make some values nonsense, which
     the caller marks as meaningless from its own three-valued decisions).

@@ -53,7 +53,8 @@ class BallDecisions:
                    for i in self.items.values()) or self.mmbar_gt_2delta is Truth.UNKNOWN
 
 
-def decide_ball_conditions(v: Mapping[str, arb], pair: PairConstants, theorem: int) -> BallDecisions:
+def decide_ball_conditions(v: Mapping[str, arb], pair: PairConstants,
+                           theorem: int) -> BallDecisions:
     bar = "" if theorem == 1 else "-bar "
     items: dict[str, CheckItem] = {}
     items["small_gain"] = _item("small_gain", "eq. (small_gain)", v["small_gain_lhs"], _ONE,
@@ -83,10 +84,8 @@ def decide_ball_conditions(v: Mapping[str, arb], pair: PairConstants, theorem: i
                                       "Delta_P/M < threshold")
         items["Omega_lt_1"] = _item("Omega_lt_1", "eq. (Omega), Theorem 1/2: Omega < 1",
                                     v["Omega"], _ONE, "Omega < 1")
-        if theorem == 1:
-            mmbar = lt(2 * v["Delta_P"], ball(pair.M) * v["Mbar"])
-        else:
-            mmbar = Truth.TRUE  # Theorem 2 has no -2 Delta term; Mbar > 0 when M0 is meaningful
+        # Theorem 2 has no -2 Delta term; Mbar > 0 when M0 is meaningful
+        mmbar = lt(2 * v["Delta_P"], ball(pair.M) * v["Mbar"]) if theorem == 1 else Truth.TRUE
     else:
         why = "M0 (eq. M0) needs phi < 1 and varphi1 < 1"
         items["delta_over_M"] = _skipped("delta_over_M", ref_dm, why)

@@ -33,7 +33,8 @@ def decide_hurwitz(Acl: Sequence[Sequence[Fraction]]) -> StructuralDecision:
     return StructuralDecision(Truth.FALSE, f"A+BK is not Hurwitz (exact Routh-Hurwitz: {why})")
 
 
-def decide_stabilizable(A: Sequence[Sequence[Fraction]], B: Sequence[Fraction]) -> StructuralDecision:
+def decide_stabilizable(A: Sequence[Sequence[Fraction]],
+                        B: Sequence[Fraction]) -> StructuralDecision:
     """(A, B) stabilizable: the uncontrollable part of the Kalman decomposition is Hurwitz.
 
     The controllable subspace is spanned by [B, AB, ..., A^{n-1}B]; we pick independent columns

@@ -8,7 +8,8 @@ version with a linear ramp of width L < Delta at each rounding threshold:
 * P1: |X_i| <= M and |u(x)| <= M for every component, no saturation, each rounding error is at
   most Delta/2 (the ramp keeps the error at most (Delta - L)/2 on the ramp), so
   |q1(X) - X| + ||q2(u) - u|| <= sqrt(n) Delta/2 + Delta/2 =: Delta_P; the bound is approached
-  (all errors Delta/2 at once), so it is the best constant.
+  (all errors Delta/2 at once), so it is the best
+  constant.
 * P2: if a component exceeds M it saturates and |q| >= M > M - Delta_P; otherwise
   |q1(X)| + ||q2(u)|| >= |X| + ||u|| - Delta_P > M - Delta_P.
 * P3: q(s) = 0 exactly on [-Delta/2, Delta/2) (standard floor) or (-Delta/2, Delta/2] (the
@@ -16,8 +17,8 @@ version with a linear ramp of width L < Delta at each rounding threshold:
   works, and certify's default is M_hat = (Delta - L)/4.
 * Input mode (scalar U): Delta_P = Delta/2, same P-bar 2 and P-bar 3.
 
-Proof steps: proofs/quantizer-constants.md.  An ``abstract`` quantizer's (M, Delta, M_hat) are the user's
-claim, recorded as an assumption.
+Proof steps: proofs/quantizer-constants.md.  An ``abstract`` quantizer's (M, Delta, M_hat)
+are the user's claim, recorded as an assumption.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from flint import arb
 from certify.numeric.balls import ball
 from certify.numeric.truth import Truth
 from certify.result import Basis
-from certify.spec.plant import Floor, QuantMode, Quantizer, QuantType
+from certify.spec.plant import Floor, Quantizer, QuantMode, QuantType
 
 __all__ = ["PairConstants", "pair_constants"]
 

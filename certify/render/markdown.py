@@ -25,19 +25,20 @@ def render_markdown(r: CheckResult) -> str:
     ]
     for k, v in r.params.items():
         lines.append(f"| {k} | {fmt_q(v)} | {r.param_sources.get(k, '')} |")
-    lines += ["", "## Hypotheses", "", "| | check | paper | margin | detail |", "|---|---|---|---|---|"]
+    lines += ["", "## Hypotheses", "", "| | check | paper | margin | detail |",
+              "|---|---|---|---|---|"]
     for c in r.checks:
         lines.append(f"| {MARK[c.verdict]} | {c.id} | {md_safe(c.paper_ref)} | "
                      f"{fmt_interval(c.margin_lower, c.margin_upper, 6)} | {md_safe(c.detail)} |")
     lines += ["", f"## Constants (rigorous enclosures, decided at {r.precision_bits} bits)", "",
               "| constant | value | enclosure | paper |", "|---|---|---|---|"]
-    for c in r.constants.values():
-        if c.meaningful:
-            lines.append(f"| {c.name} | {c.mid:.10g} | {fmt_interval(c.lower, c.upper)} | "
-                         f"{md_safe(c.paper_ref)} |")
+    for e in r.constants.values():
+        if e.meaningful and e.mid is not None:
+            lines.append(f"| {e.name} | {e.mid:.10g} | {fmt_interval(e.lower, e.upper)} | "
+                         f"{md_safe(e.paper_ref)} |")
         else:
-            lines.append(f"| {c.name} | — | meaningless: {md_safe(c.reason)} | "
-                         f"{md_safe(c.paper_ref)} |")
+            lines.append(f"| {e.name} | — | meaningless: {md_safe(e.reason)} | "
+                         f"{md_safe(e.paper_ref)} |")
     if r.notes:
         lines += ["", "## Notes", ""] + [f"- {md_safe(n)}" for n in r.notes]
     if r.suggestions:

@@ -60,13 +60,13 @@ def render_text(r: CheckResult) -> str:
         lines.append(f"  {MARK[c.verdict]} {c.id:<16} {how:<8} {margin:<34} {c.paper_ref}")
         lines.append(f"      {c.detail}")
     lines += ["", f"Constants (rigorous enclosures; decided at {r.precision_bits} bits):"]
-    for c in r.constants.values():
-        lines.append(_const_line(c))
+    for e in r.constants.values():
+        lines.append(_const_line(e))
     g, pc, rate = r.constants.get("gamma"), r.constants.get("p"), r.constants.get("rate")
     n0, bc = r.constants.get("norm_initial"), r.constants.get("bound_coefficient")
     lines.append("")
-    lines.append("Bound (Theorem %d): |X(t)| + ||u(t)||_inf <= gamma (|X0| + ||u0||_inf)^p "
-                 "e^{(ln Omega / T) t}" % r.theorem)
+    lines.append(f"Bound (Theorem {r.theorem}): |X(t)| + ||u(t)||_inf <= gamma "
+                 "(|X0| + ||u0||_inf)^p e^{(ln Omega / T) t}")
     if g is not None and g.meaningful and pc is not None and rate is not None and n0 is not None:
         lines.append(f"  gamma = {g.mid:.6g}, p = {pc.mid:.6g}, ln(Omega)/T = {rate.mid:.6g}, "
                      f"|X0| + ||u0|| = {n0.mid:.6g}")

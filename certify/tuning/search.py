@@ -36,9 +36,9 @@ def round_sig(x: float, digits: int = 4) -> Fraction:
     """x rounded to ``digits`` significant decimal digits, as an exact Fraction (> 0)."""
     text = f"{x:.{digits - 1}e}"
     mant, exp = text.split("e")
-    q = Fraction(mant.replace(".", "")) / 10 ** (digits - 1)
+    q = Fraction(int(mant.replace(".", ""))) / 10 ** (digits - 1)
     e = int(exp)
-    return q * 10**e if e >= 0 else q / 10 ** (-e)
+    return q * Fraction(10**e) if e >= 0 else q / Fraction(10 ** (-e))
 
 
 @dataclass(frozen=True)
