@@ -34,11 +34,7 @@ _SIGMA_FRACTIONS = (0.15, 0.3, 0.5, 0.7, 0.85, 1.0)
 
 def round_sig(x: float, digits: int = 4) -> Fraction:
     """x rounded to ``digits`` significant decimal digits, as an exact Fraction (> 0)."""
-    text = f"{x:.{digits - 1}e}"
-    mant, exp = text.split("e")
-    q = Fraction(int(mant.replace(".", ""))) / 10 ** (digits - 1)
-    e = int(exp)
-    return q * Fraction(10**e) if e >= 0 else q / Fraction(10 ** (-e))
+    return Fraction(f"{x:.{digits - 1}e}")  # Fraction reads the decimal text exactly
 
 
 @dataclass(frozen=True)
