@@ -139,6 +139,12 @@ def _tail_parts(G: Mat, Pi: Mat) -> dict[str, Any] | None:
     return {"Pi": Pi, "pi_norm": pn, "P": P, "c_lo": c_lo, "c_hi": c_hi}
 
 
+def _fnorm(m: np.ndarray) -> float:
+    """Float value of the checker's 2-norm bound min(Frobenius, sqrt(|m|_1 |m|_inf))."""
+    hold = math.sqrt(np.abs(m).sum(axis=1).max() * np.abs(m).sum(axis=0).max())
+    return min(float(np.linalg.norm(m)), hold)
+
+
 def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> list[list[Any]]:
     """Float sizing of the checker's second-order interval test (expbound.proved)."""
     n = len(G)
@@ -154,14 +160,12 @@ def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> lis
     j = jmin
     cache: dict[int, np.ndarray] = {}
     for _ in range(_MAX_STEPS):
-        d = E - Pif
-        hold = math.sqrt(np.abs(d).sum(axis=1).max() * np.abs(d).sum(axis=0).max())
-        if pin + kappa * min(np.linalg.norm(d), hold) * (1 + 1e-9) + 1e-15 < Mf:
+        if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf:
             break
         j = max(j - 1, jmin)
         while True:
             h = 2.0**-j
-            nE = np.linalg.norm(E, 2) * (1 + 1e-9)
+            nE = _fnorm(E) * (1 + 1e-9)  # the checker's 2-norm bound, not the 2-norm
             egh = math.exp(g * h)
             r = h * h / 2 * g * g * egh * nE
             s0 = (Mf - r) ** 2 - h * h * np.linalg.norm(Gf @ E) ** 2
@@ -187,16 +191,31 @@ def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> lis
 
 def _witness(G: Mat, seed: Fraction | None) -> tuple[dict[str, Any], Fraction] | None:
     """(t, v) and a rational w with |e^{Gt} v| >= w |v| (checked by the checker's own test)."""
+    with np.errstate(all="ignore"):  # float search only: overflow just drops a candidate
+        return _witness_search(G, seed)
+
+
+def _witness_search(G: Mat, seed: Fraction | None) -> tuple[dict[str, Any], Fraction] | None:
     Gf = _floatm(G)
-    times: list[float] = [0.0] + ([float(seed)] if seed is not None else [])
-    times += list(np.linspace(0, 30, 601)) + [2.0**k for k in range(5, 9)]
-    best: tuple[float, float] | None = None
-    for t in times:
-        E = scipy.linalg.expm(Gf * t)
+    n = len(G)
+    cands: list[tuple[float, float]] = []
+    S = scipy.linalg.expm(Gf * 0.05)
+    E = np.eye(n)
+    for k in range(601):  # t = 0, 0.05, ..., 30 by stepping (one expm)
+        cands.append((float(np.linalg.norm(E, 2)), 0.05 * k))
+        E = E @ S
+    E = scipy.linalg.expm(Gf * 32.0)
+    for k in range(5, 9):  # t = 32, ..., 256 by squaring
         if np.all(np.isfinite(E)):
-            val = float(np.linalg.norm(E, 2))
-            if best is None or val > best[0] * (1 + 1e-13):
-                best = (val, t)
+            cands.append((float(np.linalg.norm(E, 2)), 2.0**k))
+        E = E @ E
+    if seed is not None:
+        cands.append((float(np.linalg.norm(scipy.linalg.expm(Gf * float(seed)), 2)),
+                      float(seed)))
+    best: tuple[float, float] | None = None
+    for val, t in cands:
+        if np.isfinite(val) and (best is None or val > best[0] * (1 + 1e-13)):
+            best = (val, t)
     if best is None:
         return None
     val, t = best
@@ -236,23 +255,25 @@ def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sig
     bound: Fraction | None = None
     if parts is not None and lower is not None:
         w = lower[1]
-        target = _short_up(w * (1 + PROOF_SLACK))
+        targets = [_short_up(w * (1 + PROOF_SLACK * 100**k)) for k in range(3)]
         if verdict == "true":
-            target = min(target, M)
-        for tries in range(4):
-            segs = _partition(G, target, parts, 1e-9 * 100**tries)
-            if expbound.proved(G, target, {**parts, "segments": segs}):
-                bound = target
-                upper = {
-                    "Pi": [[qstr(x) for x in r] for r in parts["Pi"]],
-                    "pi_norm": qstr(parts["pi_norm"]),
-                    "P": [[qstr(x) for x in r] for r in parts["P"]],
-                    "c_lo": qstr(parts["c_lo"]), "c_hi": qstr(parts["c_hi"]),
-                    "segments": [[qstr(h), c] for h, c in segs],
-                }
+            targets = sorted({min(t, M) for t in targets} | {M})
+        for target in targets:
+            for safety in (1e-9, 1e-6):
+                segs = _partition(G, target, parts, safety)
+                if expbound.proved(G, target, {**parts, "segments": segs}):
+                    bound = target
+                    break
+            if bound is not None:
                 break
-            if verdict != "true":
-                target = _short_up(target * (1 + PROOF_SLACK))
+        if bound is not None:
+            upper = {
+                "Pi": [[qstr(x) for x in r] for r in parts["Pi"]],
+                "pi_norm": qstr(parts["pi_norm"]),
+                "P": [[qstr(x) for x in r] for r in parts["P"]],
+                "c_lo": qstr(parts["c_lo"]), "c_hi": qstr(parts["c_hi"]),
+                "segments": [[qstr(h), c] for h, c in segs],
+            }
     ev = {"upper": upper, "lower": None if lower is None else lower[0]}
     margin = None if bound is None or lower is None else (M - bound, M - lower[1])
     return ev, margin

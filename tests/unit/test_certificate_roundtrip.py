@@ -1,0 +1,234 @@
+"""Generator vs checker: every certificate the writer produces is accepted; corruptions are not.
+
+Plants: every examples/*.json plus a few generated ones (n = 1, 2, 3; state and input mode;
+certified and not).  Corruptions (issue 4): every numeric field of the constants and margins
+nudged by one unit in its last written digit in the unsafe direction, parameters changed, a hint
+matrix that is not positive definite, a norm hint below the norm, a changed plant with the old
+hash, a dropped hypothesis, a wrong theorem number, a flipped verdict, a truncated file.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import glob
+import json
+import re
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from certify.certificate.writer import to_json
+from certify.check import run_check
+from certify.checker.verify import verify_bytes
+from certify.spec.reader import parse_plant_bytes, read_plant
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = sorted(glob.glob(str(ROOT / "examples" / "*.json")))
+
+
+def _plant(name: str, A: Any, B: Any, K: Any, D: Any, mode: str, Delta: str, design: dict[str, Any],
+           X0: Any, u0: Any) -> bytes:
+    doc = {"format": "certify/plant@1", "name": name, "A": A, "B": B, "K": K, "D": D,
+           "quantizer": {"mode": mode, "type": "uniform", "M": 2, "Delta": Delta},
+           "design": {"mu0": 1, "tau": 1, **design}, "initial": {"X0": X0, "u0": u0}}
+    return json.dumps(doc).encode()
+
+
+_FIXED = {"lambda": 40, "sigma": "1/2", "M_sigma": 2, "epsilon": "1/10", "nu": "1/10"}
+#: generated plants: A in companion form with B = e_n, so K places the closed-loop poles
+GENERATED = {
+    "n2_certified": _plant("paper plant, small step", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1,
+                           "state", "1e-9", _FIXED, [10, 0], 10),
+    "n2_coarse": _plant("paper plant, coarse step", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1,
+                        "state", "0.02", _FIXED, [10, 0], 10),
+    "n1_input": _plant("scalar, input quantization", [[1]], [1], [-3], "1/2", "input", "1e-8",
+                       {**_FIXED, "lambda": 20, "M_sigma": "3/2"}, [1], {"x": [0, "1/2"],
+                                                                          "u": [1, -2]}),
+    "n3_state": _plant("triple chain", [[0, 1, 0], [0, 0, 1], [1, 0, 0]], [0, 0, 1],
+                       [-7, -11, -6], "1/4", "state", "1e-12",
+                       {"lambda": 200, "sigma": "1/2", "M_sigma": 20, "epsilon": "1/10",
+                        "nu": "1/10"}, [1, 0, 0], 0),
+    "n2_auto": _plant("paper plant, auto", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1, "state",
+                      "1e-9", {"lambda": "auto", "sigma": 1, "M_sigma": "auto",
+                               "epsilon": "auto", "nu": "auto"}, [10, 0], 10),
+}
+
+
+@functools.lru_cache(maxsize=None)
+def certificate(key: str) -> str:
+    if key in GENERATED:
+        plant = parse_plant_bytes(GENERATED[key], f"<{key}>")
+    else:
+        plant = read_plant(key)
+    return to_json(run_check(plant))
+
+
+def _status(text: str) -> tuple[str, str]:
+    o = verify_bytes(text.encode())
+    return o.status, o.item
+
+
+@pytest.mark.parametrize("key", EXAMPLES + sorted(GENERATED))
+def test_generator_certificates_are_accepted(key: str) -> None:
+    text = certificate(key)
+    assert _status(text) == ("accepted", "")
+    assert certificate(key) == text  # cached; determinism is tested below on fresh runs
+
+
+def test_certificate_is_deterministic() -> None:
+    plant = parse_plant_bytes(GENERATED["n2_coarse"], "<n2_coarse>")
+    assert to_json(run_check(plant)) == to_json(run_check(plant))
+
+
+def test_paper_example_records_the_failure_at_t0() -> None:
+    cert = json.loads(certificate(str(ROOT / "examples" / "paper_as_printed.json")))
+    exp = next(c for c in cert["checks"] if c["id"] == "exp_bound")
+    assert exp["verdict"] == "false" and cert["verdict"] == "not-certified"
+    assert Fraction(exp["margin"]["upper"]) < 0  # M_sigma - sup |e^{Gt}| < 0
+
+
+# ------------------------------------------------------------------------------ corruptions
+
+_SCI = re.compile(r"(-?)([0-9])(?:\.([0-9]+))?e(-?[0-9]+)")
+
+
+def nudge(text: str, up: bool) -> str:
+    """One unit in the last written digit, up or down (exact, as "Ne-K")."""
+    if text == "0":
+        return "1e0" if up else "-1e0"
+    m = _SCI.fullmatch(text)
+    assert m, text
+    digits = m[2] + (m[3] or "")
+    n = int(digits) * (-1 if m[1] else 1)
+    return f"{n + (1 if up else -1)}e{int(m[4]) - (len(digits) - 1)}"
+
+
+def _numeric_fields(cert: dict[str, Any]) -> list[tuple[str, list[Any], str]]:
+    """(name, path to the interval, endpoint) for every enclosure endpoint."""
+    out = []
+    for k, v in cert["constants"].items():
+        if v["lower"] is not None:
+            out += [(f"constants/{k}", ["constants", k], e) for e in ("lower", "upper")]
+    for i, c in enumerate(cert["checks"]):
+        if c["margin"] is not None:
+            out += [(f"checks/{c['id']}/margin", ["checks", i, "margin"], e)
+                    for e in ("lower", "upper")]
+    return out
+
+
+CORRUPTED = ["n2_certified", "n1_input", str(ROOT / "examples" / "paper_as_printed.json")]
+
+
+@pytest.mark.parametrize("key", CORRUPTED)
+def test_every_numeric_field_nudged_unsafely_is_rejected(key: str) -> None:
+    cert = json.loads(certificate(key))
+    fields = _numeric_fields(cert)
+    assert len(fields) > 40
+    missed = []
+    for name, path, end in fields:
+        bad = copy.deepcopy(cert)
+        node = bad
+        for p in path:
+            node = node[p]
+        node[end] = nudge(node[end], up=(end == "lower"))
+        status, item = _status(json.dumps(bad))
+        if status != "rejected" or not item.startswith(name):
+            missed.append((name, end, node[end], status, item))
+    assert missed == []
+
+
+@pytest.mark.parametrize("key", CORRUPTED)
+def test_changed_parameters_are_rejected(key: str) -> None:
+    cert = json.loads(certificate(key))
+    for k, v in cert["params"].items():
+        bad = copy.deepcopy(cert)
+        # M_hat enters no constant, only P3 (M_hat < Delta/2): a changed M_hat that keeps P3
+        # true is a true certificate, so push it past Delta/2
+        new = Fraction(cert["params"]["Delta"]) if k == "M_hat" else Fraction(v) * Fraction(1001,
+                                                                                             1000)
+        bad["params"][k] = str(new)
+        status, item = _status(json.dumps(bad))
+        assert status == "rejected", (k, status, item)
+
+
+def _mutate(key: str, f: Any) -> tuple[str, str]:
+    cert = json.loads(certificate(key))
+    f(cert)
+    return _status(json.dumps(cert))
+
+
+def test_hint_matrix_not_positive_definite_is_rejected() -> None:
+    def bad_p(c: dict[str, Any]) -> None:
+        up = c["hints"]["exp_bound"]["upper"]
+        up["P"] = [["1", "2"], ["2", "1"]]  # indefinite
+
+    assert _mutate("n2_certified", bad_p) == ("rejected", "checks/exp_bound/margin")
+
+    def bad_clo(c: dict[str, Any]) -> None:
+        c["hints"]["exp_bound"]["upper"]["c_lo"] = "10"  # P - 10 I is not PSD
+
+    assert _mutate("n2_certified", bad_clo) == ("rejected", "checks/exp_bound/margin")
+
+
+def test_norm_hint_below_the_norm_is_rejected() -> None:
+    def low(c: dict[str, Any]) -> None:
+        c["hints"]["norm_A"]["upper"] = "1.6"  # |A| = 1.618...
+
+    assert _mutate("n2_certified", low) == ("rejected", "hints/norm_A")
+
+
+def test_changed_plant_with_old_hash_is_rejected() -> None:
+    def change(c: dict[str, Any]) -> None:
+        c["plant"]["text"] = c["plant"]["text"].replace('"M": 2', '"M": 3')
+
+    cert = json.loads(certificate("n2_certified"))
+    assert '"M": 2' in cert["plant"]["text"]
+    assert _mutate("n2_certified", change) == ("rejected", "plant/sha256")
+
+
+def test_dropped_hypothesis_is_rejected() -> None:
+    for cid in ("small_gain", "exp_bound", "delta_over_M"):
+        def drop(c: dict[str, Any], cid: str = cid) -> None:
+            c["checks"] = [x for x in c["checks"] if x["id"] != cid]
+
+        assert _mutate("n2_certified", drop) == ("rejected", f"checks/{cid}")
+
+
+def test_wrong_theorem_number_is_rejected() -> None:
+    def two(c: dict[str, Any]) -> None:
+        c["theorem"] = 2
+
+    assert _mutate("n2_certified", two) == ("rejected", "theorem")
+
+
+def test_unsupported_verdicts_are_rejected() -> None:
+    def certified(c: dict[str, Any]) -> None:
+        c["verdict"] = "certified"
+
+    paper = str(ROOT / "examples" / "paper_as_printed.json")
+    assert _mutate(paper, certified) == ("rejected", "verdict")
+
+    def flip(c: dict[str, Any]) -> None:
+        for x in c["checks"]:
+            if x["verdict"] == "false":
+                x["verdict"] = "true"
+        c["verdict"] = "certified"
+
+    status, item = _mutate(paper, flip)
+    assert status == "rejected" and item.startswith("checks/")
+
+
+def test_truncated_file_is_malformed() -> None:
+    text = certificate("n2_certified")
+    for cut in (0, 1, len(text) // 2, len(text) - 3):
+        assert _status(text[:cut])[0] == "malformed"
+
+
+def test_not_certified_claim_is_accepted_when_it_checks_out() -> None:
+    # the coarse step fails delta_over_M; the certificate says so and the checker agrees
+    cert = json.loads(certificate("n2_coarse"))
+    assert cert["verdict"] == "not-certified"
+    assert _status(json.dumps(cert)) == ("accepted", "")
