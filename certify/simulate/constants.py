@@ -80,8 +80,13 @@ def from_overrides(plant: Plant, fp: FloatPlant) -> SwitchingConstants:
                               M=fp.M, Delta=fp.step, source="overrides")
 
 
-def from_theorem(plant: Plant) -> SwitchingConstants:
-    """The constants ``certify check`` computes (mid values of their enclosures)."""
+def from_theorem(plant: Plant, *, allow_no_zoom_in: bool = False) -> SwitchingConstants:
+    """The constants ``certify check`` computes (mid values of their enclosures).
+
+    With ``allow_no_zoom_in`` a meaningless Omega or T (Omega < 1 not proved) gives T = inf:
+    mu is then held after t0 (no zoom in), which ``certify reproduce`` uses to show what the
+    theorem's own Mbar, Mbar1 and Delta_P do; ``certify simulate`` refuses instead (exit 2).
+    """
     try:
         from certify.check import run_check
     except ImportError as exc:
@@ -97,14 +102,19 @@ def from_theorem(plant: Plant) -> SwitchingConstants:
     need = {"Mbar": "Mbar", "Mbar1": "Mbar1", "Omega": "Omega", "T": "T", "norm_A": "norm_A",
             "M3": "M3", "Delta_P": "Delta"}
     vals: dict[str, float] = {}
-    for cname, field in need.items():
+    for cname, fld in need.items():
         enc = result.constants.get(cname)
         if enc is None or enc.mid is None:
             why = enc.reason if enc is not None else "not computed"
+            if allow_no_zoom_in and cname in ("Omega", "T"):
+                vals[fld] = math.inf if cname == "T" else 1.0
+                continue
             raise ConstantsUnavailableError(
                 f"{plant.source}: the theorem's {cname} is meaningless here ({why}); "
                 "pass --as-printed to use simulation.overrides")
-        vals[field] = float(enc.mid)
+        vals[fld] = float(enc.mid)
+    if allow_no_zoom_in and not vals["Omega"] < 1.0:
+        vals["T"] = math.inf  # Omega >= 1: no zoom-in contraction to simulate
     return SwitchingConstants(Mbar=vals["Mbar"], Mbar1=vals["Mbar1"], Omega=vals["Omega"],
                               T=vals["T"], norm_A=vals["norm_A"], M3=vals["M3"],
                               M=float(plant.quantizer.M), Delta=vals["Delta"], source="theorem")

@@ -131,6 +131,11 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
     Omega = zpar[p, 4]
     T = zpar[p, 5]
     rhs = zpar[p, 6]
+    kB_half = 0.0  # K B dx/2 and K e^{AD} B dx/2: the trapezoid's end corrections
+    kG0_half = 0.0
+    for a in range(X0.shape[1]):
+        kB_half += 0.5 * dx * Km[p, a] * Bm[p, a]
+        kG0_half += 0.5 * dx * Km[p, a] * G[p, 0, a]
     quant_buf = law == _FIX or law == _SWS  # noqa: SIM109 - plain int tests for numba
     switched = law == _SWS or law == _SWI  # noqa: SIM109 - plain int tests for numba
     R = np.empty(N1)
@@ -284,11 +289,10 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             prev = slot - 1 if slot > 0 else N  # node N-1: U(t_{k-1})
             q_end = Q[prev]
             Q0 = Q[head]
-            KJ = 0.0
+            KJ = kB_half * q_end - kG0_half * Q0
             KeX = 0.0
             for a in range(n):
-                Ja = Sp[a] - 0.5 * dx * G[p, 0, a] * Q0 + 0.5 * dx * Bm[p, a] * q_end
-                KJ += Km[p, a] * Ja
+                KJ += Km[p, a] * Sp[a]
             imu = 1.0 / mu
             if law == _SWS or law == _FIX:  # noqa: SIM109 - plain int tests for numba
                 for a in range(n):

@@ -132,7 +132,7 @@ def reproduce(plant: Plant, taus: tuple[float, ...] = TAUS,
     theorem: SwitchingConstants | None = None
     theorem_reason = ""
     try:
-        theorem = from_theorem(plant)
+        theorem = from_theorem(plant, allow_no_zoom_in=True)
     except CertifyError as exc:
         theorem_reason = str(exc)
     except Exception as exc:  # noqa: BLE001 - certify check is still being built; say why

@@ -96,18 +96,37 @@ def readme_text(figs: list[Figure], facts: dict[str, Any]) -> str:
     L.append("")
     L.append("## Reading")
     L.append("")
-    L.append("- Fig. 2 as printed: with the printed Mbar = 0.6, Mbar1 = 2, Omega = 0.63, T = 2"
-             " the switched law converges (the norm decays roughly like Omega^(t/T)). These"
-             " switching constants are not the theorem's: the figure illustrates the law, not"
-             " Theorem 1's guarantee.")
+    printed_figs = [f for f in figs if f.key.startswith("fig2_as_printed_tau")]
+    conv = [f.summary["tau"] for f in printed_figs if f.summary["converged"]]
+    div = [f.summary["tau"] for f in printed_figs if not f.summary["converged"]]
+    L.append("- Fig. 2 as printed (Mbar = 0.6, Mbar1 = 2, Omega = 0.63, T = 2): the switched law"
+             " converges for tau in {" + ", ".join(f"{t:g}" for t in conv) + "}"
+             + (" and does not for tau in {" + ", ".join(f"{t:g}" for t in div) + "}"
+                if div else "") + ". The printed claim t0 = 0 holds only for tau >= "
+             + (f"{tau_star:g}" if tau_star is not None else "(none on the grid)")
+             + " (table above). Where the law fails, the event fires at a smaller mu(t0); the"
+             " predictor input right after t0 (about |K e^{AD} X|) leaves the quantizer's range"
+             " M mu, q2 saturates and the loop is lost: the printed Mbar = 0.6 does not keep the"
+             " state inside the range, which the theorem's (much smaller) Mbar is meant to do.")
     L.append("- Fig. 3 (mu = 0.1): the quantizer saturates (range M mu = 0.2 < |X0|) and the"
              " state grows without bound, as the paper says.")
     L.append("- Fig. 4 (mu = 100): bounded, no convergence (quantization error Delta mu = 2:"
              " the input is 0 near the origin), as the paper says.")
     if th is not None:
-        L.append("- With the theorem's constants (see the table) the event threshold"
-                 f" M Mbar - Delta = {_g(th['M'] * th['Mbar'] - th['Delta'])} and Omega ="
-                 f" {_g(th['Omega'])}: see fig2_theorem_tau1 for what the law does then.")
+        rhs = th["M"] * th["Mbar"] - th["Delta"]
+        msg = (f"- With the theorem's constants: M Mbar - Delta_P = {_g(rhs)}"
+               f" and Omega = {_g(th['Omega'])}.")
+        if rhs < 0:
+            msg += (" The right side of event first_time_t0 is negative, so the event can never"
+                    " hold: U = 0 forever, mu keeps zooming out and the open loop diverges"
+                    " (fig2_theorem_tau1). The theorem does not cover this example"
+                    " (condition conditionMDelta fails; `certify check` says not certified).")
+        if not th["Omega"] < 1:
+            msg += " Omega >= 1: there is no zoom-in contraction (T is meaningless)."
+        L.append(msg)
+    L.append("- The Delta of event first_time_t0 is the P1 constant of the pair (X, u): the"
+             " printed M/100 for the as-printed runs, Delta_P = (sqrt(n) + 1) step/2 from the"
+             " theorem; the quantizer always rounds with the step M/100.")
     L.append("- `printed` constants: " + ", ".join(f"{k} = {_g(v)}" for k, v in pr.items()
                                                   if k != "source"))
     return "\n".join(L) + "\n"

@@ -125,6 +125,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     maxsw = 8
     if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
         maxsw += int(max(horizon / zpar[p, 3] + horizon / zpar[p, 5] for p in range(len(fps))))
+        # (T = inf, no zoom in, adds nothing)
     out = {
         "rec_X": np.zeros((nb, R, n)), "rec_U": np.zeros((nb, R)), "rec_mu": np.zeros((nb, R)),
         "rec_norm": np.zeros((nb, R)), "rec_w": np.full((nb, R), np.nan),
