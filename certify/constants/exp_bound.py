@@ -537,6 +537,121 @@ def _run_sweep(sw: _Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
     return _Outcome(samples, B, tail_ok, _up(tv), lowers, stuck)
 
 
+# ---------------------------------------------------------------- oscillatory case: a loose bound
+
+
+def _poly_at(p: fmpq_poly, F: fmpq_mat) -> fmpq_mat:
+    n = F.nrows()
+    Q = fmpq_mat(n, n)
+    for c in reversed(p.coeffs()):
+        Q = Q * F + _ident(n) * c
+    return Q
+
+
+def _nullspace(M: fmpq_mat) -> list[list[fmpq]]:
+    """An exact basis of {x : M x = 0} from the reduced row echelon form."""
+    R, rank = M.rref()
+    cols = M.ncols()
+    pivots: list[int] = []
+    for i in range(rank):
+        pivots.append(next(j for j in range(cols) if R[i, j] != 0))
+    basis = []
+    for f in (j for j in range(cols) if j not in pivots):
+        v = [fmpq(0)] * cols
+        v[f] = fmpq(1)
+        for i, pj in enumerate(pivots):
+            v[pj] = -R[i, f]
+        basis.append(v)
+    return basis
+
+
+def _columns(X: fmpq_mat) -> list[int]:
+    R, rank = X.rref()
+    return [next(j for j in range(X.ncols()) if R[i, j] != 0) for i in range(rank)]
+
+
+def _oscillatory_bound(F: fmpq_mat) -> tuple[Fraction, dict[str, object]] | None:
+    """sup_t |e^{Ft}| <= sqrt(c_hi/c_lo) from a rational P > 0 with F^T P + P F <= 0 (loose).
+
+    With the exact spectral splitting W^{-1} F W = diag(Acc, Ass) (Acc: the imaginary-axis
+    eigenvalues, semisimple; Ass Hurwitz), P = W^{-T} diag(Pcc, Pss) W^{-1} where
+    Acc^T Pcc + Pcc Acc = 0 exactly and Ass^T Pss + Pss Ass < 0.
+    """
+    n = F.nrows()
+    m = F.minpoly()
+    x = fmpq_poly([0, 1])
+    k = 0
+    while _q(m.coeffs()[k]) == 0:
+        k += 1
+    m1 = m
+    for _ in range(k):
+        m1 = m1 // x
+    h = m1.gcd(fmpq_poly([c * (-1) ** i for i, c in enumerate(m1.coeffs())]))
+    center, rest = h * x**k, m1 // h
+    g, _, b = center.xgcd(rest)
+    Pc = _poly_at(b, F) * _poly_at(rest, F) * (1 / g.coeffs()[0])
+    Ps = _ident(n) - Pc
+    cc, cs = _columns(Pc), _columns(Ps)
+    c = len(cc)
+    if c + len(cs) != n:
+        return None
+    W = fmpq_mat(n, n, [(Pc[i, cc[j]] if j < c else Ps[i, cs[j - c]])
+                        for i in range(n) for j in range(n)])
+    Winv = W.inv()
+    Ab = Winv * F * W
+    Acc = fmpq_mat(c, c, [Ab[i, j] for i in range(c) for j in range(c)])
+    Ass = fmpq_mat(n - c, n - c, [Ab[i, j] for i in range(c, n) for j in range(c, n)])
+    # the symmetric Pcc with Acc^T Pcc + Pcc Acc = 0: an exact rational subspace
+    idx = [(i, j) for i in range(c) for j in range(i, c)]
+    L = fmpq_mat(c * c, len(idx))
+    for col, (i, j) in enumerate(idx):
+        E = fmpq_mat(c, c)
+        E[i, j] = E[j, i] = 1
+        Z = Acc.transpose() * E + E * Acc
+        for r in range(c * c):
+            L[r, col] = Z[r // c, r % c]
+    basis = _nullspace(L)
+    lam, V = np.linalg.eig(_float(Acc))
+    Vi = np.linalg.inv(V)
+    P0 = np.real(Vi.conj().T @ Vi)
+    Nf = np.array([[float(_q(v[r])) for v in basis] for r in range(len(idx))])
+    target = np.array([P0[i, j] for i, j in idx])
+    coef, *_ = np.linalg.lstsq(Nf, target, rcond=None)
+    vec = [sum((fmpq(*_dyadic(float(a), 40).as_integer_ratio()) * v[r]
+                for a, v in zip(coef, basis, strict=True)), fmpq(0)) for r in range(len(idx))]
+    Pcc = fmpq_mat(c, c)
+    for (i, j), val in zip(idx, vec, strict=True):
+        Pcc[i, j] = Pcc[j, i] = val
+    blocks = [Pcc]
+    if n > c:
+        Pf = scipy.linalg.solve_continuous_lyapunov(_float(Ass).T, -np.eye(n - c))
+        Pss = fmpq_mat(n - c, n - c, [fmpq(*_dyadic(float(v), 40).as_integer_ratio())
+                                      for v in ((Pf + Pf.T) / 2).ravel()])
+        if not _prove_pd(arb_mat(-(Ass.transpose() * Pss + Pss * Ass))):
+            return None
+        blocks.append(Pss)
+    D = fmpq_mat(n, n)
+    off = 0
+    for Bk in blocks:
+        if not _prove_pd(arb_mat(Bk)):
+            return None
+        for i in range(Bk.nrows()):
+            for j in range(Bk.nrows()):
+                D[off + i, off + j] = Bk[i, j]
+        off += Bk.nrows()
+    P = Winv.transpose() * D * Winv
+    ev = np.linalg.eigvalsh(_float(P))
+    c_lo, c_hi = _dyadic(float(ev[0]) * (1 - 1e-9), 80), _dyadic(float(ev[-1]) * (1 + 1e-9), 80)
+    lo, hi = fmpq(c_lo.numerator, c_lo.denominator), fmpq(c_hi.numerator, c_hi.denominator)
+    if not (c_lo > 0 and _prove_pd(arb_mat(P - _ident(n) * lo))
+            and _prove_pd(arb_mat(_ident(n) * hi - P))):
+        return None
+    bound = _up((ball(c_hi) / ball(c_lo)).sqrt())
+    return bound, {"W": _mat_str(W), "Pcc": _mat_str(Pcc),
+                   "Pss": _mat_str(blocks[1]) if n > c else None,
+                   "c_lo": str(c_lo), "c_hi": str(c_hi), "bound": str(bound)}
+
+
 # ---------------------------------------------------------------- public API
 
 
@@ -600,6 +715,16 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
         tail = None if spec.projector is None else _prove_tail(F, spec.projector, rel_tol / 64)
         if tail is None:
             best = max(lowers, key=lambda low: low.value)
+            osc = _oscillatory_bound(F) if spec.oscillatory else None
+            if osc is not None:
+                kind = ExpSupKind.UNRESOLVED
+                why = (f"not within {float(rel_tol):.0e} because {spec.reason}; the upper bound "
+                       "sqrt(c_hi/c_lo) of a Lyapunov matrix with F^T P + P F <= 0 is loose")
+                if osc[0] <= best.value * (1 + rel_tol):  # e.g. F skew-symmetric: S = 1
+                    kind, why = ExpSupKind.ATTAINED, f"{spec.reason}; the Lyapunov bound is tight"
+                ev = _evidence(kind, sigma, None, None, best, why)
+                ev["oscillatory"] = osc[1]
+                return ExpSup(best.value, max(osc[0], best.value), kind, why, best.t, ev)
             why = (f"not within {float(rel_tol):.0e} because " + (spec.reason if spec.oscillatory
                    else "no Lyapunov certificate for the tail was found") + "; no upper bound")
             return ExpSup(best.value, None, ExpSupKind.UNRESOLVED, why, best.t,

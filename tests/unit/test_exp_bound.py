@@ -203,14 +203,38 @@ def test_plus_minus_pair_is_unbounded() -> None:
     assert sup.kind is ExpSupKind.UNBOUNDED
 
 
-def test_oscillatory_is_unresolved_not_false() -> None:
+def test_oscillatory_is_unresolved_with_a_valid_loose_bound() -> None:
+    # rotation block + decaying mode: e^{Ft} = diag(rotation(t), e^{-t}), S = 1 exactly
     Acl = _q([[0, 1, 0], [-1, 0, 0], [0, 0, -1]])
     sup = enclose_exp_sup(Acl, Fraction(0))
     assert sup.kind is ExpSupKind.UNRESOLVED
     assert "not within 1e-07 because" in sup.reason
-    assert sup.lower >= 1
-    assert prove_exp_bound(Acl, Fraction(0), Fraction(2)).truth is Truth.UNKNOWN
+    assert sup.lower == 1
+    assert sup.upper is not None and 1 <= sup.upper < 2  # valid, loose
+    assert prove_exp_bound(Acl, Fraction(0), Fraction(2)).truth is Truth.TRUE
     assert prove_exp_bound(Acl, Fraction(0), Fraction(1, 2)).truth is Truth.FALSE
+
+
+@pytest.mark.parametrize(
+    "A",
+    [
+        [[0, 4, 0], [-1, 0, 0], [1, 2, -1]],  # non-normal rotation coupled to a decaying mode
+        [[0, 1, 1], [-1, 0, 2], [0, 0, -1]],
+        [[0, 1, 0, 0], [-1, 0, 0, 0], [0, 0, 0, 2], [0, 0, -2, 0]],  # two frequencies
+        [[0, 1, 0], [-1, 0, 0], [0, 0, 0]],  # rotation and a zero eigenvalue
+    ],
+)
+def test_oscillatory_upper_bounds_a_dense_mpmath_scan(A: list[list[int]]) -> None:
+    Acl = _q(A)
+    sup = enclose_exp_sup(Acl, Fraction(0))
+    assert sup.kind in (ExpSupKind.UNRESOLVED, ExpSupKind.ATTAINED) and sup.upper is not None
+    # |e^{Ft}| is almost periodic: a scan over [0, 30] is a lower estimate of S (not a proof);
+    # the certified upper bound must dominate it and the certified lower bound must not
+    with mpmath.workdps(20):
+        Fm = mpmath.matrix(A)
+        scan = max(_mp_norm(mpmath.expm(Fm * (mpmath.mpf(k) / 4))) for k in range(121))
+    assert Fraction(mpmath.nstr(scan, 15, min_fixed=-30, max_fixed=30)) <= sup.upper
+    assert sup.lower >= 1
 
 
 def test_semisimple_zero_with_finite_maximum_above_limit() -> None:
@@ -224,6 +248,13 @@ def test_semisimple_zero_with_finite_maximum_above_limit() -> None:
     assert sup.upper is not None
     assert sup.lower <= R * (1 + Fraction(1, 10**30)) and sup.upper >= R
     assert sup.upper / R - 1 < Fraction(1, 10**6)
+
+
+def test_skew_symmetric_F_is_tight_at_one() -> None:
+    # e^{Ft} orthogonal for all t: S = 1, and the Lyapunov bound (P = I) is tight
+    sup = enclose_exp_sup(_q([[0, 2], [-2, 0]]), Fraction(0))
+    assert sup.kind is ExpSupKind.ATTAINED and sup.lower == 1
+    assert sup.upper is not None and sup.upper - 1 < Fraction(1, 10**7)
 
 
 def test_bad_shape_rejected() -> None:
