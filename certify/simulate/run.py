@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import enum
 import math
+import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -93,12 +94,14 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
              mu0: Sequence[float] = (), tau: Sequence[float] = (),
              event_rhs: Sequence[float] = (), mu: float | None = None,
              scheme: Scheme = Scheme.CHARACTERISTICS, dt: float | None = None,
-             samples: int = 2000, want_w: bool = True) -> Trajectories:
+             samples: int = 2000, want_w: bool = True,
+             progress: bool = False) -> Trajectories:
     """Simulate ``len(X0)`` trajectories for ``horizon`` time units.
 
     ``u0_nodes[b]`` are u0 at x_i = i D/N, i = 0..N.  Characteristics: dt = dx = D/N.
     Lax-Friedrichs: dx = D/N and ``dt`` (<= dx, CFL) given.  ``samples`` bounds the number of
-    recorded times; the maxima and the event use every grid time.
+    recorded times; the maxima and the event use every grid time.  ``progress``: a tqdm bar on
+    stderr over chunks of trajectories (a single trajectory is one compiled call of a few ms).
     """
     if len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1:
         raise ValueError("one batch holds plants of the same n and D")
@@ -136,23 +139,37 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     X0c = np.ascontiguousarray(X0, dtype=np.float64)
     U0c = np.ascontiguousarray(u0_nodes, dtype=np.float64)
     tk = time.perf_counter()
-    if scheme is Scheme.CHARACTERISTICS:
-        from certify.simulate.kernel import run_characteristics, run_characteristics_serial
-        kern = run_characteristics if nb > 1 else run_characteristics_serial
-        kern(int(law), steps, rec_every, dx, mats["Phi"], mats["Gam0"],
-                            mats["Gam1"], mats["E"], mats["G"], mats["B"], mats["K"],
-                            mats["KeAD"], qpar, zpar, po, X0c, U0c, out["rec_X"], out["rec_U"],
-                            out["rec_mu"], out["rec_norm"], out["rec_w"], out["t0"],
-                            out["norm_max"], out["sw_t"], out["sw_mu"], out["sw_n"],
-                            out["X_end"], out["u_end"], want_w)
-    else:
-        from certify.simulate.lax_friedrichs import run_lax_friedrichs
-        run_lax_friedrichs(int(law), steps, rec_every, dx, step_dt, mats["Phi"], mats["Gam0"],
-                           mats["Gam1"], mats["G"], mats["B"], mats["K"], mats["KeAD"], qpar,
-                           zpar, po, X0c, U0c, out["rec_X"], out["rec_U"], out["rec_mu"],
-                           out["rec_norm"],
-                           out["t0"], out["norm_max"], out["sw_t"], out["sw_mu"], out["sw_n"],
-                           out["X_end"], out["u_end"])
+    # chunks of trajectories only to drive a progress bar; one call otherwise
+    nchunks = min(nb, 20) if progress and nb > 1 else 1
+    bounds = np.linspace(0, nb, nchunks + 1).astype(np.int64)
+    bar = None
+    if nchunks > 1:
+        from tqdm import tqdm
+
+        bar = tqdm(total=nb, unit="traj", file=sys.stderr, leave=False)
+    for c in range(nchunks):
+        lo, hi = int(bounds[c]), int(bounds[c + 1])
+        o = {k: v[lo:hi] for k, v in out.items()}
+        if scheme is Scheme.CHARACTERISTICS:
+            from certify.simulate.kernel import run_characteristics, run_characteristics_serial
+            kern = run_characteristics if hi - lo > 1 else run_characteristics_serial
+            kern(int(law), steps, rec_every, dx, mats["Phi"], mats["Gam0"], mats["Gam1"],
+                 mats["E"], mats["G"], mats["B"], mats["K"], mats["KeAD"], qpar, zpar,
+                 po[lo:hi], X0c[lo:hi], U0c[lo:hi], o["rec_X"], o["rec_U"], o["rec_mu"],
+                 o["rec_norm"], o["rec_w"], o["t0"], o["norm_max"], o["sw_t"], o["sw_mu"],
+                 o["sw_n"], o["X_end"], o["u_end"], want_w)
+        else:
+            from certify.simulate.lax_friedrichs import run_lax_friedrichs
+            run_lax_friedrichs(int(law), steps, rec_every, dx, step_dt, mats["Phi"],
+                               mats["Gam0"], mats["Gam1"], mats["G"], mats["B"], mats["K"],
+                               mats["KeAD"], qpar, zpar, po[lo:hi], X0c[lo:hi], U0c[lo:hi],
+                               o["rec_X"], o["rec_U"], o["rec_mu"], o["rec_norm"], o["t0"],
+                               o["norm_max"], o["sw_t"], o["sw_mu"], o["sw_n"], o["X_end"],
+                               o["u_end"])
+        if bar is not None:
+            bar.update(hi - lo)
+    if bar is not None:
+        bar.close()
     tk = time.perf_counter() - tk
     t0 = np.where(out["t0"] < 0, np.nan, out["t0"])
     sw_n = out["sw_n"]

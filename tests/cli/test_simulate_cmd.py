@@ -23,7 +23,7 @@ def _json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict:
 def test_json_summary_switched_as_printed(capsys: pytest.CaptureFixture[str]) -> None:
     d = _json(capsys, ["simulate", PAPER, "--as-printed", "--horizon", "5", "--N", "50",
                        "--format", "json"])
-    assert FIELDS <= d.keys()
+    assert d.keys() >= FIELDS
     assert d["law"] == "switched-state"
     assert d["t0"] == 0.0  # tau = 1 in the example: mu(0) = 2 e^{2|A|} catches (X0, u0)
     assert d["switch_times"] == [2.0, 4.0]
@@ -78,3 +78,16 @@ def test_lax_friedrichs_option(capsys: pytest.CaptureFixture[str]) -> None:
     assert d["scheme"] == "lax-friedrichs" and d["N"] == 50 and d["dt"] == pytest.approx(0.01)
     assert main(["simulate", PAPER, "--scheme", "lax-friedrichs", "--N", "1000",
                  "--as-printed"]) == 2  # dt = 0.01 > dx = 0.001 violates CFL
+
+
+def test_theorem_constants_or_clear_refusal(capsys: pytest.CaptureFixture[str]) -> None:
+    # without --as-printed the constants come from certify check; for the paper's example
+    # some are meaningless (Omega < 1 is not proved), which must be one clear stderr line
+    rc = main(["simulate", PAPER, "--horizon", "1", "--N", "20", "--format", "json"])
+    cap = capsys.readouterr()
+    if rc == 0:
+        assert json.loads(cap.out)["constants_source"] == "theorem"
+    else:
+        assert rc == 2
+        assert cap.err.count("\n") == 1 and "--as-printed" in cap.err
+        assert "Traceback" not in cap.err
