@@ -20,27 +20,36 @@ from fractions import Fraction
 from . import rational as R
 from .exact import Mat, eye, fro2, is_psd, lin, matmul, tr
 
-K_BITS = 128  # dyadic granularity of matrix midpoints
-Enc = tuple[Mat, Fraction]
-
-
-def _round(m: Mat) -> Enc:
-    n = len(m)
-    s = 1 << K_BITS
-    mid = [[Fraction(x.numerator * s // x.denominator, s) for x in r] for r in m]
-    return mid, Fraction(n * len(m[0]), s)
+K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
+ONE = 1 << K_BITS
+IMat = list[list[int]]
+Enc = tuple[IMat, int]
 
 
 def _norm(m: Mat) -> Fraction:
-    """An upper bound of the 2-norm: min(Frobenius, sqrt(|m|_1 |m|_inf))."""
+    """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf))."""
     r = max(sum(abs(x) for x in row) for row in m)
     c = max(sum(abs(x) for x in col) for col in zip(*m, strict=True))
     return R.sqrt_up(min(fro2(m), r * c))
 
 
+def _inorm(m: IMat) -> int:
+    """The same bound for an integer matrix, rounded up to an integer."""
+    f = sum(x * x for r in m for x in r)
+    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c) for c in zip(*m))
+    return math.isqrt(min(f, rc)) + 1
+
+
+def _imul(a: IMat, b: IMat) -> IMat:
+    bt = list(zip(*b, strict=True))
+    return [[sum(x * y for x, y in zip(r, c, strict=True)) for c in bt] for r in a]
+
+
 def _mul(a: Enc, b: Enc) -> Enc:
-    mid, err = _round(matmul(a[0], b[0]))
-    return mid, R.rup(_norm(a[0]) * b[1] + a[1] * _norm(b[0]) + a[1] * b[1] + err)
+    """Product of enclosures; flooring each entry costs < 1 ulp, so < n ulps in 2-norm."""
+    (A, ra), (B, rb) = a, b
+    C = [[x >> K_BITS for x in r] for r in _imul(A, B)]
+    return C, -(-(_inorm(A) * rb + ra * _inorm(B) + ra * rb) // ONE) + len(A)
 
 
 def step(G: Mat, h: Fraction) -> Enc:
@@ -53,26 +62,24 @@ def step(G: Mat, h: Fraction) -> Enc:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
     term, total = eye(n), eye(n)
     fact, j, rem = 1, 0, Fraction(1)
-    while rem * (1 << K_BITS) > 1:
+    while rem * ONE > 1:
         j += 1
         fact *= j
-        term = _round(matmul(term, gh))[0]
+        term = [[Fraction(math.floor(x * ONE), ONE) for x in r] for r in matmul(term, gh)]
         total = lin(total, term, Fraction(1, fact))
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
-    mid, err = _round(total)
-    # rounded term j is off by <= j n 2^-K (2-norm, g <= 1), and sum_j j / j! = e < 3
-    return mid, R.rup(rem + err + Fraction(3 * n, 1 << K_BITS))
+    # rounded term j is off by <= j n 2^-K (2-norm, g <= 1), sum_j j / j! = e < 3; final floor n
+    return [[math.floor(x * ONE) for x in r] for r in total], math.ceil(rem * ONE) + 4 * n
 
 
 def expm(G: Mat, t: Fraction) -> Enc:
     """Enclosure of e^{Gt}, t >= 0, by scaling and squaring."""
     n = len(G)
-    if t == 0:
-        return eye(n), Fraction(0)
     j = 0
     while _norm(G) * t / (1 << j) > Fraction(1, 2):
         j += 1
-    e = step(G, t / (1 << j))
+    e = step(G, t / (1 << j)) if t else ([[ONE * int(i == k) for k in range(n)]
+                                          for i in range(n)], 0)
     for _ in range(j):
         e = _mul(e, e)
     return e
@@ -80,27 +87,14 @@ def expm(G: Mat, t: Fraction) -> Enc:
 
 def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = True) -> bool:
     """True when |e^{Gt} v| > M |v| (strict) or >= M |v| is proved."""
-    mid, rad = expm(G, t)
-    ev = matmul(mid, [[x] for x in v])
+    Em, rad = expm(G, t)
+    ev = fro2(matmul([[Fraction(x) for x in r] for r in Em], [[x] for x in v])) / (ONE * ONE)
     nv2 = sum((x * x for x in v), Fraction(0))
-    if nv2 == 0:
+    lo = R.isqrt_iv(R.iv(ev))[0] - Fraction(rad, ONE) * R.sqrt_up(nv2) if rad else None
+    if nv2 == 0 or (lo is not None and lo <= 0):
         return False
-    if rad == 0 and M >= 0:  # t = 0: exact
-        return fro2(ev) > M * M * nv2 if strict else fro2(ev) >= M * M * nv2
-    lo = R.isqrt_iv(R.iv(fro2(ev)))[0] - rad * R.sqrt_up(nv2)
-    return lo > 0 and (lo * lo > M * M * nv2 if strict else lo * lo >= M * M * nv2)
-
-
-def _inorm(m: list[list[int]]) -> int:
-    """Upper bound of the 2-norm of an integer matrix: isqrt(min(Frobenius^2, |m|_1 |m|_inf))+1."""
-    f = sum(x * x for r in m for x in r)
-    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c) for c in zip(*m))
-    return math.isqrt(min(f, rc)) + 1
-
-
-def _imul(a: list[list[int]], b: list[list[int]]) -> list[list[int]]:
-    bt = list(zip(*b, strict=True))
-    return [[sum(x * y for x, y in zip(r, c, strict=True)) for c in bt] for r in a]
+    lo2 = ev if lo is None else lo * lo  # t = 0: exact
+    return lo2 > M * M * nv2 if strict else lo2 >= M * M * nv2
 
 
 def _psd_int(m: list[list[int]]) -> bool:
@@ -170,7 +164,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     )
     if not all(checks):
         return False
-    one = 1 << K_BITS
+    one = ONE
     kappa = _up64(R.sqrt_up(c_hi / c_lo))
     Gi, dG = _scaled(G)
     Ps, dP = _scaled(Pi)
@@ -182,12 +176,9 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
         if h <= 0 or count < 0:
             return False
         try:
-            smid, srad_q = step(G, h)
+            S = step(G, h)
         except ValueError:
             return False
-        Sm = [[int(x * one) for x in r] for r in smid]  # exact: smid is dyadic over 2^K
-        srad = math.ceil(srad_q * one)
-        nS = _inorm(Sm)
         egh = _up64(R.exp_pt(g * h)[1])
         hn, hd = h.numerator, h.denominator
         for _ in range(count):
@@ -212,8 +203,6 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
                    for j in range(n)] for i in range(n)]
             if not (_psd_int(l0) and _psd_int(l1)):
                 return False
-            # E <- E S, rounding down: entry errors < 1 ulp, 2-norm < n ulps
-            Em = [[x >> K_BITS for x in row] for row in _imul(Em, Sm)]
-            rad = -(-(nE * srad + rad * nS + rad * srad) // one) + n
+            Em, rad = _mul((Em, rad), S)
     dif = [[Em[i][j] * dP - Pis[i][j] for j in range(n)] for i in range(n)]
     return pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M

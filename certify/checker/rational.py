@@ -39,35 +39,7 @@ def rup(q: Fraction) -> Fraction:
 
 
 def iv(q: Fraction | int) -> Iv:
-    f = Fraction(q)
-    return (f, f)
-
-
-def add(a: Iv, b: Iv) -> Iv:
-    return (rdn(a[0] + b[0]), rup(a[1] + b[1]))
-
-
-def sub(a: Iv, b: Iv) -> Iv:
-    return (rdn(a[0] - b[1]), rup(a[1] - b[0]))
-
-
-def mul(a: Iv, b: Iv) -> Iv:
-    p = (a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1])
-    return (rdn(min(p)), rup(max(p)))
-
-
-def div(a: Iv, b: Iv) -> Iv:
-    if b[0] <= 0 <= b[1]:
-        raise ZeroDivisionError("interval division by an interval containing 0")
-    return mul(a, (rdn(1 / b[1]), rup(1 / b[0])))
-
-
-def imax(*xs: Iv) -> Iv:
-    return (max(x[0] for x in xs), max(x[1] for x in xs))
-
-
-def imin(*xs: Iv) -> Iv:
-    return (min(x[0] for x in xs), min(x[1] for x in xs))
+    return (Fraction(q), Fraction(q))
 
 
 def _sqrt_dn(q: Fraction) -> Fraction:
@@ -132,13 +104,9 @@ def exp_pt(x: Fraction) -> Iv:
     while x > Fraction(1, 2) * (1 << j):
         j += 1
     r = _exp_small(x / (1 << j))
-    for _ in range(j):
-        r = mul(r, r)
+    for _ in range(j):  # squaring a positive interval
+        r = (rdn(r[0] * r[0]), rup(r[1] * r[1]))
     return r
-
-
-def exp_iv(a: Iv) -> Iv:
-    return (exp_pt(a[0])[0], exp_pt(a[1])[1])
 
 
 def _atanh2(z: Fraction) -> Iv:
@@ -175,63 +143,54 @@ def log_pt(y: Fraction) -> Iv:
     while m < 1:
         m, k = m * 2, k - 1
     r = _atanh2((m - 1) / (m + 1)) if m != 1 else iv(0)
-    return add(r, mul(iv(k), _LN2))
-
-
-def log_iv(a: Iv) -> Iv:
-    return (log_pt(a[0])[0], log_pt(a[1])[1])
-
-
-def pow_iv(a: Iv, b: Iv) -> Iv:
-    """a^b = exp(b log a) for a > 0."""
-    return exp_iv(mul(b, log_iv(a)))
+    lo, hi = (k * _LN2[0], k * _LN2[1]) if k >= 0 else (k * _LN2[1], k * _LN2[0])
+    return (rdn(r[0] + lo), rup(r[1] + hi))
 
 
 class I:  # noqa: E742 - the interval type reads best as a single letter in the formulas
-    """An interval with operators, so the theorem's formulas read as in the paper."""
+    """An interval [lo, hi] with outward-rounded operators, so formulas read as in the paper."""
 
     __slots__ = ("v",)
 
     def __init__(self, lo: Fraction | int, hi: Fraction | int | None = None) -> None:
         self.v: Iv = (Fraction(lo), Fraction(lo if hi is None else hi))
 
-    @staticmethod
-    def of(v: Iv) -> I:
-        return I(v[0], v[1])
-
     def __add__(self, o: I) -> I:
-        return I.of(add(self.v, o.v))
+        return I(rdn(self.v[0] + o.v[0]), rup(self.v[1] + o.v[1]))
 
     def __sub__(self, o: I) -> I:
-        return I.of(sub(self.v, o.v))
+        return I(rdn(self.v[0] - o.v[1]), rup(self.v[1] - o.v[0]))
 
     def __mul__(self, o: I) -> I:
-        return I.of(mul(self.v, o.v))
+        p = [x * y for x in self.v for y in o.v]
+        return I(rdn(min(p)), rup(max(p)))
 
     def __truediv__(self, o: I) -> I:
-        return I.of(div(self.v, o.v))
+        if o.v[0] <= 0 <= o.v[1]:
+            raise ZeroDivisionError("interval division by an interval containing 0")
+        return self * I(rdn(1 / o.v[1]), rup(1 / o.v[0]))
 
     def __neg__(self) -> I:
         return I(-self.v[1], -self.v[0])
 
 
 def exp(a: I) -> I:
-    return I.of(exp_iv(a.v))
+    return I(exp_pt(a.v[0])[0], exp_pt(a.v[1])[1])
 
 
 def log(a: I) -> I:
     if a.v[0] <= 0:
         raise ValueError("log of an interval reaching 0 or below")
-    return I.of(log_iv(a.v))
+    return I(log_pt(a.v[0])[0], log_pt(a.v[1])[1])
 
 
 def sqrt(a: I) -> I:
-    return I.of(isqrt_iv(a.v))
+    return I(*isqrt_iv(a.v))
 
 
 def bmax(a: I, b: I) -> I:
-    return I.of(imax(a.v, b.v))
+    return I(max(a.v[0], b.v[0]), max(a.v[1], b.v[1]))
 
 
 def bmin(a: I, b: I) -> I:
-    return I.of(imin(a.v, b.v))
+    return I(min(a.v[0], b.v[0]), min(a.v[1], b.v[1]))

@@ -1,0 +1,51 @@
+"""eq. (expABK) in the checker: refutations, proofs, and evidence that must fail."""
+
+from __future__ import annotations
+
+from fractions import Fraction as F
+
+from certify.checker.expbound import ONE, expm, proved, refuted
+
+# the paper's A+BK + sigma I with sigma = 1: e^{Gt} = Pi + e^{-t}(I - Pi), sup |e^{Gt}| = sqrt 2
+G = [[F(0), F(1)], [F(0), F(-1)]]
+PI = [[F(1), F(1)], [F(0), F(0)]]
+EV = {"Pi": PI, "pi_norm": F(14142135623730951, 10**16), "P": [[F(1), F(0)], [F(0), F(1)]],
+      "c_lo": F(1), "c_hi": F(1)}
+
+
+def test_refutation_at_t0_and_far_out() -> None:
+    assert refuted(G, F(1, 2), F(0), [F(1), F(0)])  # the paper's M_sigma = 0.5 fails at t = 0
+    assert not refuted(G, F(1), F(0), [F(1), F(0)])  # |I e1| = 1 is not > 1 ...
+    assert refuted(G, F(1), F(0), [F(1), F(0)], strict=False)  # ... but is >= 1
+    assert refuted(G, F(14142, 10000), F(20), [F(1), F(1)])
+    assert not refuted(G, F(14143, 10000), F(20), [F(1), F(1)])
+
+
+def test_expm_encloses_the_closed_form() -> None:
+    mid, rad = expm(G, F(3))  # integers over 2^K
+    # e^{G 3} = [[1, 1 - e^-3], [0, e^-3]]
+    e3 = 0.049787068367863944
+    assert abs(mid[1][1] / ONE - e3) < 1e-15 and abs(mid[0][1] / ONE - (1 - e3)) < 1e-15
+    assert 0 <= rad < ONE // 10**30
+
+
+def test_proofs() -> None:
+    assert proved(G, F(2), {**EV, "segments": [(F(1, 8), 200)]})
+    assert proved(G, F(15, 10), {**EV, "segments": [(F(1, 16), 400)]})
+    assert proved(G, F(1415, 1000), {**EV, "segments": [(F(1, 64), 2000)]})
+
+
+def test_false_claims_are_never_proved() -> None:
+    for segs in ([(F(1, 64), 4000)], [(F(1, 1024), 3000)], [(F(1, 2), 60)]):
+        assert not proved(G, F(1414, 1000), {**EV, "segments": segs})  # below sqrt 2
+    assert not proved(G, F(99, 100), {**EV, "segments": [(F(1, 64), 100)]})  # below |I| = 1
+
+
+def test_bad_evidence_is_refused() -> None:
+    segs = [(F(1, 8), 200)]
+    assert not proved(G, F(2), {**EV, "segments": segs, "P": [[F(1), F(2)], [F(2), F(1)]]})
+    assert not proved(G, F(2), {**EV, "segments": segs, "c_lo": F(2)})  # P - 2I not PSD
+    assert not proved(G, F(2), {**EV, "segments": segs, "pi_norm": F(14, 10)})  # < |Pi|
+    assert not proved(G, F(2), {**EV, "segments": segs, "Pi": [[F(1), F(0)], [F(0), F(0)]]})
+    assert not proved(G, F(2), {**EV, "segments": [(F(4), 10)]})  # step too long for Taylor
+    assert not proved(G, F(2), {**EV, "segments": [(F(1, 8), 3)]})  # ends before the tail
