@@ -30,7 +30,7 @@ from flint import arb, arb_mat, ctx, fmpq, fmpq_mat, fmpq_poly
 from numpy.typing import NDArray
 
 from certify.numeric.balls import ball, decimal_down, decimal_up, le, lower_q, upper_q
-from certify.numeric.norms import enclose_norm2, upper_norm2
+from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
 from certify.spec.plant import Matrix
 
@@ -208,6 +208,8 @@ def _estimate(Ff: FloatMat) -> tuple[float, float]:
     nu = max(float(np.linalg.norm(Ff, 2)), 1e-300)
     if float(np.max(ev.real)) > 1e-9 * max(1.0, nu):
         return math.inf, math.inf
+    if float(np.max(np.linalg.eigvalsh((Ff + Ff.T) / 2))) <= 0.0:
+        return 1.0, 0.0  # log-norm <= 0: |e^{Ft}| is non-increasing, the sup is 1 at t = 0
     stable = ev.real[ev.real < -1e-9 * max(1.0, nu)]
     decay = float(-np.max(stable)) if stable.size else 1.0
     horizon = 40.0 / decay + 4.0 / nu
@@ -238,7 +240,7 @@ def _estimate(Ff: FloatMat) -> tuple[float, float]:
     g = (math.sqrt(5) - 1) / 2
     a, b = hi - g * (hi - lo), lo + g * (hi - lo)
     fa, fb = f(a), f(b)
-    for _ in range(45):  # interval 0.618^45 ~ 4e-10 of 2h: the value is flat to ~1e-19
+    for _ in range(32):  # interval 0.618^32 ~ 2e-7 of 2h: the value is flat to ~1e-14
         if fa > fb:
             hi, b, fb = b, a, fa
             a = hi - g * (hi - lo)
@@ -424,6 +426,7 @@ class _Sample:
     g: Fraction  # recorded bound >= |e^{Ft}|_2
     how: str  # which norm bound suffices: "frobenius", "holder" or "spectral"
     d: Fraction  # recorded bound >= |F^2 e^{Ft}|_2 (Frobenius)
+    fro: arb  # >= |Gm|_F
 
 
 @dataclass
@@ -439,34 +442,43 @@ class _Sweep:
     prec: int
     cache: dict[int, tuple[arb_mat, arb, arb]]
     tight: bool  # refined eigenvectors in the spectral bound (needed below ~1e-11)
+    anchor: arb  # recompute e^{Ft} directly once the propagated error eps exceeds this
 
-    def sample(self, t: Fraction, Gm: arb_mat, eps: arb, tight: bool) -> _Sample:
-        if tight:
-            g = _up(arb(enclose_norm2(Gm, tight=self.tight).upper()) + eps, self.infl)
-            how = "spectral"
-        else:
-            fro, hol = _frob_up(Gm), _holder_up(Gm)
-            how = "frobenius" if fro < hol else "holder"
-            g = _up(fro.min(hol) + eps, self.infl)
+    def sample(self, t: Fraction, Gm: arb_mat, eps: arb) -> _Sample:
+        """The cheapest bounds first: g from the Frobenius norm (see :meth:`tighten`)."""
+        fro = _frob_up(Gm)
+        g = _up(fro + eps, self.infl)
         d = _up(_frob_up(self.F2a * Gm) + self.norm_f2 * eps, Fraction(1, 1000))
-        return _Sample(t, Gm, eps, g, how, d)
+        return _Sample(t, Gm, eps, g, "frobenius", d, fro)
+
+    def tighten(self, s: _Sample, spectral: bool = False) -> _Sample:
+        """One rung up the ladder Frobenius -> Hölder -> spectral (or straight to spectral)."""
+        if s.how == "frobenius" and not spectral:
+            g = _up(_holder_up(s.Gm) + s.eps, self.infl)
+            if g < s.g:
+                return _Sample(s.t, s.Gm, s.eps, g, "holder", s.d, s.fro)
+        if s.how == "spectral":
+            return s
+        g = _up(arb(enclose_norm2(s.Gm, tight=self.tight).upper()) + s.eps, self.infl)
+        return _Sample(s.t, s.Gm, s.eps, min(g, s.g), "spectral", s.d, s.fro)
 
     def step(self, cur: _Sample, j: int) -> _Sample:
         """e^{F(t + 2^j)} from e^{F 2^j} e^{Ft}, with a norm-wise error; re-anchored if needed."""
         if j not in self.cache:
             Em, epsE = _split((self.Fa * (arb(2) ** j)).exp())
-            self.cache[j] = (Em, epsE, arb(upper_norm2(Em).upper()))
+            self.cache[j] = (Em, epsE, arb(enclose_norm2(Em, tight=False).upper()))
         Em, epsE, nE = self.cache[j]
         t1 = cur.t + Fraction(2) ** j
         Gm, rho = _split(Em * cur.Gm)
-        nG = arb(upper_norm2(cur.Gm).upper())
+        nG = ball(cur.g) + cur.eps  # |Gm| <= |e^{Ft}| + eps <= g + eps
         eps = arb((nE * cur.eps + epsE * (nG + cur.eps) + rho).upper())
-        if eps > arb(2) ** (-(self.prec // 2)):
+        if eps > self.anchor:
             Gm, eps = _split((self.Fa * ball(t1)).exp())
-        return self.sample(t1, Gm, eps, tight=False)
+        return self.sample(t1, Gm, eps)
 
     def tail_value(self, s: _Sample) -> arb:
-        e = _up(_frob_up(s.Gm - self.tail.Pi) + s.eps, Fraction(1, 1000))
+        fro = s.fro if self.tail.pi_up == 0 else _frob_up(s.Gm - self.tail.Pi)
+        e = _up(fro + s.eps, Fraction(1, 1000))
         return ball(self.tail.pi_up) + self.tail.kappa * ball(e)
 
     def rem(self, cur: _Sample, j: int) -> arb:
@@ -488,7 +500,7 @@ def _run_sweep(sw: _Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
                lowers: list[_Lower]) -> _Outcome:
     n = sw.Fa.nrows()
     ident = arb_mat(_ident(n))
-    samples = [sw.sample(Fraction(0), ident, arb(0), tight=False)]
+    samples = [sw.tighten(sw.sample(Fraction(0), ident, arb(0)))]  # Hölder: |I| <= 1
     j_cap = math.floor(math.log2(1 / float(sw.nu))) if sw.nu > 0 else 0
     j_prev, raises = j_cap - 4, 0
     stuck: Fraction | None = None
@@ -501,8 +513,8 @@ def _run_sweep(sw: _Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
         cur = samples[-1]
         if le(sw.tail_value(cur), ball(B)) is Truth.TRUE:
             break
-        if cur.how != "spectral" and cur.g * (1 + rel_tol / 8) > B:
-            cur = samples[-1] = sw.sample(cur.t, cur.Gm, cur.eps, tight=True)
+        while cur.how != "spectral" and cur.g * (1 + rel_tol / 8) > B:
+            cur = samples[-1] = sw.tighten(cur)
         if cur.g * (1 + rel_tol / 8) > B:
             if not allow_raise or raises > 40:
                 stuck = cur.t
@@ -516,8 +528,8 @@ def _run_sweep(sw: _Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
         while j >= j_cap - 60:
             nxt = sw.step(cur, j)
             bound = ball(cur.g).max(ball(nxt.g)) + sw.rem(cur, j)
-            if le(bound, ball(B)) is not Truth.TRUE and nxt.how != "spectral":
-                nxt = sw.sample(nxt.t, nxt.Gm, nxt.eps, tight=True)
+            while le(bound, ball(B)) is not Truth.TRUE and nxt.how != "spectral":
+                nxt = sw.tighten(nxt)
                 bound = ball(cur.g).max(ball(nxt.g)) + sw.rem(cur, j)
             if le(bound, ball(B)) is Truth.TRUE:
                 accepted = nxt
@@ -658,7 +670,8 @@ def _oscillatory_bound(F: fmpq_mat) -> tuple[Fraction, dict[str, object]] | None
 def _evidence(kind: ExpSupKind, sigma: Fraction, sw: _Sweep | None, out: _Outcome | None,
               best: _Lower, reason: str) -> dict[str, object]:
     ev: dict[str, object] = {"format": EVIDENCE_FORMAT, "kind": kind.value,
-                             "sigma": str(sigma), "reason": reason, "lower": best.evidence()}
+                             "sigma": str(sigma), "reason": reason, "lower": best.evidence(),
+                             "witness_t": None if best.t is None else str(best.t)}
     if sw is not None and out is not None:
         ev.update({
             "bound": str(out.bound),
@@ -734,7 +747,8 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
         F2a = Fa * Fa
         nu = _up(enclose_norm2(Fa))
         sw = _Sweep(Fa, F2a, _frob_up(F2a), nu, tail, rel_tol / 64, prec, {},
-                    tight=rel_tol < Fraction(1, 10**11))
+                    tight=rel_tol < Fraction(1, 10**11),
+                    anchor=arb(2) ** (-(prec // 2)) * ball(rel_tol))
         B0 = max(low.value for low in lowers) * (1 + rel_tol / 2)
         out = _run_sweep(sw, B0 if fixed is None else fixed, rel_tol, fixed is None, lowers)
         best = max(out.lowers, key=lambda low: (low.value, low.t is not None))
@@ -761,6 +775,7 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
     if M_sigma < 1:
         n = len(Acl)
         ev: dict[str, object] = {"format": EVIDENCE_FORMAT, "kind": "witness", "sigma": str(sigma),
+                                 "witness_t": "0",
               "lower": _Lower(Fraction(1), Fraction(0),
                               (Fraction(1),) + (Fraction(0),) * (n - 1)).evidence()}
         return ExpBoundCheck(Truth.FALSE, None, M_sigma - 1, Fraction(0),
@@ -779,6 +794,7 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
                                      sup.evidence)
             ev = dict(sup.evidence)
             ev["lower"] = low.evidence()
+            ev["witness_t"] = None if low.t is None else str(low.t)
             return ExpBoundCheck(Truth.FALSE, None, M_sigma - low.value, low.t,
                                  f"{sup.reason}; |e^{{Ft}}| > M_sigma at t = {low.t}", ev)
         if sup.lower > M_sigma:

@@ -164,12 +164,12 @@ def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
     prec = ctx.prec
     N = M.transpose() if r < c else M  # G = N^T N is min(r, c) square
     k = N.ncols()
-    cheap = upper_norm2(N)
+    cheap = upper_norm2(N) if tight else None  # a safety net; skipped on the fast path
     with ctx.workprec(prec + (_EXTRA_BITS if tight else 0)):
         Gmid = (N.mid().transpose() * N.mid()).mid()
         Q = _approx_eigvecs(Gmid, N, tight)
         if Q is None:
-            return cheap
+            return upper_norm2(N)
         ident = arb_mat(k, k, [1 if i == j else 0 for i in range(k) for j in range(k)])
         e = _frobenius_upper(Q.transpose() * Q - ident)
         one_minus_e = 1 - arb(e.upper())
@@ -197,8 +197,10 @@ def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
         lower = (num / den).nonnegative_part().sqrt() if den > 0 else arb(0)
         if one_minus_e > 0:
             upper = (arb(g.upper()).max(arb(0)) / one_minus_e).sqrt()
-            up = arb(upper.upper()).min(arb(cheap.upper()))
+            up = arb(upper.upper())
+            if cheap is not None:
+                up = up.min(arb(cheap.upper()))
         else:
-            up = arb(cheap.upper())
+            up = arb(upper_norm2(N).upper())
         lo = lower.lower().max(arb(0))
     return _interval(lo, up)
