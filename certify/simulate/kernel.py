@@ -214,6 +214,7 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
     U_last = R[N]
     nm = 0.0
     since_sync = 0
+    imu = 1.0 / mu
     for k in range(steps + 1):
         if k > 0:
             old = head  # slot of stream k-1 (leaving)
@@ -277,6 +278,8 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
                         sw_mu[b, nsw] = mu
                     nsw += 1
             since_sync += 1
+            if changed:
+                imu = 1.0 / mu
             if changed and quant_buf:
                 _requantize(R, Q, mu, M, step_q, pf, layer)
                 _full_sum(Sp, G[p], Q, head, N, dx)
@@ -293,7 +296,6 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             KeX = 0.0
             for a in range(n):
                 KJ += Km[p, a] * Sp[a]
-            imu = 1.0 / mu
             if law == _SWS or law == _FIX:  # noqa: SIM109 - plain int tests for numba
                 for a in range(n):
                     KeX += KeAD[p, a] * estimate_q_mu_inv(X[a], mu, imu, M, step_q, pf,
