@@ -320,6 +320,26 @@ def _prove_pd(S: arb_mat) -> bool:
     return True
 
 
+def _psd_exact(S: fmpq_mat) -> bool:
+    """Exact test that the symmetric rational S is PSD (LDL^T, zero pivots allowed)."""
+    n = S.nrows()
+    A = [[_q(S[i, j]) for j in range(n)] for i in range(n)]
+    for k in range(n):
+        p = A[k][k]
+        if p < 0:
+            return False
+        if p == 0:
+            if any(A[k][j] != 0 for j in range(k + 1, n)):
+                return False
+            continue
+        for i in range(k + 1, n):
+            f = A[i][k] / p
+            if f != 0:
+                for j in range(k + 1, n):
+                    A[i][j] -= f * A[k][j]
+    return True
+
+
 def _ident(n: int) -> fmpq_mat:
     return fmpq_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
 
@@ -721,6 +741,12 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
             low = _unbounded_witness(Fa, Fraction(10**6)) or one
             return ExpSup(low.value, None, ExpSupKind.UNBOUNDED, spec.reason, low.t,
                           _evidence(ExpSupKind.UNBOUNDED, sigma, None, None, low, spec.reason))
+        if _psd_exact(-(F + F.transpose())):
+            # log-norm <= 0: d/dt |e^{Ft} x|^2 = x^T (F + F^T) x <= 0, so S = 1 exactly (t = 0)
+            why = "F + F^T is negative semidefinite (exactly): |e^{Ft}| <= 1, S = 1 at t = 0"
+            ev = _evidence(ExpSupKind.ATTAINED, sigma, None, None, one, why)
+            ev["dissipative"] = True
+            return ExpSup(Fraction(1), Fraction(1), ExpSupKind.ATTAINED, why, Fraction(0), ev)
         S_est, t_est = _estimate(_float(F))
         lowers = [one]
         if math.isfinite(t_est) and t_est > 0:

@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws import fixed, switched_input, switched_state, unquantized
-from certify.laws.quantizer import estimate_q, estimate_q_mu, estimate_q_mu_inv
+from certify.laws.quantizer import estimate_q, estimate_q_mu_inv
 from certify.laws.zoom import (
     GRID_EPS,
     estimate_zoom_in_index,
@@ -35,6 +35,7 @@ from certify.laws.zoom import (
     zoom_in_mu,
     zoom_out_mu,
 )
+from certify.simulate.ring import full_sum, requantize, w_sup
 
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
@@ -42,64 +43,6 @@ _UNQ = unquantized.CODE
 _FIX = fixed.CODE
 _SWS = switched_state.CODE
 _SWI = switched_input.CODE
-
-
-@njit(cache=True)
-def _full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
-              dx: float) -> None:
-    """S = sum_{i<count} dx G_i Q[(head+i) mod (N+1)]."""
-    n = S.shape[0]
-    L = Q.shape[0]
-    for a in range(n):
-        S[a] = 0.0
-    for i in range(count):
-        v = dx * Q[(head + i) % L]
-        for a in range(n):
-            S[a] += G[i, a] * v
-
-
-@njit(cache=True)
-def _requantize(R: np.ndarray, Q: np.ndarray, mu: float, M: float, step: float, pf: bool,
-                layer: float) -> None:
-    for j in range(R.shape[0]):
-        Q[j] = estimate_q_mu(R[j], mu, M, step, pf, layer)
-
-
-@njit(cache=True)
-def _w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray,
-           Kv: np.ndarray, dx: float, Icum: np.ndarray, Y: np.ndarray,
-           tmp: np.ndarray) -> float:
-    """||w||_inf of eq. backstepping_direct_transformation on the nodes (trapezoid per cell)."""
-    n = X.shape[0]
-    L = R.shape[0]
-    for a in range(n):
-        Icum[a] = 0.0
-        Y[a] = X[a]
-    best = 0.0
-    u_prev = 0.0
-    for i in range(L):
-        u = R[(head + i) % L]
-        if i > 0:
-            # Icum <- e^{A dx} (Icum + dx/2 B u_prev) + dx/2 B u ;  Y <- e^{A dx} Y
-            for a in range(n):
-                tmp[a] = Icum[a] + 0.5 * dx * Bv[a] * u_prev
-            for a in range(n):
-                s = 0.0
-                s2 = 0.0
-                for b in range(n):
-                    s += E[a, b] * tmp[b]
-                    s2 += E[a, b] * Y[b]
-                Icum[a] = s + 0.5 * dx * Bv[a] * u
-                tmp[a] = s2
-            for a in range(n):
-                Y[a] = tmp[a]
-        w = u
-        for a in range(n):
-            w -= Kv[a] * (Icum[a] + Y[a])
-        if abs(w) > best:
-            best = abs(w)
-        u_prev = u
-    return best
 
 
 @njit(cache=True, error_model="numpy")
@@ -170,12 +113,12 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
     t0 = -1.0
     nsw = 0
     if quant_buf:
-        _requantize(R, Q, mu, M, step_q, pf, layer)
+        requantize(R, Q, mu, M, step_q, pf, layer)
     else:
         for i in range(N1):
             Q[i] = R[i]
     head = 0  # ring slot of node 0 (stream index k); node i sits at (head + i) mod N1
-    _full_sum(S, G[p], Q, head, N1, dx)
+    full_sum(S, G[p], Q, head, N1, dx)
     # monotone deques over the stream: values and stream indices, ring of cap slots
     hmax = 0
     nmax = 0
@@ -281,11 +224,11 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             if changed:
                 imu = 1.0 / mu
             if changed and quant_buf:
-                _requantize(R, Q, mu, M, step_q, pf, layer)
-                _full_sum(Sp, G[p], Q, head, N, dx)
+                requantize(R, Q, mu, M, step_q, pf, layer)
+                full_sum(Sp, G[p], Q, head, N, dx)
                 since_sync = 0
             elif since_sync >= N:
-                _full_sum(Sp, G[p], Q, head, N, dx)  # re-synchronise the sliding sum
+                full_sum(Sp, G[p], Q, head, N, dx)  # re-synchronise the sliding sum
                 since_sync = 0
             # 4. the control (trapezoid: Sp minus half the end weights; y = D uses U(t-dt))
             slot = old  # node N at t_k reuses the slot just freed
@@ -386,7 +329,7 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             rec_mu[b, r] = mu
             rec_norm[b, r] = norm
             if want_w:
-                rec_w[b, r] = _w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
+                rec_w[b, r] = w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
             rec_left = rec_every
         rec_left -= 1
     t0_out[b] = t0

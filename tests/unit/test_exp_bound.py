@@ -204,15 +204,22 @@ def test_plus_minus_pair_is_unbounded() -> None:
 
 
 def test_oscillatory_is_unresolved_with_a_valid_loose_bound() -> None:
-    # rotation block + decaying mode: e^{Ft} = diag(rotation(t), e^{-t}), S = 1 exactly
-    Acl = _q([[0, 1, 0], [-1, 0, 0], [0, 0, -1]])
+    # a non-normal rotation (eigenvalues +-2i) coupled to a decaying mode: bounded, not convergent
+    Acl = _q([[0, 4, 0], [-1, 0, 0], [1, 2, -1]])
     sup = enclose_exp_sup(Acl, Fraction(0))
     assert sup.kind is ExpSupKind.UNRESOLVED
     assert "not within 1e-07 because" in sup.reason
-    assert sup.lower == 1
-    assert sup.upper is not None and 1 <= sup.upper < 2  # valid, loose
-    assert prove_exp_bound(Acl, Fraction(0), Fraction(2)).truth is Truth.TRUE
-    assert prove_exp_bound(Acl, Fraction(0), Fraction(1, 2)).truth is Truth.FALSE
+    assert sup.upper is not None and 2 < sup.lower < sup.upper < 3  # valid, loose
+    assert prove_exp_bound(Acl, Fraction(0), Fraction(3)).truth is Truth.TRUE
+    assert prove_exp_bound(Acl, Fraction(0), Fraction(2)).truth is Truth.FALSE
+    assert prove_exp_bound(Acl, Fraction(0), (sup.lower + sup.upper) / 2).truth is Truth.UNKNOWN
+
+
+def test_rotation_plus_decay_is_dissipative() -> None:
+    # e^{Ft} = diag(rotation(t), e^{-t}): S = 1 exactly (F + F^T <= 0)
+    Acl = _q([[0, 1, 0], [-1, 0, 0], [0, 0, -1]])
+    sup = enclose_exp_sup(Acl, Fraction(0))
+    assert sup.kind is ExpSupKind.ATTAINED and sup.lower == 1 and sup.upper == 1
 
 
 @pytest.mark.parametrize(
@@ -248,6 +255,19 @@ def test_semisimple_zero_with_finite_maximum_above_limit() -> None:
     assert sup.upper is not None
     assert sup.lower <= R * (1 + Fraction(1, 10**30)) and sup.upper >= R
     assert sup.upper / R - 1 < Fraction(1, 10**6)
+
+
+def test_dissipative_F_proves_M_sigma_one_exactly() -> None:
+    # F = diag(-1/2, -3/2) + a small skew part: F + F^T <= 0, so S = 1 exactly
+    Acl = _q([[-1, 1], [-1, -2]])
+    sup = enclose_exp_sup(Acl, Fraction(1, 2))
+    assert sup.lower == 1 and sup.upper == 1 and sup.witness_t == 0
+    assert prove_exp_bound(Acl, Fraction(1, 2), Fraction(1)).truth is Truth.TRUE
+    res = auto_M_sigma(Acl, Fraction(1, 2))
+    assert res is not None and res[0] == 1
+    # the paper's A+BK with sigma = 1/2 is dissipative too (F + F^T = [[-1, 1], [1, -3]] < 0)
+    sup2 = enclose_exp_sup(PAPER_ACL, Fraction(1, 2))
+    assert sup2.lower == 1 and sup2.upper == 1
 
 
 def test_skew_symmetric_F_is_tight_at_one() -> None:
