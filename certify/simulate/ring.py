@@ -1,0 +1,71 @@
+"""Whole-buffer operations of the characteristics kernel (O(N) each, called rarely).
+
+The ring buffer holds node i of the grid x_i = i dx at slot (head + i) mod (N + 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from certify.laws.quantizer import estimate_q_mu
+
+__all__ = ["full_sum", "requantize", "w_sup"]
+
+
+@njit(cache=True)
+def full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
+              dx: float) -> None:
+    """S = sum_{i<count} dx G_i Q[(head+i) mod (N+1)]."""
+    n = S.shape[0]
+    L = Q.shape[0]
+    for a in range(n):
+        S[a] = 0.0
+    for i in range(count):
+        v = dx * Q[(head + i) % L]
+        for a in range(n):
+            S[a] += G[i, a] * v
+
+
+@njit(cache=True)
+def requantize(R: np.ndarray, Q: np.ndarray, mu: float, M: float, step: float, pf: bool,
+                layer: float) -> None:
+    for j in range(R.shape[0]):
+        Q[j] = estimate_q_mu(R[j], mu, M, step, pf, layer)
+
+
+@njit(cache=True)
+def w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray,
+           Kv: np.ndarray, dx: float, Icum: np.ndarray, Y: np.ndarray,
+           tmp: np.ndarray) -> float:
+    """||w||_inf of eq. backstepping_direct_transformation on the nodes (trapezoid per cell)."""
+    n = X.shape[0]
+    L = R.shape[0]
+    for a in range(n):
+        Icum[a] = 0.0
+        Y[a] = X[a]
+    best = 0.0
+    u_prev = 0.0
+    for i in range(L):
+        u = R[(head + i) % L]
+        if i > 0:
+            # Icum <- e^{A dx} (Icum + dx/2 B u_prev) + dx/2 B u ;  Y <- e^{A dx} Y
+            for a in range(n):
+                tmp[a] = Icum[a] + 0.5 * dx * Bv[a] * u_prev
+            for a in range(n):
+                s = 0.0
+                s2 = 0.0
+                for b in range(n):
+                    s += E[a, b] * tmp[b]
+                    s2 += E[a, b] * Y[b]
+                Icum[a] = s + 0.5 * dx * Bv[a] * u
+                tmp[a] = s2
+            for a in range(n):
+                Y[a] = tmp[a]
+        w = u
+        for a in range(n):
+            w -= Kv[a] * (Icum[a] + Y[a])
+        if abs(w) > best:
+            best = abs(w)
+        u_prev = u
+    return best
