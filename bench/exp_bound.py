@@ -18,9 +18,13 @@ Matrix = tuple[tuple[Fraction, ...], ...]
 
 
 def random_stable(n: int, seed: int) -> tuple[Matrix, Fraction]:
-    """A random rational A+BK with spectral abscissa -1 and sigma = 1/2 (half the decay rate)."""
+    """A random non-normal rational A+BK, spectral abscissa -1, sigma = 1/2 (half the decay).
+
+    The strictly upper triangular boost makes F + F^T indefinite, so S > 1 is reached at an
+    interior t and the exact dissipativity shortcut (S = 1) does not apply.
+    """
     rng = np.random.default_rng(seed)
-    X = rng.standard_normal((n, n)) / np.sqrt(n)
+    X = rng.standard_normal((n, n)) / np.sqrt(n) + np.triu(rng.standard_normal((n, n)), 1)
     X -= (np.max(np.linalg.eigvals(X).real) + 1.0) * np.eye(n)
     Acl = tuple(tuple(Fraction(round(x * 2**20), 2**20) for x in row) for row in X)
     return Acl, Fraction(1, 2)
@@ -41,7 +45,7 @@ def main() -> None:
          Fraction(1)),
     ]
     for n in (2, 8, 32):
-        Acl, sigma = random_stable(n, seed=n)
+        Acl, sigma = random_stable(n, seed=n + 1)  # seed 3 for n = 2: not dissipative
         cases.append((f"random n={n}", Acl, sigma))
     print(f"{'case':24s} {'rigorous s':>11s} {'float s':>9s} {'ratio':>7s} {'pieces':>7s} "
           f"{'kind':>10s}  S in [lower, upper]")
