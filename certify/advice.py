@@ -32,18 +32,20 @@ def suggestions_for(result: CheckResult, search: SearchResult | None) -> list[st
     lam = result.params["lambda"]
     ms, sig = result.params["M_sigma"], result.params["sigma"]
     nb = _mid(result, "norm_B")
-    if by_id["small_gain"].verdict is Truth.FALSE and nb is not None:
+    if by_id["small_gain"].verdict is Truth.FALSE and nb is not None and math.isfinite(nb):
         need = math.e ** float(result.params["D"]) * (float(ms) * nb / float(sig) + 1) - 1
         out.append(f"small_gain needs lambda > {need:.6g} (estimate; now {float(lam):.6g})")
     if by_id["phi_lt_1"].verdict is Truth.FALSE or by_id["small_gain2"].verdict is Truth.FALSE:
         out.append('decrease epsilon and nu, or increase lambda (or set them to "auto")')
     dm = by_id["delta_over_M"]
     thr, dp = _mid(result, "threshold"), _mid(result, "Delta_P")
-    if dm.verdict is Truth.FALSE and thr is not None and dp is not None:
+    if (dm.verdict is Truth.FALSE and thr is not None and dp is not None
+            and math.isfinite(thr) and math.isfinite(dp) and thr > 0):
         ratio = dp / float(result.params["M"])
         out.append(f"Delta_P/M = {ratio:.6g} must be below the threshold {thr:.6g}: shrink the "
                    f"quantizer step by a factor of at least {ratio / thr:.6g} (estimate)")
-    if search is not None and not search.feasible and math.isfinite(search.shrink_factor):
+    if (search is not None and not search.feasible and math.isfinite(search.shrink_factor)
+            and search.best_threshold > 0):
         out.append(f"with the auto search, the best threshold found is {search.best_threshold:.6g}"
                    f"; Delta_P/M must shrink by a factor of {search.shrink_factor:.6g} "
                    "(estimate)")

@@ -231,8 +231,16 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
         failed = [c.id for c in checks if c.verdict is Truth.FALSE]
         reason = "hypotheses that fail: " + ", ".join(failed)
     elif all(c.verdict is Truth.TRUE for c in checks):
-        verdict = Verdict.CERTIFIED
-        reason = f"every hypothesis of Theorem {plant.theorem} holds"
+        missing = [n for n in CONSTANT_REFS if not (n in constants and constants[n].meaningful)]
+        if missing:
+            # every hypothesis holds, yet a constant of the conclusion (gamma, T, ...) has no
+            # finite enclosure: never certify a theorem whose numbers we cannot state
+            verdict = Verdict.INCONCLUSIVE
+            reason = ("every hypothesis holds but these constants have no finite enclosure: "
+                      + ", ".join(missing))
+        else:
+            verdict = Verdict.CERTIFIED
+            reason = f"every hypothesis of Theorem {plant.theorem} holds"
     else:
         verdict = Verdict.INCONCLUSIVE
         und = [c.id for c in checks if c.verdict is Truth.UNKNOWN]

@@ -119,7 +119,6 @@ def theorem_constants(c: Ctx, x: Inputs,
 
     one = c.q(Fraction(1))
     two = c.q(Fraction(2))
-    zero = c.q(Fraction(0))
     D, nB, nK = x.D, x.norm_B, x.norm_K
     eAD = c.exp(x.norm_A * D)
     maxDB = c.max(one, D * nB)
@@ -163,12 +162,13 @@ def theorem_constants(c: Ctx, x: Inputs,
     # gamma / gamma-bar = Mbar2 max{Mbar3, 1} Mbar3^(1 - ln(Omega)/(T|A|))
     gamma = put("gamma", Mbar2 * c.max(Mbar3, one) * c.exp(expo * c.log(Mbar3)))
     N0 = x.norm_initial
-    # Lemma 1 eq. (t0) / Lemma 3 eq. (t0input); t0 >= 0 always, so the bound is max(0, .)
-    put("t0_bound", c.max(zero, c.log(Mbar3 * N0) / x.norm_A))
-    # The theorem's bound at t = 0 as printed, gamma N0^p ...
-    put("bound_paper_t0", gamma * c.exp(p * c.log(N0)))
-    # ... and the corrected coefficient B with |X(t)| + ||u(t)|| <= B e^{rate t}, which uses
-    # e^{|A| t0} <= E := max(1, Mbar3 N0) (the paper's eq. expAt0 omits the max; proofs/errata.md)
+    # Lemma 1 eq. (t0) / Lemma 3 eq. (t0input); t0 >= 0 always, so the bound is
+    # max(0, ln(Mbar3 N0)/|A|) = ln(E)/|A| with E := max(1, Mbar3 N0) (finite also for N0 = 0)
     E = c.max(one, Mbar3 * N0)
+    put("t0_bound", c.log(E) / x.norm_A)
+    # The theorem's bound at t = 0 as printed, gamma N0^p (a power, so that N0 = 0 gives 0) ...
+    put("bound_paper_t0", gamma * N0**p)
+    # ... and the corrected coefficient B with |X(t)| + ||u(t)|| <= B e^{rate t}, which uses
+    # e^{|A| t0} <= E (the paper's eq. expAt0 omits the max; proofs/errata.md E4)
     put("bound_coefficient", Mbar2 * c.max(E, N0) * c.exp(expo * c.log(E)))
     return out

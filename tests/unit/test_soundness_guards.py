@@ -579,10 +579,9 @@ _VERDICT_NEG_INF_EXTRA = ("M1", "norm_A", "norm_Acl")
 
 
 def _injection_xfail(kind: str, name: str) -> str | None:
-    if name in _ADVICE_CRASH.get(kind, ()):
-        return _WHY_ADVICE.format(name=name)
-    if name in _VERDICT_IGNORES or (kind == "-inf" and name in _VERDICT_NEG_INF_EXTRA):
-        return _WHY_VERDICT.format(name=name)
+    # Both findings were fixed by the lead (run_check now refuses to certify when a constant of
+    # the conclusion has no finite enclosure; the advice guards its divisions): no marks left.
+    del kind, name
     return None
 
 
