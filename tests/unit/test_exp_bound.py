@@ -14,6 +14,8 @@ from math import isqrt
 
 import mpmath
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from certify.constants.exp_bound import (
     ExpSupKind,
@@ -329,10 +331,30 @@ def _norm_le(X: list[list[Fraction]], c: Fraction) -> bool:
                           for i in range(len(W))])
 
 
+def _psd(S: list[list[Fraction]]) -> bool:
+    """Exact LDL^T allowing zero pivots (then the row must vanish)."""
+    A = [r[:] for r in S]
+    n = len(A)
+    for j in range(n):
+        if A[j][j] < 0 or (A[j][j] == 0 and any(A[j][k] for k in range(j + 1, n))):
+            return False
+        if A[j][j] == 0:
+            continue
+        for i in range(j + 1, n):
+            f = A[i][j] / A[j][j]
+            for k in range(j, n):
+                A[i][k] -= f * A[j][k]
+    return True
+
+
 def _verify_evidence(Acl: Matrix, sigma: Fraction, M: Fraction, ev: dict[str, object]) -> bool:
     n = len(Acl)
     Id = [[Fraction(int(i == j)) for j in range(n)] for i in range(n)]
     F = [[Acl[i][j] + sigma * Id[i][j] for j in range(n)] for i in range(n)]
+    if ev.get("dissipative"):
+        assert _psd([[-(F[i][j] + F[j][i]) for j in range(n)] for i in range(n)])
+        assert M >= 1
+        return True
     F2 = _mm(F, F)
     nF2 = _fro_up(F2)
     nu = Fraction(str(ev["nu"]))
@@ -400,6 +422,32 @@ def test_reference_verifier_rejects_a_too_small_M() -> None:
 
 def test_reference_verifier_jordan() -> None:
     Acl = _q([[-1, 4], [0, -1]])
+    sup = enclose_exp_sup(Acl, Fraction(0))
+    assert sup.upper is not None
+    assert _verify_evidence(Acl, Fraction(0), sup.upper, sup.evidence)
+
+
+@st.composite
+def _small_stable(draw: st.DrawFn) -> Matrix:
+    """Upper triangular (eigenvalues on the diagonal, drawn < 0) times a unit lower similarity."""
+    n = draw(st.integers(1, 3))
+    U = [[Fraction(0)] * n for _ in range(n)]
+    for i in range(n):
+        U[i][i] = -draw(st.fractions(Fraction(1, 2), 3, max_denominator=4))
+        for j in range(i + 1, n):
+            U[i][j] = draw(st.fractions(-4, 4, max_denominator=2))
+    L = [[Fraction(int(i == j)) for j in range(n)] for i in range(n)]
+    Li = [[Fraction(int(i == j)) for j in range(n)] for i in range(n)]
+    for i in range(1, n):
+        L[i][0] = draw(st.fractions(-1, 1, max_denominator=2))
+        Li[i][0] = -L[i][0]  # (I + l e_0^T)^{-1} = I - l e_0^T
+    F = _mm(_mm(L, U), Li)
+    return tuple(tuple(r) for r in F)
+
+
+@settings(max_examples=12)
+@given(_small_stable())
+def test_reference_verifier_accepts_the_evidence(Acl: Matrix) -> None:
     sup = enclose_exp_sup(Acl, Fraction(0))
     assert sup.upper is not None
     assert _verify_evidence(Acl, Fraction(0), sup.upper, sup.evidence)
