@@ -147,6 +147,19 @@ def reproduce(plant: Plant, taus: tuple[float, ...] = TAUS,
                      Law.FIXED, None, 0.1, None))
     figs.append(_fig(plant, "fig4_fixed_mu100", "Fig. 4: nominal quantized law, fixed mu = 100",
                      Law.FIXED, None, 100.0, None))
+    say("resolution check of the printed-constants runs that do not converge")
+    resolution: dict[str, list[tuple[str, int, bool, float]]] = {}
+    for f in figs:
+        if f.key.startswith("fig2_as_printed_tau") and not f.summary["converged"]:
+            tau = float(f.summary["tau"])
+            rows = []
+            for sch, N in ((Scheme.CHARACTERISTICS, 1000), (Scheme.CHARACTERISTICS, 5000),
+                           (Scheme.LAX_FRIEDRICHS, None)):
+                tr = simulate_plant(plant, Law.SWITCHED_STATE, constants=printed, tau=tau,
+                                    N=N, scheme=sch, samples=400, want_w=False)
+                sm = summarize(tr)
+                rows.append((sch.value, tr.N, sm.converged, sm.norm_final))
+            resolution[f"{tau:g}"] = rows
     grid = np.round(np.arange(0.05, 2.0001, 0.05), 2)
     say("tau scan")
     t0s = tau_scan(plant, printed, grid)
@@ -155,6 +168,7 @@ def reproduce(plant: Plant, taus: tuple[float, ...] = TAUS,
         "theorem": theorem.as_dict() if theorem is not None else None,
         "theorem_reason": theorem_reason,
         "estimates": estimate_printed_constants(plant),
+        "resolution": resolution,
         "tau_scan": [(float(t), None if math.isnan(v) else float(v)) for t, v in zip(grid, t0s,
                                                                                      strict=True)],
     }

@@ -108,6 +108,17 @@ def readme_text(figs: list[Figure], facts: dict[str, Any]) -> str:
              " predictor input right after t0 (about |K e^{AD} X|) leaves the quantizer's range"
              " M mu, q2 saturates and the loop is lost: the printed Mbar = 0.6 does not keep the"
              " state inside the range, which the theorem's (much smaller) Mbar is meant to do.")
+    res = facts.get("resolution", {})
+    if res:
+        L.append("- Resolution check of the runs that do not converge (tau: scheme N ->"
+                 " converged, final norm):")
+        for tau_s, rows_r in res.items():
+            cells = "; ".join(f"{sch} N = {N}: {_g(cv)}, {_g(nf)}" for sch, N, cv, nf in rows_r)
+            robust = all(not cv and nf > 1e3 for _s, _n, cv, nf in rows_r)
+            verdict = ("diverges at every resolution: a robust failure of the printed constants"
+                       if robust else "resolution dependent: the loop sits at the edge of"
+                       " saturation, so no scheme result is trustworthy there")
+            L.append(f"  - tau = {tau_s}: {cells} -> {verdict}.")
     L.append("- Fig. 3 (mu = 0.1): the quantizer saturates (range M mu = 0.2 < |X0|) and the"
              " state grows without bound, as the paper says.")
     L.append("- Fig. 4 (mu = 100): bounded, no convergence (quantization error Delta mu = 2:"
