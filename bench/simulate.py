@@ -230,7 +230,10 @@ def main() -> None:
     ap.add_argument("--no-jitcdde", action="store_true")
     a = ap.parse_args()
     nb_batch = 100 if a.quick else 1000
-    print(f"cores: {os.cpu_count()}; plant: paper Section 5; horizon {H:g}")
+    load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
+    print(f"cores: {os.cpu_count()}; load average before the run: {load} (other processes"
+          " share these cores: rates scale down accordingly); plant: paper Section 5;"
+          f" horizon {H:g}")
     run_ours(20, 2)  # JIT warm-up (cached compile) outside the timed region
     run_ours(20, 1)  # the serial kernel too
     # reference for the quantized law's accuracy at t = 20: the same scheme at N = 20000
