@@ -309,7 +309,7 @@ def _prove_pd(S: arb_mat) -> bool:
         s = S[j, j]
         for k in range(j):
             s -= L[j][k] * L[j][k]
-        if not s > 0:
+        if not s > 0:  # soundness-guard: ok (False = not proved)
             return False
         L[j][j] = s.sqrt()
         for i in range(j + 1, n):
@@ -856,4 +856,7 @@ def auto_M_sigma(Acl: Matrix, sigma: Fraction) -> tuple[Fraction, ExpSup] | None
     sup = enclose_exp_sup(Acl, sigma, rel_tol=Fraction(1, 10**7))
     if sup.upper is None or sup.kind not in (ExpSupKind.ATTAINED, ExpSupKind.ASYMPTOTIC):
         return None
-    return Fraction(decimal_up(sup.upper, 12)), sup
+    # 1e-8 of headroom above the proved bound: an independent checker with its own (coarser)
+    # partition can then re-prove it, also when S = 1 exactly (dissipative F, proved in closed
+    # form here); the result stays within 1e-7 of S
+    return Fraction(decimal_up(sup.upper * (1 + Fraction(1, 10**8)), 12)), sup

@@ -266,7 +266,7 @@ def test_dissipative_F_proves_M_sigma_one_exactly() -> None:
     assert sup.lower == 1 and sup.upper == 1 and sup.witness_t == 0
     assert prove_exp_bound(Acl, Fraction(1, 2), Fraction(1)).truth is Truth.TRUE
     res = auto_M_sigma(Acl, Fraction(1, 2))
-    assert res is not None and res[0] == 1
+    assert res is not None and 1 < res[0] <= 1 + Fraction(1, 10**7)  # 1e-8 checker headroom
     # the paper's A+BK with sigma = 1/2 is dissipative too (F + F^T = [[-1, 1], [1, -3]] < 0)
     sup2 = enclose_exp_sup(PAPER_ACL, Fraction(1, 2))
     assert sup2.lower == 1 and sup2.upper == 1
