@@ -541,9 +541,16 @@ def _run_sweep(sw: _Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
                 break
             B, raises = raise_bound(cur), raises + 1
             continue
+        # steering only (floats): the largest h with (h^2/8) e d <= slack/2
         slack, dd = float(B - cur.g), float(cur.d)
-        hmax = math.sqrt(4 * slack / (math.e * dd)) if dd > 0 else 2.0**j_cap
-        j = min(j_prev + 1, math.floor(math.log2(hmax)), j_cap)
+        ratio = 4 * slack / (math.e * dd) if dd > 0 else math.inf
+        if not ratio > 0:
+            j_h = j_cap - 61
+        elif not math.isfinite(ratio) or ratio >= 4.0**j_cap:
+            j_h = j_cap
+        else:
+            j_h = math.floor(math.log2(ratio) / 2)
+        j = min(j_prev + 1, j_h, j_cap)
         accepted: _Sample | None = None
         while j >= j_cap - 60:
             nxt = sw.step(cur, j)
