@@ -35,7 +35,7 @@ from certify.laws.zoom import (
     zoom_in_mu,
     zoom_out_mu,
 )
-from certify.simulate.ring import full_sum, requantize, w_sup
+from certify.simulate.ring import full_sum, push_max, push_min, requantize, w_sup
 
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
@@ -126,34 +126,8 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
     nmin = 0
     for j in range(N1):
         v = R[j]
-        while nmax > 0:
-            pos = hmax + nmax - 1
-            if pos >= cap:
-                pos -= cap
-            if dmaxv[pos] <= v:
-                nmax -= 1
-            else:
-                break
-        pos = hmax + nmax
-        if pos >= cap:
-            pos -= cap
-        dmaxv[pos] = v
-        dmax[pos] = j
-        nmax += 1
-        while nmin > 0:
-            pos = hmin + nmin - 1
-            if pos >= cap:
-                pos -= cap
-            if dminv[pos] >= v:
-                nmin -= 1
-            else:
-                break
-        pos = hmin + nmin
-        if pos >= cap:
-            pos -= cap
-        dminv[pos] = v
-        dmin[pos] = j
-        nmin += 1
+        nmax = push_max(dmaxv, dmax, hmax, nmax, v, j)
+        nmin = push_min(dminv, dmin, hmin, nmin, v, j)
     U_last = R[N]
     nm = 0.0
     since_sync = 0
@@ -167,22 +141,32 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             # 1. exact ODE step with u(0, .) linear between s_{k-1} and s_k
             u_a = R[old]
             u_b = R[head]
-            for a in range(n):
-                s = Gam0[p, a] * u_a + Gam1[p, a] * u_b
-                for c in range(n):
-                    s += Phi[p, a, c] * X[c]
-                Xn[a] = s
-            for a in range(n):
-                X[a] = Xn[a]
-            # 2. slide the predictor sum: drop node 0 (stream k-1), advance by e^{A dx}
             qout = dx * Q[old]
-            for a in range(n):
-                tmp[a] = S[a] - G[p, 0, a] * qout
-            for a in range(n):
-                s = 0.0
-                for c in range(n):
-                    s += E[p, a, c] * tmp[c]
-                Sp[a] = s
+            if n == 2:  # the common case written out: the compiler cannot unroll a runtime n
+                x0 = X[0]
+                x1 = X[1]
+                X[0] = Gam0[p, 0] * u_a + Gam1[p, 0] * u_b + Phi[p, 0, 0] * x0 + Phi[p, 0, 1] * x1
+                X[1] = Gam0[p, 1] * u_a + Gam1[p, 1] * u_b + Phi[p, 1, 0] * x0 + Phi[p, 1, 1] * x1
+                s0 = S[0] - G[p, 0, 0] * qout
+                s1 = S[1] - G[p, 0, 1] * qout
+                Sp[0] = E[p, 0, 0] * s0 + E[p, 0, 1] * s1
+                Sp[1] = E[p, 1, 0] * s0 + E[p, 1, 1] * s1
+            else:
+                for a in range(n):
+                    s = Gam0[p, a] * u_a + Gam1[p, a] * u_b
+                    for c in range(n):
+                        s += Phi[p, a, c] * X[c]
+                    Xn[a] = s
+                for a in range(n):
+                    X[a] = Xn[a]
+                # 2. slide the predictor sum: drop node 0 (stream k-1), advance by e^{A dx}
+                for a in range(n):
+                    tmp[a] = S[a] - G[p, 0, a] * qout
+                for a in range(n):
+                    s = 0.0
+                    for c in range(n):
+                        s += E[p, a, c] * tmp[c]
+                    Sp[a] = s
             if nmax > 0 and dmax[hmax] < k:
                 hmax += 1
                 nmax -= 1
@@ -237,12 +221,17 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             Q0 = Q[head]
             KJ = kB_half * q_end - kG0_half * Q0
             KeX = 0.0
-            for a in range(n):
-                KJ += Km[p, a] * Sp[a]
+            if n == 2:
+                KJ = KJ + Km[p, 0] * Sp[0] + Km[p, 1] * Sp[1]  # same order as the loop
+            else:
+                for a in range(n):
+                    KJ += Km[p, a] * Sp[a]
             if law == _SWS or law == _FIX:  # noqa: SIM109 - plain int tests for numba
                 for a in range(n):
                     KeX += KeAD[p, a] * estimate_q_mu_inv(X[a], mu, imu, M, step_q, pf,
                                                           layer)
+            elif n == 2:
+                KeX = KeAD[p, 0] * X[0] + KeAD[p, 1] * X[1]
             else:
                 for a in range(n):
                     KeX += KeAD[p, a] * X[a]
@@ -262,45 +251,27 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
                 Q[slot] = estimate_q_mu_inv(U, mu, imu, M, step_q, pf, layer)
             else:
                 Q[slot] = U
-            for a in range(n):
-                S[a] = Sp[a] + dx * Bm[p, a] * Q[slot]
+            qin = dx * Q[slot]
+            if n == 2:
+                S[0] = Sp[0] + Bm[p, 0] * qin
+                S[1] = Sp[1] + Bm[p, 1] * qin
+            else:
+                for a in range(n):
+                    S[a] = Sp[a] + Bm[p, a] * qin
             jn = k + N
-            while nmax > 0:
-                pos = hmax + nmax - 1
-                if pos >= cap:
-                    pos -= cap
-                if dmaxv[pos] <= U:
-                    nmax -= 1
-                else:
-                    break
-            pos = hmax + nmax
-            if pos >= cap:
-                pos -= cap
-            dmaxv[pos] = U
-            dmax[pos] = jn
-            nmax += 1
-            while nmin > 0:
-                pos = hmin + nmin - 1
-                if pos >= cap:
-                    pos -= cap
-                if dminv[pos] >= U:
-                    nmin -= 1
-                else:
-                    break
-            pos = hmin + nmin
-            if pos >= cap:
-                pos -= cap
-            dminv[pos] = U
-            dmin[pos] = jn
-            nmin += 1
+            nmax = push_max(dmaxv, dmax, hmax, nmax, U, jn)
+            nmin = push_min(dminv, dmin, hmin, nmin, U, jn)
         t = k * dx
         umax = dmaxv[hmax]
         umin = dminv[hmin]
         sup_u = max(abs(umax), abs(umin))
-        nx = 0.0
-        for a in range(n):
-            nx += X[a] * X[a]
-        nx = math.sqrt(nx)
+        if n == 2:
+            nx = math.sqrt(X[0] * X[0] + X[1] * X[1])
+        else:
+            nx = 0.0
+            for a in range(n):
+                nx += X[a] * X[a]
+            nx = math.sqrt(nx)
         # 6. event first_time_t0 / bound_in_time_t0input, from the complete window at t_k
         if switched and not closed:
             if law == _SWS:

@@ -10,7 +10,7 @@ from numba import njit
 
 from certify.laws.quantizer import estimate_q_mu
 
-__all__ = ["full_sum", "requantize", "w_sup"]
+__all__ = ["full_sum", "requantize", "w_sup", "push_max", "push_min"]
 
 
 @njit(cache=True)
@@ -69,3 +69,44 @@ def w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray
             best = abs(w)
         u_prev = u
     return best
+
+
+@njit(cache=True, inline="always")
+def push_max(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int) -> int:
+    """Push (v, stream index j) on a monotone max-deque (ring of len(dv) slots from h);
+    returns the new count.  The front then holds the window maximum."""
+    cap = dv.shape[0]
+    while cnt > 0:
+        pos = h + cnt - 1
+        if pos >= cap:
+            pos -= cap
+        if dv[pos] <= v:
+            cnt -= 1
+        else:
+            break
+    pos = h + cnt
+    if pos >= cap:
+        pos -= cap
+    dv[pos] = v
+    di[pos] = j
+    return cnt + 1
+
+
+@njit(cache=True, inline="always")
+def push_min(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int) -> int:
+    """As :func:`push_max` for the window minimum."""
+    cap = dv.shape[0]
+    while cnt > 0:
+        pos = h + cnt - 1
+        if pos >= cap:
+            pos -= cap
+        if dv[pos] >= v:
+            cnt -= 1
+        else:
+            break
+    pos = h + cnt
+    if pos >= cap:
+        pos -= cap
+    dv[pos] = v
+    di[pos] = j
+    return cnt + 1
