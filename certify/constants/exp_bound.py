@@ -447,6 +447,7 @@ class _Sample:
     how: str  # which norm bound suffices: "frobenius", "holder" or "spectral"
     d: Fraction  # recorded bound >= |F^2 e^{Ft}|_2 (Frobenius)
     fro: arb  # >= |Gm|_F
+    acc: arb  # the anchor's error plus the local errors since (see _Sweep.step)
 
 
 @dataclass
@@ -460,41 +461,47 @@ class _Sweep:
     tail: _Tail
     infl: Fraction
     prec: int
-    cache: dict[int, tuple[arb_mat, arb, arb]]
+    cache: dict[int, tuple[arb_mat, arb]]  # 2^j -> (Em, eps): |e^{F 2^j} - Em|_2 <= eps
     tight: bool  # refined eigenvectors in the spectral bound (needed below ~1e-11)
     anchor: arb  # recompute e^{Ft} directly once the propagated error eps exceeds this
+    K: Fraction  # >= sup_{u>=0} |e^{Fu}| (= |Pi| + kappa |I - Pi|, from the tail certificate)
 
-    def sample(self, t: Fraction, Gm: arb_mat, eps: arb) -> _Sample:
+    def sample(self, t: Fraction, Gm: arb_mat, eps: arb, acc: arb) -> _Sample:
         """The cheapest bounds first: g from the Frobenius norm (see :meth:`tighten`)."""
         fro = _frob_up(Gm)
         g = _up(fro + eps, self.infl)
         d = _up(_frob_up(self.F2a * Gm) + self.norm_f2 * eps, Fraction(1, 1000))
-        return _Sample(t, Gm, eps, g, "frobenius", d, fro)
+        return _Sample(t, Gm, eps, g, "frobenius", d, fro, acc)
 
     def tighten(self, s: _Sample, spectral: bool = False) -> _Sample:
         """One rung up the ladder Frobenius -> Hölder -> spectral (or straight to spectral)."""
         if s.how == "frobenius" and not spectral:
             g = _up(_holder_up(s.Gm) + s.eps, self.infl)
             if g < s.g:
-                return _Sample(s.t, s.Gm, s.eps, g, "holder", s.d, s.fro)
+                return _Sample(s.t, s.Gm, s.eps, g, "holder", s.d, s.fro, s.acc)
         if s.how == "spectral":
             return s
         g = _up(arb(enclose_norm2(s.Gm, tight=self.tight).upper()) + s.eps, self.infl)
-        return _Sample(s.t, s.Gm, s.eps, min(g, s.g), "spectral", s.d, s.fro)
+        return _Sample(s.t, s.Gm, s.eps, min(g, s.g), "spectral", s.d, s.fro, s.acc)
 
     def step(self, cur: _Sample, j: int) -> _Sample:
         """e^{F(t + 2^j)} from e^{F 2^j} e^{Ft}, with a norm-wise error; re-anchored if needed."""
         if j not in self.cache:
             Em, epsE = _split((self.Fa * (arb(2) ** j)).exp())
-            self.cache[j] = (Em, epsE, arb(enclose_norm2(Em, tight=False).upper()))
-        Em, epsE, nE = self.cache[j]
+            self.cache[j] = (Em, epsE)
+        Em, epsE = self.cache[j]
         t1 = cur.t + Fraction(2) ** j
         Gm, rho = _split(Em * cur.Gm)
+        # e^{Ft} - Gm is the anchor's error plus the local errors (e^{Fh} - Em) Gm_i + rounding,
+        # each carried forward by some e^{F tau}, |e^{F tau}| <= K: eps = K * acc (no product
+        # of step norms, which would overestimate the growth)
         nG = ball(cur.g) + cur.eps  # |Gm| <= |e^{Ft}| + eps <= g + eps
-        eps = arb((nE * cur.eps + epsE * (nG + cur.eps) + rho).upper())
+        acc = arb((cur.acc + epsE * nG + rho).upper())
+        eps = arb((ball(self.K) * acc).upper())
         if eps > self.anchor:
             Gm, eps = _split((self.Fa * ball(t1)).exp())
-        return self.sample(t1, Gm, eps)
+            acc = eps
+        return self.sample(t1, Gm, eps, acc)
 
     def tail_value(self, s: _Sample) -> arb:
         fro = s.fro if self.tail.pi_up == 0 else _frob_up(s.Gm - self.tail.Pi)
@@ -503,7 +510,8 @@ class _Sweep:
 
     def rem(self, cur: _Sample, j: int) -> arb:
         h = arb(2) ** j
-        return h * h / 8 * (h * ball(self.nu)).exp() * ball(cur.d)
+        # sup_{u <= h} |e^{Fu}| <= min(e^{h nu}, K): K from the tail certificate bounds all u
+        return h * h / 8 * (h * ball(self.nu)).exp().min(ball(self.K)) * ball(cur.d)
 
 
 @dataclass
@@ -520,9 +528,11 @@ def _run_sweep(sw: _Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
                lowers: list[_Lower]) -> _Outcome:
     n = sw.Fa.nrows()
     ident = arb_mat(_ident(n))
-    samples = [sw.tighten(sw.sample(Fraction(0), ident, arb(0)))]  # Hölder: |I| <= 1
-    j_cap = math.floor(math.log2(1 / float(sw.nu))) if sw.nu > 0 else 0
-    j_prev, raises = j_cap - 4, 0
+    samples = [sw.tighten(sw.sample(Fraction(0), ident, arb(0), arb(0)))]  # Hölder: |I| <= 1
+    j_nu = math.floor(math.log2(1 / float(sw.nu))) if sw.nu > 0 else 0
+    # h nu > 1 is allowed: then the factor K (not e^{h nu}) bounds |e^{Fu}| in the remainder
+    j_cap = max(j_nu + 4, 12)
+    j_prev, raises = j_nu - 4, 0
     stuck: Fraction | None = None
 
     def raise_bound(s: _Sample) -> Fraction:
@@ -703,6 +713,7 @@ def _evidence(kind: ExpSupKind, sigma: Fraction, sw: _Sweep | None, out: _Outcom
         ev.update({
             "bound": str(out.bound),
             "nu": str(sw.nu),
+            "K": str(sw.K),
             "partition": [str(s.t) for s in out.samples],
             "g": [str(s.g) for s in out.samples],
             "g_norm": [s.how for s in out.samples],
@@ -781,7 +792,10 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
         nu = _up(enclose_norm2(Fa))
         sw = _Sweep(Fa, F2a, _frob_up(F2a), nu, tail, rel_tol / 64, prec, {},
                     tight=rel_tol < Fraction(1, 10**11),
-                    anchor=arb(2) ** (-(prec // 2)) * ball(rel_tol))
+                    anchor=arb(2) ** (-(prec // 2)) * ball(rel_tol), K=Fraction(0))
+        n_ip = (Fraction(1) if tail.pi_up == 0
+                else _up(enclose_norm2(arb_mat(_ident(n) - tail.Pi_q), tight=False)))
+        sw.K = _up(ball(tail.pi_up) + tail.kappa * ball(n_ip))
         B0 = max(low.value for low in lowers) * (1 + rel_tol / 2)
         out = _run_sweep(sw, B0 if fixed is None else fixed, rel_tol, fixed is None, lowers)
         best = max(out.lowers, key=lambda low: (low.value, low.t is not None))

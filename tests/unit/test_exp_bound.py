@@ -364,31 +364,41 @@ def _verify_evidence(Acl: Matrix, sigma: Fraction, M: Fraction, ev: dict[str, ob
     g = [Fraction(x) for x in ev["g"]]  # type: ignore[attr-defined]
     d = [Fraction(x) for x in ev["d"]]  # type: ignore[attr-defined]
     assert ts[0] == 0 and all(a < b for a, b in zip(ts, ts[1:], strict=False))
-    G, eps, m, grid = [r[:] for r in Id], Fraction(0), 24, Fraction(1, 2**90)
-    exp_cache: dict[Fraction, Fraction] = {}
+    K = Fraction(str(ev["K"]))
+    G, eps, acc, m, grid = [r[:] for r in Id], Fraction(0), Fraction(0), 24, Fraction(1, 2**90)
+    step_cache: dict[Fraction, tuple[list[list[Fraction]], Fraction, int]] = {}
     for k, t in enumerate(ts):
         assert _norm_le(G, g[k] - eps)
         assert _fro_up(_mm(F2, G)) + nF2 * eps <= d[k]
         if k == len(ts) - 1:
             break
         h = ts[k + 1] - t
-        x = h * nu
-        assert x <= 2
-        if x not in exp_cache:
-            exp_cache[x] = _exp_up(x)
-        ex = exp_cache[x]
-        # Taylor polynomial of e^{Fh} (degree m) and its remainder bound
-        T, term = [r[:] for r in Id], [r[:] for r in Id]
-        for j in range(1, m + 1):
-            term = [[v * h / j for v in r] for r in _mm(F, term)]
-            T = [[T[i][c] + term[i][c] for c in range(n)] for i in range(n)]
-        rem = x ** (m + 1) / math.factorial(m + 1) / (1 - x / (m + 2))
-        Gn = _mm(T, G)
-        Gr = [[Fraction(round(v / grid)) * grid for v in r] for r in Gn]
-        eps = ex * eps + rem * (g[k] + eps) + n * grid  # rounding <= n grid/2 in F-norm
-        eps = Fraction(math.ceil(eps * 2**100), 2**100)
-        G = Gr
-        piece = max(g[k], g[k + 1]) + h * h / 8 * ex * d[k]
+        if h not in step_cache:
+            # e^{Fh} = (e^{F h/2^s})^{2^s}: a Taylor polynomial T of degree m for h/2^s (x <= 1)
+            # with remainder rem, applied 2^s times
+            s_ = 0
+            while h * nu / 2**s_ > 1:
+                s_ += 1
+            hs = h / 2**s_
+            x = hs * nu
+            T, term = [r[:] for r in Id], [r[:] for r in Id]
+            for j in range(1, m + 1):
+                term = [[v * hs / j for v in r] for r in _mm(F, term)]
+                T = [[T[i][c] + term[i][c] for c in range(n)] for i in range(n)]
+            rem = x ** (m + 1) / math.factorial(m + 1) / (1 - x / (m + 2))
+            step_cache[h] = (T, rem, 2**s_)
+        T, rem, reps = step_cache[h]
+        for _ in range(reps):
+            Gn = _mm(T, G)
+            G = [[Fraction(round(v / grid)) * grid for v in r] for r in Gn]
+            # e^{Ft} - G = sum of the local errors (e^{F hs} - T) G_i + rounding_i, each carried
+            # forward by some e^{F tau} with |e^{F tau}| <= K: eps = K * (sum of local errors),
+            # with |G_i| <= |e^{F t_i}| + eps <= K + eps
+            acc += rem * (K + eps) + n * grid  # rounding <= n grid / 2 in the Frobenius norm
+            acc = Fraction(math.ceil(acc * 2**100), 2**100)
+            eps = K * acc
+        fac = K if h * nu > 2 else min(_exp_up(h * nu), K)
+        piece = max(g[k], g[k + 1]) + h * h / 8 * fac * d[k]
         assert piece <= M, (k, piece, M)
     tail = ev["tail"]
     assert isinstance(tail, dict)
@@ -408,6 +418,12 @@ def _verify_evidence(Acl: Matrix, sigma: Fraction, M: Fraction, ev: dict[str, ob
     assert _pd([[-(L1[i][j] + L2[i][j]) for j in range(n)] for i in range(n)])
     assert _pd([[P[i][j] - c_lo * Id[i][j] for j in range(n)] for i in range(n)])
     assert _pd([[c_hi * Id[i][j] - P[i][j] for j in range(n)] for i in range(n)])
+    # K >= |Pi| + kappa |I - Pi|_2 (the remainder factor's bound of sup_u |e^{Fu}|)
+    ImP = [[Id[i][j] - Pi[i][j] for j in range(n)] for i in range(n)]
+    nImP = K - pn  # needs K - pn >= kappa |I - Pi|: (K - pn)^2 c_lo >= c_hi |I - Pi|^2
+    assert nImP > 0
+    c_ip = _sqrt_up(nImP * nImP * c_lo / c_hi)
+    assert _norm_le(ImP, c_ip) or all(v == 0 for r in ImP for v in r)
     e = Fraction(tail["e"])
     assert _fro_up([[G[i][j] - Pi[i][j] for j in range(n)] for i in range(n)]) + eps <= e
     assert pn <= M and (M - pn) ** 2 * c_lo >= e * e * c_hi
