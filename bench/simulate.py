@@ -80,6 +80,11 @@ def timed_kernel(fn, repeat: int = 3) -> tuple[float, float]:
     return tot, ker
 
 
+def cpu_kernel(fn, repeat: int = 2) -> float:
+    """Best CPU seconds (all threads) of the compiled loop: independent of other jobs' load."""
+    return min(fn().kernel_cpu_seconds for _ in range(repeat))
+
+
 def numpy_reference(N: int, nb: int, steps: int, X0: np.ndarray, u0: float) -> np.ndarray:
     """Plain numpy, vectorised over the batch: same scheme, direct O(N) trapezoid per step,
     the whole buffer re-quantized every step (switched law, constants as printed, tau = 1)."""
@@ -239,13 +244,17 @@ def main() -> None:
     # reference for the quantized law's accuracy at t = 20: the same scheme at N = 20000
     ref = run_ours(20000, 1).X_end[0]
     print("\n== quantized switched law (Theorem 1, as printed, tau = 1) ==")
-    print(f"{'N':>6} {'batch':>6} {'ours steps/s':>14} {'(whole call)':>13}"
+    print("ours steps/s: wall clock of the compiled loop; per CPU-s: the same work per second of"
+          " CPU time\n(summed over threads; what one idle core does, x2 for the batch on 2 idle"
+          " cores)")
+    print(f"{'N':>6} {'batch':>6} {'ours steps/s':>14} {'per CPU-s':>11} {'(whole call)':>13}"
           f" {'numpy steps/s':>14} {'ratio':>8} {'|X(20)-ref| ours':>18} {'numpy':>10}")
     for N in (100, 1000):
         steps = int(H * N / D)
         for nb in (1, nb_batch):
             tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if a.quick else 3)
             rate = steps * nb / sec
+            cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb))
             ours_err = float(np.linalg.norm(run_ours(N, 1).X_end[0] - ref))
             nsteps = steps if nb == 1 else max(20, int(2e6 / (N * nb)))
             X0 = batch_X0(nb)
@@ -256,7 +265,7 @@ def main() -> None:
             if nb == 1:
                 Xn = numpy_reference(N, 1, steps, X0, 10.0)[0]
                 nerr = f"{float(np.linalg.norm(Xn - ref)):.2e}"
-            print(f"{N:>6} {nb:>6} {rate:>14.3e} {steps * nb / tot:>13.3e}"
+            print(f"{N:>6} {nb:>6} {rate:>14.3e} {cpu:>11.3e} {steps * nb / tot:>13.3e}"
                   f" {nrate:>14.3e} {rate / nrate:>8.1f}"
                   f" {ours_err:>18.2e} {nerr:>10}")
     print("\njitcdde needs a discrete-delay DDE: the predictor integral becomes Z' = AZ + BU"

@@ -57,6 +57,7 @@ class Trajectories:
     mu_fixed: float | None = None
     notes: tuple[str, ...] = field(default=())
     kernel_seconds: float = 0.0  # wall time of the compiled loop alone (for benchmarks)
+    kernel_cpu_seconds: float = 0.0  # CPU time of the process (all threads) over that loop
 
     @property
     def horizon(self) -> float:
@@ -139,6 +140,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     X0c = np.ascontiguousarray(X0, dtype=np.float64)
     U0c = np.ascontiguousarray(u0_nodes, dtype=np.float64)
     tk = time.perf_counter()
+    tc = time.process_time()
     # chunks of trajectories only to drive a progress bar; one call otherwise
     nchunks = min(nb, 20) if progress and nb > 1 else 1
     bounds = np.linspace(0, nb, nchunks + 1).astype(np.int64)
@@ -171,6 +173,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     if bar is not None:
         bar.close()
     tk = time.perf_counter() - tk
+    tc = time.process_time() - tc
     t0 = np.where(out["t0"] < 0, np.nan, out["t0"])
     sw_n = out["sw_n"]
     sw_t = [list(map(float, out["sw_t"][b, : min(int(sw_n[b]), maxsw)])) for b in range(nb)]
@@ -184,7 +187,8 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
         U=out["rec_U"], mu=out["rec_mu"],
         norm=out["rec_norm"], w_sup=out["rec_w"], t0=t0, norm_max=out["norm_max"],
         switch_times=sw_t, switch_mu=sw_mu, X_end=out["X_end"], u_end=out["u_end"],
-        constants=cs[0], mu_fixed=mu, notes=notes, kernel_seconds=tk)
+        constants=cs[0], mu_fixed=mu, notes=notes, kernel_seconds=tk,
+        kernel_cpu_seconds=tc)
 
 
 @dataclass(frozen=True)
