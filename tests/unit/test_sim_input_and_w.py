@@ -50,3 +50,22 @@ def test_w_vanishes_after_D_for_unquantized_law() -> None:
     late = tr.t >= 1.0 + 1e-9
     early = tr.t < 0.5
     assert np.max(tr.w_sup[0, late]) < 1e-2 * np.max(tr.w_sup[0, early])
+
+
+def test_u0_expression_matches_samples() -> None:
+    import json
+
+    from certify.simulate.discretize import sample_u0
+    from certify.spec.reader import parse_plant_bytes
+
+    base = {"format": "certify/plant@1", "name": "t", "A": [[-1, 1], [0, 1]], "B": [0, 1],
+            "K": [0, -3], "D": 1,
+            "quantizer": {"mode": "state", "type": "uniform", "M": 2, "Delta": "1/50",
+                          "floor": "standard"},
+            "design": {"lambda": 12, "sigma": 1, "M_sigma": 2, "epsilon": "auto", "nu": "auto",
+                       "mu0": 1, "tau": 1},
+            "initial": {"X0": [1, 0], "u0": "10*cos(x) + x^2"},
+            "simulation": {"horizon": 1, "dt": "0.01"}}
+    plant = parse_plant_bytes(json.dumps(base).encode(), "t.json")
+    x = np.linspace(0.0, 1.0, 11)
+    assert np.allclose(sample_u0(plant, x), 10 * np.cos(x) + x**2, rtol=0, atol=1e-12)
