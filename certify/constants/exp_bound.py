@@ -10,11 +10,16 @@ M_sigma = S (>= 1, from t = 0).  A sampled grid proves nothing; the enclosure he
   onto ker F along range F, and S = max(sup over finite t, |Pi|).
 * **Finite times** [0, T]: a partition 0 = t_0 < ... < t_N = T.  On a piece of length h the chord
   of s -> e^{F(t_k+s)} has a convex norm, and the interpolation error is at most
-  (h^2/8) sup_u |F^2 e^{F(t_k+u)}| <= (h^2/8) e^{h nu} |F^2 G_k| (nu >= |F|, G_k = e^{F t_k}), so
-  sup over the piece <= max(g_k, g_{k+1}) + (h^2/8) e^{h nu} d_k.
+  (h^2/8) sup_u |F^2 e^{F(t_k+u)}| <= (h^2/8) min(e^{h nu}, K) |F^2 G_k| (nu >= |F|,
+  K >= sup_u |e^{Fu}|, G_k = e^{F t_k}), so sup over the piece is at most
+  max(g_k, g_{k+1}) + (h^2/8) min(e^{h nu}, K) d_k: second order in h, adaptive steps.
 * **Tail** [T, inf): Fh = F - Pi is Hurwitz; a rational P with c_lo I < P < c_hi I and
   Fh^T P + P Fh < 0 gives |e^{Fh s}| <= kappa = sqrt(c_hi/c_lo), and since
   e^{Ft} = Pi + e^{Fh(t-T)} (e^{FT} - Pi): sup_{t>=T} |e^{Ft}| <= |Pi| + kappa |e^{FT} - Pi|.
+  The same certificate gives K = |Pi| + kappa |I - Pi|.
+* Special cases: F + F^T <= 0 exactly gives S = 1; a non-semisimple 0 or an eigenvalue with
+  Re > 0 gives S = inf (with a witness time); nonzero imaginary-axis eigenvalues (semisimple)
+  get a valid, usually loose, Lyapunov bound (kind UNRESOLVED).
 """
 
 from __future__ import annotations
