@@ -18,7 +18,8 @@ import numpy as np
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from certify.constants.exp_bound import ExpSupKind, enclose_exp_sup
+from certify.constants.exp_bound import ExpSupKind, enclose_exp_sup, prove_exp_bound
+from certify.numeric.truth import Truth
 
 Matrix = tuple[tuple[Fraction, ...], ...]
 Block = tuple[Fraction, Fraction]  # (a, b): eigenvalue a (b = 0) or the pair a +- i b
@@ -200,3 +201,15 @@ def test_enclosure_contains_reference_and_is_tight(c: Case) -> None:
     assert sup.upper >= R - slack, (float(sup.upper), float(R))
     # the requested tolerance is 1e-7; 1e-6 is the product requirement
     assert sup.upper <= R * (1 + Fraction(1, 10**6)), (float(sup.upper), float(R))
+
+
+@settings(max_examples=10)
+@given(cases())
+def test_prove_exp_bound_agrees_with_the_enclosure(c: Case) -> None:
+    sup = enclose_exp_sup(c.Acl, c.sigma)
+    assert sup.upper is not None
+    assert prove_exp_bound(c.Acl, c.sigma, sup.upper).truth is Truth.TRUE
+    below = sup.lower * (1 - Fraction(1, 10**6))
+    chk = prove_exp_bound(c.Acl, c.sigma, below)
+    assert chk.truth is Truth.FALSE
+    assert chk.margin_upper is not None and chk.margin_upper < 0
