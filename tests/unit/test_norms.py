@@ -8,7 +8,7 @@ from fractions import Fraction
 import mpmath
 import pytest
 from flint import arb, arb_mat, ctx
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from certify.numeric.balls import lower_q, upper_q
@@ -131,9 +131,7 @@ def _rational_matrices(draw: st.DrawFn) -> Matrix:
     return tuple(tuple(draw(_entry) for _ in range(c)) for _ in range(r))
 
 
-@settings(
-    max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
-)
+@settings(max_examples=60)  # determinism and deadlines come from the tests/conftest.py profile
 @given(_rational_matrices())
 def test_random_rational_matrices(M: Matrix) -> None:
     _check(M)
