@@ -159,7 +159,15 @@ def test_number_spelling_irrelevant(doc) -> None:
         d["design"]["mu0"] = spelling
         results.append(run_check(parse_plant_bytes(json.dumps(d).encode(), "s.json")))
     base = results[0]
+    from certify.certificate.writer import build_certificate
+
+    def cert(r):
+        c = build_certificate(r)
+        c.pop("plant")  # the plant exactly as written (and its hash) differs by construction
+        return json.dumps(c, sort_keys=True)
+
     for r in results[1:]:
+        assert cert(r) == cert(base)
         assert r.params == base.params
         assert r.constants == base.constants
         assert r.checks == base.checks
