@@ -414,12 +414,7 @@ def scan_all() -> dict[str, list[Finding]]:
 # -- the guard ---------------------------------------------------------------------------------
 
 #: Known findings in code owned by others, file -> reason (listed in the report to the lead).
-KNOWN: dict[str, str] = {
-    "certify/constants/exp_bound.py": (
-        "certify/constants/exp_bound.py:310 negated-compare `if not s > 0: return False` in "
-        "_prove_pd (sound there: False means 'not proved'; the owner may mark the line "
-        "`# soundness-guard: ok (False = not proved)`)"),
-}
+KNOWN: dict[str, str] = {}
 
 _RESULTS = scan_all()
 
@@ -561,28 +556,9 @@ HOOKED = (
 )
 KINDS = ("nan", "+inf", "-inf", "inf-radius")
 
-# Findings in code owned by the lead (certify/check.py, certify/advice.py), listed in the report.
-# The verdict is taken from the hypotheses only, so a non-finite constant that no hypothesis
-# reads (the switching constants, the rate, gamma, ...) still gives "certified"; and an infinite
-# constant makes the advice divide by zero (an exception out of run_check: a traceback in the
-# CLI).  Marked exactly, strict: they turn red when fixed so the marks can go.
-_VERDICT_IGNORES = ("Mbar", "Mbar1", "Mbar2", "Mbar3", "T", "bound_coefficient",
-                    "bound_paper_t0", "delta", "delta1", "delta2", "gamma", "norm_initial", "p",
-                    "rate", "t0_bound")
-_WHY_VERDICT = ("certify/check.py:233 (run_check) decides the verdict from the checks only: "
-                "a non-finite {name} still gives 'certified'")
-_WHY_ADVICE = ("certify/advice.py:45 (suggestions_for) divides by a threshold that an infinite "
-               "{name} makes 0: ZeroDivisionError escapes run_check")
-_ADVICE_CRASH = {"+inf": ("C0", "C1", "M0", "M1", "M3", "norm_A", "norm_Acl", "norm_K"),
-                 "-inf": ("C0", "C1", "M0", "norm_K")}
-_VERDICT_NEG_INF_EXTRA = ("M1", "norm_A", "norm_Acl")
-
-
-def _injection_xfail(kind: str, name: str) -> str | None:
-    # Both findings were fixed by the lead (run_check now refuses to certify when a constant of
-    # the conclusion has no finite enclosure; the advice guards its divisions): no marks left.
-    del kind, name
-    return None
+# History: the first run of these injections found that run_check certified with a NaN or
+# infinite switching constant, rate or gamma, and that an infinite constant crashed the advice
+# (ZeroDivisionError); both were fixed in certify/check.py and certify/advice.py.
 
 
 @pytest.fixture(scope="module")
@@ -630,11 +606,7 @@ def _bad(kind: str, value: object) -> object:
     return arb(value.mid(), float("inf"))  # type: ignore[attr-defined]
 
 
-@pytest.mark.parametrize(("kind", "name"), [
-    pytest.param(k, n, marks=pytest.mark.xfail(strict=True, reason=_injection_xfail(k, n)))
-    if _injection_xfail(k, n) else (k, n)
-    for k in KINDS for n in HOOKED
-])
+@pytest.mark.parametrize(("kind", "name"), [(k, n) for k in KINDS for n in HOOKED])
 def test_injected_constant_never_certifies(certified_plant: object, kind: str,
                                            name: str) -> None:
     """NaN, +-inf or an infinite radius in one constant: the verdict is never "certified".
