@@ -158,8 +158,12 @@ class OutputDir:
         return os.path.join(self.path, *dirs, base)
 
     # -- internals -----------------------------------------------------------------------------
-    def _fail(self, what: str, exc: OSError) -> OutputError:
+    def _fail(self, what: str, exc: OSError, *, publishing: bool = False) -> OutputError:
         reason = exc.strerror or errno.errorcode.get(exc.errno or 0, str(exc))
+        if publishing:  # some files may already be in place (each one whole)
+            return OutputError(f"{_show(self.path)}: cannot {what}: {reason}; the files already "
+                               "renamed are complete, the certificate was not published and "
+                               "the other earlier outputs are intact")
         return OutputError(f"{_show(self.path)}: cannot {what}: {reason}; nothing of this run "
                            "was published and earlier outputs are intact")
 
@@ -260,7 +264,7 @@ class OutputDir:
             self._remove_temps()
             if isinstance(exc, OutputError):
                 raise
-            raise self._fail("publish the outputs", exc) from None
+            raise self._fail("publish the outputs", exc, publishing=True) from None
         except BaseException:
             self._remove_temps()
             raise
