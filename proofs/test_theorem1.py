@@ -4,7 +4,7 @@ The last step (eq. expAt0) needs e^{|A| t0} <= Mbar3 (|X0| + ||u0||); t0 >= 0 ma
 >= 1, so it fails whenever Mbar3 N0 < 1 (small initial conditions, where the event fires at
 t0 = 0).  Then the printed bound gamma N0^p (p > 2) is below N0 = |X(0)| + ||u(0)|| at t = 0:
 the theorem's estimate fails at t = 0.  Minimal case: the paper's plant with the parameters of
-examples/paper_theorem1_holds.json and X0 = (1e-6, 0), u0 = 0 (checked rigorously with the
+examples/paper_theorem1_holds.json and X0 = (1e-11, 0), u0 = 0 (gamma = 1.7e11 and p = 2.17 there, so any N0 < 2.6e-10 fails; checked rigorously with the
 constants of certify check).
 """
 
@@ -63,12 +63,12 @@ def test_printed_bound_fails_at_t0_for_small_initial_conditions() -> None:
     assert sp.simplify(sp.powdenest(ratio.subs(N0, g ** (-1 / (p - 1))), force=True) - 1) == 0
     # rigorous minimal case with certify's constants (balls), Theorem 1 certified
     doc = json.loads((ROOT / "examples" / "paper_theorem1_holds.json").read_text())
-    doc["initial"] = {"X0": ["1e-6", 0], "u0": 0}
+    doc["initial"] = {"X0": ["1e-11", 0], "u0": 0}
     r = run_check(parse_plant_bytes(json.dumps(doc).encode(), "<small N0>"))
     assert r.verdict.value == "certified"
     bound, n0 = r.constants["bound_paper_t0"], r.constants["norm_initial"]
     assert bound.upper is not None and n0.lower is not None and r.constants["p"].lower is not None
     assert r.constants["p"].lower > 2
-    assert n0.lower <= Fraction(1, 10**6) <= n0.upper  # a ball around N0 = 1e-6
+    assert n0.lower <= Fraction(1, 10**11) <= n0.upper  # a ball around N0 = 1e-11
     # |X(0)| + ||u(0)|| = N0 > gamma N0^p: the printed estimate is false at t = 0
     assert bound.upper < n0.lower
