@@ -26,7 +26,7 @@ class SpecError(CertifyError, ValueError):
         self.pointer = pointer
         self.value = value
         self.expected = expected
-        where = pointer if pointer else "/"
+        where = pointer if pointer else "(document)"  # "/" would be the key "" (RFC 6901)
         super().__init__(f"{source}: {where} = {value}: {expected}")
 
 

@@ -11,13 +11,10 @@ import sys
 from typing import Any
 
 from certify.check import DEFAULT_PREC_CAP, run_check
-from certify.errors import SpecError
+from certify.spec.limits import validate_precision_bits
 from certify.spec.reader import read_plant
 
-__all__ = ["add_parser", "run", "MIN_PREC", "MAX_PREC"]
-
-MIN_PREC = 64
-MAX_PREC = 65536
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: Any) -> None:
@@ -32,9 +29,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if not MIN_PREC <= args.max_prec <= MAX_PREC:
-        raise SpecError("--max-prec", "", str(args.max_prec),
-                        f"a precision between {MIN_PREC} and {MAX_PREC} bits")
+    validate_precision_bits(args.max_prec)
     plant = read_plant(args.file)
     result = run_check(plant, prec_cap=args.max_prec)
     from certify.render.markdown import render_markdown

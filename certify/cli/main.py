@@ -85,4 +85,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def entry() -> NoReturn:
-    sys.exit(main())
+    from certify.io.output import sigterm_as_interrupt
+
+    with sigterm_as_interrupt():  # SIGTERM cleans up outputs like Ctrl-C (exit 130)
+        code = main()
+    sys.exit(code)

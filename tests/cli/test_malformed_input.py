@@ -197,7 +197,7 @@ def assert_refused(rc: int, out: str, err: str, source: str, pointer: str,
     assert "Traceback" not in err
     assert err.endswith("\n") and err.count("\n") == 1, repr(err)
     assert err.isprintable() or err[:-1].isprintable(), repr(err)
-    assert err.startswith(f"certify: {source}: {pointer or '/'} = "), err
+    assert err.startswith(f"certify: {source}: {pointer or '(document)'} = "), err
     assert fragment in err, err
 
 
