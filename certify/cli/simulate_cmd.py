@@ -19,6 +19,7 @@ from certify.simulate.discretize import float_plant
 from certify.simulate.from_plant import simulate_plant, switched_law_for
 from certify.simulate.output import figure_png, npz_bytes, summary_dict, summary_json
 from certify.simulate.run import Scheme, Trajectories, summarize
+from certify.spec.limits import MAX_SIMULATION_STEPS
 from certify.spec.plant import Plant
 from certify.spec.reader import read_plant
 
@@ -110,6 +111,15 @@ def run(args: argparse.Namespace) -> int:
         except CertifyError as exc:
             return _fail(str(exc))
     scheme = Scheme(args.scheme)
+    horizon = args.horizon if args.horizon is not None else float(plant.simulation.horizon)
+    if args.N is not None:
+        step = float(plant.D) / args.N if scheme is Scheme.CHARACTERISTICS else float(
+            plant.simulation.dt)
+    else:
+        step = float(plant.simulation.dt)
+    if horizon / step > MAX_SIMULATION_STEPS:
+        return _fail(f"horizon / dt = {horizon / step:.3g}: at most {MAX_SIMULATION_STEPS} time "
+                     "steps (shorten --horizon or coarsen --N)")
     if (scheme is Scheme.LAX_FRIEDRICHS and args.N is not None
             and float(plant.simulation.dt) > float(plant.D) / args.N):
         return _fail(f"--N = {args.N}: Lax-Friedrichs needs dt <= dx = D/N (CFL)")

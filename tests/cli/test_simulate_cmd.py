@@ -91,3 +91,15 @@ def test_theorem_constants_or_clear_refusal(capsys: pytest.CaptureFixture[str]) 
         assert rc == 2
         assert cap.err.count("\n") == 1 and "--as-printed" in cap.err
         assert "Traceback" not in cap.err
+
+
+def test_too_many_steps_is_an_input_error(capsys) -> None:
+    from certify.cli.main import main
+    from certify.spec.limits import MAX_SIMULATION_STEPS
+
+    # horizon 1e9 at dt = 0.01 is 1e11 steps, far past the limit: refused before any work
+    rc = main(["simulate", "examples/paper_theorem1_holds.json", "--law", "switched",
+               "--horizon", "1e9", "--format", "json"])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert str(MAX_SIMULATION_STEPS) in err and "Traceback" not in err
