@@ -106,3 +106,38 @@ def test_E6_P1_with_the_step_fails_for_the_pair() -> None:
     r = run_check(read_plant(PAPER))
     dp = r.constants["Delta_P"]
     assert dp.lower is not None and dp.lower > Delta
+
+
+def test_E7_printed_Omega_and_T_cannot_come_from_eq_Omega() -> None:
+    """With the printed lambda = 12, Delta/M = 1/100 and even the printed M2 = 0.2 and M0 = 0,
+    eq. (Omega) gives Omega >= 13 * 0.01 * M3 / 0.2 > 19 (M3 = 30.259 by eq. M3), not 0.63."""
+    r = run_check(read_plant(PAPER))
+    M3 = r.constants["M3"]
+    assert M3.lower is not None
+    omega_floor = Fraction(13) * Fraction(1, 100) * M3.lower / Fraction(2, 10)
+    assert omega_floor > 19
+    assert r.constants["Omega"].lower is not None and r.constants["Omega"].lower > 1
+
+
+def _simulate_json(capsys, *argv: str) -> dict:
+    from certify.cli.main import main
+
+    rc = main(["simulate", PAPER, "--law", "switched", "--as-printed", "--format", "json", *argv])
+    out = capsys.readouterr().out
+    assert rc == 0
+    return json.loads(out)
+
+
+def test_E8_event_at_t0_0_needs_an_unstated_tau(capsys) -> None:
+    """Section 5 claims event (first_time_t0) holds at t0 = 0; with the printed constants that
+    needs mu(0) = Mbar1 e^{2|A| tau} mu0 large enough, i.e. tau >= ~0.66 (never stated)."""
+    assert _simulate_json(capsys, "--tau", "1")["t0"] == 0
+    assert _simulate_json(capsys, "--tau", "0.1")["t0"] > 0
+
+
+def test_E9_fig2_as_printed_diverges_for_small_tau(capsys) -> None:
+    """With tau = 0.1 the printed constants do not stabilize (float simulation, N = 100; the
+    divergence is by orders of magnitude, far beyond discretization error)."""
+    d = _simulate_json(capsys, "--tau", "0.1")
+    assert d["converged"] is False
+    assert d["norm_final"] > 1e4 * 20  # |X0| + ||u0|| = 20
