@@ -82,10 +82,10 @@ def norm_hint(M: tuple[tuple[Fraction, ...], ...]) -> dict[str, Any]:
         big = max(v, key=abs)
         best = [_dyadic(x / big, 300) for x in v]
     for k in range(0, 12):  # an exact rational singular vector, when there is one
-        cand = [Fraction(round(x * 10**k), 10**k) for x in best]
-        w = matmul(Mq, [[x] for x in cand])
-        if any(cand) and fro2(w) == c * c * sum((x * x for x in cand), Fraction(0)):
-            best = cand
+        vc = [Fraction(round(x * 10**k), 10**k) for x in best]
+        mv = matmul(Mq, [[x] for x in vc])
+        if any(vc) and fro2(mv) == c * c * sum((x * x for x in vc), Fraction(0)):
+            best = vc
             break
     return {"upper": qstr(c), "vector": [qstr(x) for x in best]}
 
@@ -223,9 +223,9 @@ def _witness_search(G: Mat, seed: Fraction | None) -> tuple[dict[str, Any], Frac
     _, _, vt = np.linalg.svd(E)
     tq = _dyadic(t, 20)
     v = [_dyadic(float(x), 60) for x in vt[0]]
-    cands = [Fraction(round(val * 10**6), 10**6)] + [_dyadic(val * (1 - rel), 60)
-                                                     for rel in (1e-12, 1e-9, 1e-6, 1e-3)]
-    for w in cands:
+    ws = [Fraction(round(val * 10**6), 10**6)] + [_dyadic(val * (1 - rel), 60)
+                                                  for rel in (1e-12, 1e-9, 1e-6, 1e-3)]
+    for w in ws:
         if w > 0 and any(v) and expbound.refuted(G, w, tq, v, strict=False):
             return {"t": qstr(tq), "v": [qstr(x) for x in v]}, w
     return None

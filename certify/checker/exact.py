@@ -1,4 +1,4 @@
-"""Exact rational linear algebra for the checker: products, LDL^T, Routh-Hurwitz, stabilizability."""
+"""Exact rational linear algebra for the checker: LDL^T, Routh-Hurwitz, stabilizability."""
 
 from __future__ import annotations
 

@@ -5,7 +5,8 @@ With G = A + BK + sigma I the claim is |e^{Gt}| <= M for all t >= 0.  Matrix enc
 
 * ``counterexample`` {t, v}: |e^{Gt} v| > M |v| refutes the claim.
 * ``proof`` {Pi, pi_norm, P, c_lo, c_hi, segments}: a spectral projector and a Lyapunov matrix
-  bound the tail, see :func:`proved`.  Until the tail test passes at some t_k, every [t_k, t_k + h] of the
+  bound the tail, see :func:`proved`.  Until the tail test passes at some t_k, every
+  [t_k, t_k + h] of the
   partition (segments: [h, count], ...) is covered by a second-order Taylor test: with
   e^{Gs}E = E + sGE + R(s), |R| <= s^2/2 |G|^2 e^{|G|h} |E|, the matrix
   m^2 I - E^T E - s E^T (G + G^T) E - s^2 |GE|^2 I is affine in s up to the scalar term, so it is
@@ -17,7 +18,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from . import rational as R
+from . import rational as R  # noqa: N812 - R is the interval library, as in the docs
 from .exact import Mat, eye, fro2, is_psd, lin, matmul, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
@@ -36,7 +37,8 @@ def _norm(m: Mat) -> Fraction:
 def _inorm(m: IMat) -> int:
     """The same bound for an integer matrix, rounded up to an integer."""
     f = sum(x * x for r in m for x in r)
-    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c) for c in zip(*m))
+    cols = zip(*m, strict=True)
+    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c) for c in cols)
     return math.isqrt(min(f, rc)) + 1
 
 
@@ -193,9 +195,10 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
             if m <= 0:
                 return False
             ge = _imul(Gi, Em)
-            s0 = m * m - h * h * Fraction(sum(x * x for row in ge for x in row), dG * dG * one * one)
-            ete = _imul([list(c) for c in zip(*Em)], Em)
-            q = _imul([list(c) for c in zip(*Em)], _imul(GGt, Em))
+            s0 = m * m - h * h * Fraction(sum(x * x for row in ge for x in row),
+                                          dG * dG * one * one)
+            ete = _imul([list(c) for c in zip(*Em, strict=True)], Em)
+            q = _imul([list(c) for c in zip(*Em, strict=True)], _imul(GGt, Em))
             base = math.floor(s0 * one * one)
             l0 = [[(base if i == j else 0) - ete[i][j] for j in range(n)] for i in range(n)]
             base1 = math.floor(s0 * one * one * dG * hd)

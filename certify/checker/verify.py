@@ -30,11 +30,11 @@ _DEC = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]+))?(?:[eE]([+-]?[0-9]+))?", re.AS
 _RAT = re.compile(r"([+-]?[0-9]+) */ *([+-]?[0-9]+)", re.ASCII)
 
 
-class Malformed(Exception):
+class Malformed(Exception):  # noqa: N818 - the checker's verdict word, not an error type
     """The file is not a certificate of this format."""
 
 
-class Rejected(Exception):
+class Rejected(Exception):  # noqa: N818 - the checker's verdict word
     def __init__(self, item: str, message: str) -> None:
         super().__init__(f"{item}: {message}")
         self.item = item
@@ -236,7 +236,8 @@ def _params(cert: dict[str, Any], p: _Plant) -> dict[str, Fraction]:
              **{k: p.design.get(k) for k in ("lambda", "sigma", "M_sigma", "epsilon", "nu")},
              "mu0": p.design.get("mu0", "1"), "tau": p.design.get("tau", "1")}
     for k, v in fixed.items():
-        if v is not None and v != "auto" and (v if isinstance(v, Fraction) else num(v, k)) != prm[k]:
+        stated = v if isinstance(v, Fraction) else None if v in (None, "auto") else num(v, k)
+        if stated is not None and stated != prm[k]:
             raise Rejected(f"params/{k}", f"{prm[k]} differs from the plant's {v}")
     for k in PARAMS:
         if prm[k] <= 0:

@@ -49,9 +49,11 @@ def _run_pytest(d: Path, tests: list[str]) -> dict[str, str]:
     files = sorted({t.split("::")[0] for t in tests})
     with tempfile.TemporaryDirectory() as tmp:
         xml = os.path.join(tmp, "junit.xml")
-        subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                        "-W", "ignore::DeprecationWarning", f"--junitxml={xml}", *files],
-                       cwd=d.parent, capture_output=True, text=True, check=False)
+        argv = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                "-W", "ignore::DeprecationWarning", f"--junitxml={xml}", *files]
+        # fixed argv: this Python running pytest on our own proof files
+        subprocess.run(argv, cwd=d.parent, capture_output=True, text=True,  # noqa: S603
+                       check=False)
         if not os.path.exists(xml):
             return {}
         out: dict[str, str] = {}
