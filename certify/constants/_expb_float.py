@@ -1,0 +1,90 @@
+"""Float estimates for eq. expABK (steering only, never deciding).  Part of
+certify.constants.exp_bound."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from flint import fmpq_mat
+from numpy.typing import NDArray
+
+from certify.constants._expb_spectrum import _q
+
+FloatMat = NDArray[np.float64]
+
+
+def _float(F: fmpq_mat) -> FloatMat:
+    n = F.nrows()
+    return np.array([[float(_q(F[i, j])) for j in range(n)] for i in range(n)])
+
+
+def _expm_float(A: FloatMat) -> FloatMat:
+    """Float e^A by Taylor (degree 13) with scaling and squaring: an estimate only.
+
+    Used instead of scipy.linalg.expm, whose Pade step is ~100x slower on small matrices when
+    BLAS threads contend for the cores.
+    """
+    n = A.shape[0]
+    nrm = float(np.abs(A).sum(axis=1).max())
+    s = max(0, math.ceil(math.log2(nrm / 0.5))) if nrm > 0 else 0
+    X = A / 2.0**s
+    T, term = np.eye(n), np.eye(n)
+    for j in range(1, 14):
+        term = term @ X / j
+        T = T + term
+    for _ in range(s):
+        T = T @ T
+    return T
+
+
+def _estimate(Ff: FloatMat) -> tuple[float, float]:
+    """(estimated S, estimated argmax t; inf when the limit dominates) by stepping + refinement."""
+    n = Ff.shape[0]
+    ev = np.linalg.eigvals(Ff)
+    nu = max(float(np.linalg.norm(Ff, 2)), 1e-300)
+    if float(np.max(ev.real)) > 1e-9 * max(1.0, nu):
+        return math.inf, math.inf
+    if float(np.max(np.linalg.eigvalsh((Ff + Ff.T) / 2))) <= 0.0:
+        return 1.0, 0.0  # log-norm <= 0: |e^{Ft}| is non-increasing, the sup is 1 at t = 0
+    stable = ev.real[ev.real < -1e-9 * max(1.0, nu)]
+    decay = float(-np.max(stable)) if stable.size else 1.0
+    horizon = 40.0 / decay + 4.0 / nu
+    h = max(0.1 / nu, horizon / 2000.0)
+    E = _expm_float(Ff * h)
+    G = np.eye(n)
+    best, tbest = 1.0, 0.0
+    prev = G
+    for k in range(1, 2001):
+        G = E @ G
+        v = float(np.linalg.norm(G, 2))
+        if not math.isfinite(v) or v > 1e12:
+            return math.inf, math.inf
+        if v > best:
+            best, tbest = v, k * h
+        if v < 1e-3:  # later values are <= best * v < best
+            break
+        if k * h > horizon and float(np.linalg.norm(G - prev)) < 1e-14 * max(1.0, v):
+            break
+        prev = G
+    if tbest >= (k - 1) * h:  # still increasing at the end: the limit dominates
+        return max(best, float(np.linalg.norm(G, 2))), math.inf
+    lo, hi = max(0.0, tbest - h), tbest + h
+
+    def f(t: float) -> float:
+        return float(np.linalg.norm(_expm_float(Ff * t), 2))
+
+    g = (math.sqrt(5) - 1) / 2
+    a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+    fa, fb = f(a), f(b)
+    for _ in range(32):  # interval 0.618^32 ~ 2e-7 of 2h: the value is flat to ~1e-14
+        if fa > fb:
+            hi, b, fb = b, a, fa
+            a = hi - g * (hi - lo)
+            fa = f(a)
+        else:
+            lo, a, fa = a, b, fb
+            b = lo + g * (hi - lo)
+            fb = f(b)
+    t = (lo + hi) / 2
+    return max(best, f(t)), t
