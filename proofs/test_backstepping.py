@@ -47,12 +47,16 @@ def test_inverse_kernel_identities_paper_matrices() -> None:
 
 
 def test_inverse_inverts_direct_on_a_polynomial_input() -> None:
+    # concrete a, b, k (the general case is the kernel identity above): with symbolic a, b, k
+    # sympy's heurisch integrator does not terminate in reasonable time on this integrand
     c0, c1, c2, X0 = sp.symbols("c0 c1 c2 X0", real=True)
+    av, bv, kv = sp.Integer(1), sp.Integer(1), sp.Integer(-3)
     u = lambda r: c0 + c1 * r + c2 * r**2  # noqa: E731
-    w = u(x) - sp.integrate(k * sp.exp(a * (x - y)) * b * u(y), (y, 0, x)) - k * sp.exp(a * x) * X0
+    w = (u(x) - sp.integrate(kv * sp.exp(av * (x - y)) * bv * u(y), (y, 0, x))
+         - kv * sp.exp(av * x) * X0)
     wy = w.subs(x, y)
-    back = w + sp.integrate(k * sp.exp((a + b * k) * (x - y)) * b * wy, (y, 0, x)) \
-        + k * sp.exp((a + b * k) * x) * X0
+    back = w + sp.integrate(kv * sp.exp((av + bv * kv) * (x - y)) * bv * wy, (y, 0, x)) \
+        + kv * sp.exp((av + bv * kv) * x) * X0
     assert sp.simplify(back - u(x)) == 0
 
 
