@@ -28,7 +28,7 @@ def suggestions_for(result: CheckResult, search: SearchResult | None) -> list[st
                    "Lemma 1 does not cover this plant")
     if by_id["exp_bound"].verdict is Truth.FALSE:
         out.append('set "M_sigma": "auto" (certify computes the smallest certified M_sigma '
-                   "for this sigma), or a value at least the supremum reported above")
+                   "for this sigma), or a value at least the supremum stated in the exp_bound line")
     lam = result.params["lambda"]
     ms, sig = result.params["M_sigma"], result.params["sigma"]
     nb = _mid(result, "norm_B")

@@ -23,7 +23,7 @@ from certify.hypotheses.conditions import (
     meaningless_reasons,
 )
 from certify.hypotheses.structural import decide_hurwitz, decide_stabilizable
-from certify.numeric.balls import is_finite, lower_q, upper_q, workprec
+from certify.numeric.balls import decimal_down, decimal_up, is_finite, lower_q, upper_q, workprec
 from certify.numeric.exact import closed_loop
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
@@ -172,8 +172,20 @@ def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth,
     Acl = closed_loop(plant.A, plant.B, plant.K)
     r = eb.prove_exp_bound(Acl, design.sigma, design.M_sigma, prec=REPORT_PREC)
     evidence["exp_bound"] = r.evidence
+    detail = r.detail
+    if r.truth is not Truth.TRUE and hurwitz is Truth.TRUE:
+        # say what would pass: the certified supremum, i.e. the smallest valid M_sigma
+        sup = eb.enclose_exp_sup(Acl, design.sigma)
+        if sup.upper is not None:
+            wt = sup.witness_t
+            where = "as t -> inf" if wt is None else f"near t = {float(wt):.4g}"
+            detail += (f"; the smallest valid M_sigma for sigma = {design.sigma} is "
+                       f"sup_t |e^{{(A+BK+sigma I)t}}| in [{decimal_down(sup.lower, 10)}, "
+                       f"{decimal_up(sup.upper, 10)}] (reached {where})")
+        else:
+            detail += f"; no finite M_sigma for sigma = {design.sigma}: {sup.reason}"
     return CheckItem("exp_bound", "eq. (expABK): |e^{(A+BK)t}| <= M_sigma e^{-sigma t}, t >= 0",
-                     r.truth, Basis.BALL, r.detail, r.margin_lower, r.margin_upper)
+                     r.truth, Basis.BALL, detail, r.margin_lower, r.margin_upper)
 
 
 def _enclosure(name: str, value: arb, reason: str) -> Enclosure:
