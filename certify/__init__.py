@@ -5,6 +5,8 @@ Implements the hypotheses and constants of Theorems 1 and 2 of Koudohode & Bekia
 switched predictor feedback*.
 """
 
+from typing import Any
+
 from certify.errors import CertifyError, OutputError, SpecError
 from certify.numeric.truth import Truth
 from certify.spec.plant import Plant
@@ -12,4 +14,28 @@ from certify.spec.reader import read_plant
 
 __version__ = "0.1.0"
 
-__all__ = ["CertifyError", "OutputError", "Plant", "SpecError", "Truth", "__version__", "read_plant"]
+__all__ = [
+    "CertifyError",
+    "CheckResult",
+    "OutputError",
+    "Plant",
+    "SpecError",
+    "Truth",
+    "Verdict",
+    "__version__",
+    "read_plant",
+    "run_check",
+]
+
+
+def __getattr__(name: str) -> Any:
+    """Lazy public names: ``import certify`` stays light (no scipy) until they are used."""
+    if name == "run_check":
+        from certify.check import run_check
+
+        return run_check
+    if name in ("CheckResult", "Verdict"):
+        from certify import result
+
+        return getattr(result, name)
+    raise AttributeError(f"module 'certify' has no attribute {name!r}")

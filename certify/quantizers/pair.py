@@ -17,7 +17,7 @@ version with a linear ramp of width L < Delta at each rounding threshold:
   works, and certify's default is M_hat = (Delta - L)/4.
 * Input mode (scalar U): Delta_P = Delta/2, same P-bar 2 and P-bar 3.
 
-Proof steps: proofs/quantizer-constants.md.  An ``abstract`` quantizer's (M, Delta, M_hat)
+Proof steps: proofs/quantizer.md.  An ``abstract`` quantizer's (M, Delta, M_hat)
 are the user's claim, recorded as an assumption.
 """
 
