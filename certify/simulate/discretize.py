@@ -114,9 +114,10 @@ def exact_steps(fp: FloatPlant, N: int, h: float | None = None) -> Steps:
     # G[N - m] = e^{A m dx} B, m = 0..N, by doubling: rows m in [L, 2L) are e^{A L dx} times
     # rows [0, L); log2(N) matrix exponentials, each row through at most log2(N) products
     rows = fp.B[None, :].copy()
+    power = E  # e^{A L dx} for the current L = rows.shape[0], by repeated squaring of E
     while rows.shape[0] < N + 1:
-        L = rows.shape[0]
-        rows = np.vstack([rows, rows @ estimate_expm(fp.A * (L * dx)).T])
+        rows = np.vstack([rows, rows @ power.T])
+        power = power @ power
     G = np.ascontiguousarray(rows[N::-1])
     KeAD = fp.K @ estimate_expm(fp.A * fp.D)
     return Steps(Phi=Phi, Gam0=Pv - Pw, Gam1=Pw, E=E, G=G, KeAD=KeAD)
