@@ -24,7 +24,7 @@ def parse(text: str, D: Fraction = D):  # noqa: ANN201 - test helper
     return parse_u0(text, SRC, PTR, D)
 
 
-def refused(text: str, D: Fraction = D) -> SpecError:
+def assert_refused(text: str, D: Fraction = D) -> SpecError:
     with pytest.raises(SpecError) as info:
         parse(text, D)
     e = info.value
@@ -137,7 +137,7 @@ def test_sin_value_uses_half_not_a_double() -> None:
     ("'x'", "unexpected character"),
 ])
 def test_refused_syntax(text: str, fragment: str) -> None:
-    e = refused(text)
+    e = assert_refused(text)
     assert fragment in e.expected, e.expected
 
 
@@ -148,7 +148,7 @@ def test_refused_syntax(text: str, fragment: str) -> None:
     ("tan(x)", 2), ("1/(x - 5)", 10), ("exp(exp(exp(exp(x + 10))))", 1), ("(1e400)^100", 1),
 ])
 def test_refused_undefined_or_unbounded(text: str, D: int) -> None:
-    e = refused(text, Fraction(D))
+    e = assert_refused(text, Fraction(D))
     assert "defined and bounded on [0, D]" in e.expected
 
 
@@ -158,13 +158,13 @@ def test_refused_undefined_or_unbounded(text: str, D: int) -> None:
 ])
 def test_accepted_on_unit_interval(text: str) -> None:
     if "x^-2 + 1" in text:  # x^-2 is unbounded at 0: this one must be refused
-        refused(text)
+        assert_refused(text)
     else:
-        parse(text)
+        assert parse(text) is not None  # accepted: parse_u0 returned a tree, raised nothing
 
 
 def test_escaping_in_messages() -> None:
-    e = refused('x + "\x1b[31m"\n')
+    e = assert_refused('x + "\x1b[31m"\n')
     assert "\x1b" not in str(e)
     assert "\\u001b" in str(e)
 
@@ -173,34 +173,34 @@ def test_escaping_in_messages() -> None:
 
 def test_length_limit() -> None:
     parse("x" + " " * (MAX_EXPR_CHARS - 1))
-    e = refused("x" + " " * MAX_EXPR_CHARS)
+    e = assert_refused("x" + " " * MAX_EXPR_CHARS)
     assert f"at most {MAX_EXPR_CHARS} characters" in e.expected
 
 
 def test_paren_depth_limit() -> None:
     k = MAX_EXPR_DEPTH
     parse("(" * k + "x" + ")" * k)
-    e = refused("(" * (k + 1) + "x" + ")" * (k + 1))
+    e = assert_refused("(" * (k + 1) + "x" + ")" * (k + 1))
     assert f"nesting at most {MAX_EXPR_DEPTH}" in e.expected
 
 
 def test_unary_depth_limit() -> None:
     k = MAX_EXPR_DEPTH
     parse("-" * k + "x")  # k signs: depth k, tree height k
-    refused("-" * (k + 1) + "x")
+    assert_refused("-" * (k + 1) + "x")
 
 
 def test_tree_height_limit() -> None:
     n = MAX_EXPR_DEPTH
     parse("+".join(["x"] * (n + 1)))  # a left-deep chain of n additions: height n
-    e = refused("+".join(["x"] * (n + 2)))
+    e = assert_refused("+".join(["x"] * (n + 2)))
     assert "nesting at most" in e.expected
 
 
 def test_call_depth_limit() -> None:
     k = MAX_EXPR_DEPTH
     parse("abs(" * k + "x" + ")" * k)
-    refused("abs(" * (k + 1) + "x" + ")" * (k + 1))
+    assert_refused("abs(" * (k + 1) + "x" + ")" * (k + 1))
 
 
 def test_node_limit() -> None:
@@ -208,11 +208,11 @@ def test_node_limit() -> None:
     text = "+".join([group] * 10)  # 10 * 49 + 9 = 499 nodes
     parse(text)
     parse("-" + text)  # one negation more: 500 nodes
-    e = refused("-" + text.replace("(x", "(-x", 1))  # 501 nodes
+    e = assert_refused("-" + text.replace("(x", "(-x", 1))  # 501 nodes
     assert f"at most {MAX_EXPR_NODES}" in e.expected
 
 
 def test_exponent_limit() -> None:
     parse(f"x^{MAX_EXPR_POWER}")
     parse(f"(x + 1)^-{MAX_EXPR_POWER}")
-    refused(f"x^{MAX_EXPR_POWER + 1}")
+    assert_refused(f"x^{MAX_EXPR_POWER + 1}")

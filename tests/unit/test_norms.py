@@ -26,7 +26,7 @@ def _ref_norm(M: Matrix) -> Fraction:
         return Fraction(mpmath.nstr(top, 190, min_fixed=-mpmath.inf, max_fixed=mpmath.inf))
 
 
-def _check(M: Matrix, prec: int = 128, max_rel: Fraction = Fraction(1, 10**30)) -> None:
+def assert_tight_enclosure(M: Matrix, prec: int = 128, max_rel: Fraction = Fraction(1, 10**30)) -> None:
     with ctx.workprec(prec):
         b = enclose_norm2(arb_mat_q(M))
         # endpoints are rounded at the current precision: read them inside the scope
@@ -51,11 +51,11 @@ def test_paper_A_is_golden_ratio() -> None:
         phi = (1 + arb(5).sqrt()) / 2
         assert b.overlaps(phi)
         assert b.rad() / b.mid() < arb(10) ** -30
-    _check(_q([[-1, 1], [0, 1]]))
+    assert_tight_enclosure(_q([[-1, 1], [0, 1]]))
 
 
 def test_paper_A_plus_BK() -> None:
-    _check(_q([[-1, 1], [0, -2]]))
+    assert_tight_enclosure(_q([[-1, 1], [0, -2]]))
 
 
 @pytest.mark.parametrize(
@@ -74,7 +74,7 @@ def test_paper_A_plus_BK() -> None:
     ],
 )
 def test_special_matrices(M: Matrix) -> None:
-    _check(M)
+    assert_tight_enclosure(M)
 
 
 def test_vectors_exact_value() -> None:
@@ -91,7 +91,7 @@ def test_32x32_random_tight() -> None:
         tuple(Fraction(rng.randint(-100, 100), rng.randint(1, 50)) for _ in range(n))
         for _ in range(n)
     )
-    _check(M)
+    assert_tight_enclosure(M)
 
 
 def test_ball_input_contains_every_member() -> None:
@@ -105,7 +105,7 @@ def test_ball_input_contains_every_member() -> None:
 
 
 def test_lower_precision_still_contains() -> None:
-    _check(_q([[-1, 1], [0, 1]]), prec=53, max_rel=Fraction(1, 10**14))
+    assert_tight_enclosure(_q([[-1, 1], [0, 1]]), prec=53, max_rel=Fraction(1, 10**14))
 
 
 def test_upper_norm2_is_an_upper_bound() -> None:
@@ -134,4 +134,4 @@ def _rational_matrices(draw: st.DrawFn) -> Matrix:
 @settings(max_examples=60)  # determinism and deadlines come from the tests/conftest.py profile
 @given(_rational_matrices())
 def test_random_rational_matrices(M: Matrix) -> None:
-    _check(M)
+    assert_tight_enclosure(M)

@@ -38,7 +38,7 @@ def parse(d: dict[str, Any] | bytes) -> Any:
     return parse_plant_bytes(data, "plant.json")
 
 
-def refused(d: dict[str, Any] | bytes, pointer: str, fragment: str) -> None:
+def assert_refused(d: dict[str, Any] | bytes, pointer: str, fragment: str) -> None:
     with pytest.raises(SpecError) as info:
         parse(d)
     assert info.value.pointer == pointer, str(info.value)
@@ -50,7 +50,7 @@ def test_file_size(tmp_path: Path) -> None:
     at = body[:-1] + b" " * (lim.MAX_FILE_BYTES - len(body)) + b"}"
     assert len(at) == lim.MAX_FILE_BYTES
     parse(at)
-    refused(at + b" ", "", f"at most {lim.MAX_FILE_BYTES} bytes")
+    assert_refused(at + b" ", "", f"at most {lim.MAX_FILE_BYTES} bytes")
     f = tmp_path / "p.json"
     f.write_bytes(at)
     read_plant(str(f))
@@ -68,17 +68,17 @@ def _nested(depth_below_name: int) -> dict[str, Any]:
 
 def test_nesting_depth() -> None:
     # The top-level object is depth 1, so "name" may hold MAX_DEPTH - 1 nested lists.
-    refused(_nested(lim.MAX_DEPTH - 1), "/name", "a string")  # past the depth check
-    refused(_nested(lim.MAX_DEPTH), "/name" + "/0" * (lim.MAX_DEPTH - 1), "nested at most")
+    assert_refused(_nested(lim.MAX_DEPTH - 1), "/name", "a string")  # past the depth check
+    assert_refused(_nested(lim.MAX_DEPTH), "/name" + "/0" * (lim.MAX_DEPTH - 1), "nested at most")
 
 
 def test_raw_nesting_is_refused_before_parsing() -> None:
     for n in (lim.MAX_RAW_DEPTH + 1, 100_000):
-        refused(b'{"name": ' + b"[" * n + b"]" * n + b"}", "", "nested at most")
+        assert_refused(b'{"name": ' + b"[" * n + b"]" * n + b"}", "", "nested at most")
 
 
 def test_brackets_inside_strings_do_not_count() -> None:
-    refused(with_(name="[" * 100_000), "/name", "at most 200 characters")
+    assert_refused(with_(name="[" * 100_000), "/name", "at most 200 characters")
 
 
 def test_state_dimension() -> None:
@@ -87,13 +87,13 @@ def test_state_dimension() -> None:
         return with_(A=A, B=[1] * n, K=[0] * n, initial={"X0": [0] * n, "u0": 0})
 
     assert parse(plant(lim.MAX_DIMENSION)).n == lim.MAX_DIMENSION
-    refused(plant(lim.MAX_DIMENSION + 1), "/A", f"at most {lim.MAX_DIMENSION}")
+    assert_refused(plant(lim.MAX_DIMENSION + 1), "/A", f"at most {lim.MAX_DIMENSION}")
 
 
 def test_number_digits() -> None:
     at = "9" * lim.MAX_NUMBER_CHARS
     assert parse(with_(initial={"X0": [at, 0], "u0": 0})).initial.X0[0] == int(at)
-    refused(with_(initial={"X0": [at + "9", 0], "u0": 0}), "/initial/X0/0",
+    assert_refused(with_(initial={"X0": [at + "9", 0], "u0": 0}), "/initial/X0/0",
             f"at most {lim.MAX_NUMBER_CHARS} characters")
 
 
@@ -104,9 +104,9 @@ def test_number_exponent() -> None:
     assert parse(d(str(lim.MAX_EXPONENT))).D == 10**lim.MAX_EXPONENT
     small = parse(d(str(-lim.MAX_EXPONENT))).D
     assert small == Fraction(1, 10**lim.MAX_EXPONENT)
-    refused(d(str(lim.MAX_EXPONENT + 1)), "/D", "exponent")
-    refused(d("999999"), "/D", "exponent")
-    refused(d("9999999999"), "/D", "exponent")  # a 10-byte exponent: no arithmetic is tried
+    assert_refused(d(str(lim.MAX_EXPONENT + 1)), "/D", "exponent")
+    assert_refused(d("999999"), "/D", "exponent")
+    assert_refused(d("9999999999"), "/D", "exponent")  # a 10-byte exponent: no arithmetic is tried
 
 
 def test_samples() -> None:
@@ -115,29 +115,29 @@ def test_samples() -> None:
         return with_(initial={"X0": [0, 0], "u0": {"x": xs, "u": [0] * n}})
 
     parse(s(lim.MAX_SAMPLES))
-    refused(s(lim.MAX_SAMPLES + 1), "/initial/u0/x", f"at most {lim.MAX_SAMPLES}")
+    assert_refused(s(lim.MAX_SAMPLES + 1), "/initial/u0/x", f"at most {lim.MAX_SAMPLES}")
 
 
 def test_name_length() -> None:
     parse(with_(name="n" * lim.MAX_NAME_CHARS))
-    refused(with_(name="n" * (lim.MAX_NAME_CHARS + 1)), "/name", f"at most {lim.MAX_NAME_CHARS}")
+    assert_refused(with_(name="n" * (lim.MAX_NAME_CHARS + 1)), "/name", f"at most {lim.MAX_NAME_CHARS}")
 
 
 def test_simulation_steps() -> None:
     n = lim.MAX_SIMULATION_STEPS
     parse(with_(simulation={"horizon": 10, "dt": f"10/{n}"}))
-    refused(with_(simulation={"horizon": 10, "dt": f"10/{n + 1}"}), "/simulation/dt",
+    assert_refused(with_(simulation={"horizon": 10, "dt": f"10/{n + 1}"}), "/simulation/dt",
             f"at most {n} time steps")
 
 
 def test_expression_length_and_depth_through_the_reader() -> None:
     ok = "x" + " " * (lim.MAX_EXPR_CHARS - 1)
     parse(with_(initial={"X0": [0, 0], "u0": ok}))
-    refused(with_(initial={"X0": [0, 0], "u0": ok + " "}), "/initial/u0",
+    assert_refused(with_(initial={"X0": [0, 0], "u0": ok + " "}), "/initial/u0",
             f"at most {lim.MAX_EXPR_CHARS} characters")
     k = lim.MAX_EXPR_DEPTH
     parse(with_(initial={"X0": [0, 0], "u0": "(" * k + "x" + ")" * k}))
-    refused(with_(initial={"X0": [0, 0], "u0": "(" * (k + 1) + "x" + ")" * (k + 1)}),
+    assert_refused(with_(initial={"X0": [0, 0], "u0": "(" * (k + 1) + "x" + ")" * (k + 1)}),
             "/initial/u0", f"nesting at most {k}")
 
 

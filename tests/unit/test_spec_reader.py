@@ -53,7 +53,7 @@ def doc(mutate: Callable[[dict[str, Any]], None] | None = None) -> bytes:
     return text.encode("utf-8")
 
 
-def refused(data: bytes, pointer: str, fragment: str = "") -> SpecError:
+def assert_refused(data: bytes, pointer: str, fragment: str = "") -> SpecError:
     with pytest.raises(SpecError) as info:
         parse_plant_bytes(data, "plant.json")
     e = info.value
@@ -116,26 +116,26 @@ def test_u0_kinds(u0: Any, kind: type) -> None:
 ])
 def test_pointers(mutate: Callable[[dict[str, Any]], None], pointer: str,
                   fragment: str) -> None:
-    refused(doc(mutate), pointer, fragment)
+    assert_refused(doc(mutate), pointer, fragment)
 
 
 def test_control_characters_in_keys_are_escaped() -> None:
-    e = refused(doc(lambda d: d.__setitem__("bad\nkey\x1b", 1)), "/bad\\nkey\\u001b", "known key")
+    e = assert_refused(doc(lambda d: d.__setitem__("bad\nkey\x1b", 1)), "/bad\\nkey\\u001b", "known key")
     assert "\x1b" not in str(e)
 
 
 def test_lone_surrogate_refused_with_pointer() -> None:
     data = doc(lambda d: d.__setitem__("name", raw('"a\\ud800b"')))
-    refused(data, "/name", "lone surrogates")
+    assert_refused(data, "/name", "lone surrogates")
 
 
 def test_duplicate_key_pointer() -> None:
     data = doc().replace(b'"D": 1', b'"D": 1, "D": 2')
-    refused(data, "/D", "appears twice")
+    assert_refused(data, "/D", "appears twice")
 
 
 def test_steps_pointer_without_dt() -> None:
-    refused(doc(lambda d: d.__setitem__("simulation", {"horizon": 10**6})),
+    assert_refused(doc(lambda d: d.__setitem__("simulation", {"horizon": 10**6})),
             "/simulation/horizon", "time steps")
     # Without a section, check needs no simulation: a tiny D is accepted, and ``steps`` lets
     # a simulating command apply the limit itself.
