@@ -26,7 +26,8 @@ def _ref_norm(M: Matrix) -> Fraction:
         return Fraction(mpmath.nstr(top, 190, min_fixed=-mpmath.inf, max_fixed=mpmath.inf))
 
 
-def assert_tight_enclosure(M: Matrix, prec: int = 128, max_rel: Fraction = Fraction(1, 10**30)) -> None:
+def assert_tight_enclosure(M: Matrix, prec: int = 128,
+                           max_rel: Fraction = Fraction(1, 10**30)) -> None:
     with ctx.workprec(prec):
         b = enclose_norm2(arb_mat_q(M))
         # endpoints are rounded at the current precision: read them inside the scope
