@@ -9,14 +9,16 @@ finally re-enclosed at no less than 128 bits for the report and certificate.
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
 from flint import arb
 
-from certify.constants.enclose import ExactDesign, Perturb, enclose_all
+from certify.advice import suggestions_for
+from certify.constants import exp_bound as eb
+from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose_norm_initial
 from certify.hypotheses.conditions import (
     BallDecisions,
     decide_ball_conditions,
@@ -94,15 +96,9 @@ def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
     K = np.array([float(x) for x in plant.K])
     Acl = A + np.outer(B, K)
     with workprec(64):
-        n0 = 0.0
-        try:
-            from certify.constants.enclose import enclose_norm_initial
-
-            b = enclose_norm_initial(plant, 64)
-            n0 = float(b.mid()) if is_finite(b) else 1.0
-        except Exception:  # estimate only: a failure here just weakens the search start
-            n0 = 1.0
-    delta_p = float(pair.scale) * ((math.sqrt(pair.root) + 1) if pair.root > 0 else 1.0)
+        b = enclose_norm_initial(plant, 64)
+        n0 = float(b.mid()) if is_finite(b) else 1.0
+        delta_p = float(pair.enclose_Delta_P().mid())
     return {
         "norm_A": float(np.linalg.norm(A, 2)), "norm_B": float(np.linalg.norm(B)),
         "norm_K": float(np.linalg.norm(K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
@@ -116,8 +112,18 @@ def _decay_rate_estimate(Acl: tuple[tuple[Fraction, ...], ...]) -> float:
     return float(-np.max(np.linalg.eigvals(m).real))
 
 
+@dataclass(frozen=True)
+class _Resolved:
+    """The exact design after the "auto" choices, and what the choice already computed."""
+
+    design: ExactDesign
+    sources: dict[str, str]
+    search: SearchResult | None
+    sup: eb.ExpSup | None  # the enclosure behind an auto M_sigma, reused by the exp_bound check
+
+
 def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
-                    notes: list[str]) -> tuple[ExactDesign, dict[str, str], SearchResult | None]:
+                    notes: list[str]) -> _Resolved:
     d = plant.design
     Acl = closed_loop(plant.A, plant.B, plant.K)
     sources = {"mu0": "user", "tau": "user"}
@@ -129,7 +135,8 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
         assert not isinstance(d.lam, str) and not isinstance(d.sigma, str)  # all Fractions here
         assert not isinstance(d.epsilon, str) and not isinstance(d.nu, str)
         assert not isinstance(d.M_sigma, str)
-        return ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau), sources, None
+        return _Resolved(ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau),
+                         sources, None, None)
     decay = _decay_rate_estimate(Acl) if hurwitz is Truth.TRUE else 1.0
     space = SearchSpace(
         lam=None if d.lam == AUTO else d.lam,
@@ -141,8 +148,6 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
     fixed = _float_inputs(plant, pair)
     ms_fixed = None if d.M_sigma == AUTO else float(d.M_sigma)
 
-    from certify.constants import exp_bound as eb
-
     def est(sig: float) -> float:
         if hurwitz is not Truth.TRUE:
             return float("inf")
@@ -151,31 +156,31 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
     res = estimate_best_parameters(plant.theorem, space, fixed, est, ms_fixed)
     notes.append(f"auto parameters: {res.note}")
     sigma = res.sigma
+    sup: eb.ExpSup | None = None
     if d.M_sigma == AUTO:
         auto = eb.auto_M_sigma(Acl, sigma) if hurwitz is Truth.TRUE else None
         if auto is None:
             M_sigma = Fraction(10**9)
-            notes.append("M_sigma = auto: no finite certified M_sigma for this sigma; a "
-                         "placeholder is used and exp_bound will fail")
+            notes.append("M_sigma = auto: no certified M_sigma within 1e-6 of the supremum for "
+                         "this sigma; the placeholder 1e9 is checked instead")
         else:
-            M_sigma = auto[0]
+            M_sigma, sup = auto
     else:
         M_sigma = d.M_sigma
-    return (ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, d.tau), sources,
-            res)
+    return _Resolved(ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, d.tau),
+                     sources, res, sup)
 
 
-def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth,
+def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth, known: eb.ExpSup | None,
                     evidence: dict[str, object]) -> CheckItem:
-    from certify.constants import exp_bound as eb
-
     Acl = closed_loop(plant.A, plant.B, plant.K)
-    r = eb.prove_exp_bound(Acl, design.sigma, design.M_sigma, prec=REPORT_PREC)
+    r = eb.prove_exp_bound(Acl, design.sigma, design.M_sigma, prec=REPORT_PREC, known=known)
     evidence["exp_bound"] = r.evidence
     detail = r.detail
     if r.truth is not Truth.TRUE and hurwitz is Truth.TRUE:
-        # say what would pass: the certified supremum, i.e. the smallest valid M_sigma
-        sup = eb.enclose_exp_sup(Acl, design.sigma)
+        # say what would pass: the certified supremum, i.e. the smallest valid M_sigma (the
+        # decision's own enclosure when it took one; M_sigma < 1 is refuted before any sweep)
+        sup = r.sup if r.sup is not None else eb.enclose_exp_sup(Acl, design.sigma)
         if sup.upper is not None:
             wt = sup.witness_t
             where = "as t -> inf" if wt is None else f"near t = {float(wt):.4g}"
@@ -211,9 +216,10 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     notes: list[str] = []
     exact = _exact_checks(plant)
     pair = pair_constants(plant.quantizer, plant.n)
-    design, sources, search = _resolve_design(plant, pair, exact.hurwitz.verdict, notes)
+    resolved = _resolve_design(plant, pair, exact.hurwitz.verdict, notes)
+    design, sources, search = resolved.design, resolved.sources, resolved.search
     evidence: dict[str, object] = {}
-    exp_item = _exp_bound_item(plant, design, exact.hurwitz.verdict, evidence)
+    exp_item = _exp_bound_item(plant, design, exact.hurwitz.verdict, resolved.sup, evidence)
 
     prec = start_prec
     values, decisions = _evaluate(plant, design, pair, prec, perturb)
@@ -267,11 +273,9 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     }
     sources.update({"M": "user", "Delta": "user", "D": "user",
                     "M_hat": "user" if plant.quantizer.M_hat is not None else "derived"})
-    from certify.advice import suggestions_for
-
     result = CheckResult(
         plant=plant, theorem=plant.theorem, params=params, param_sources=sources,
         constants=constants, checks=checks, verdict=verdict, reason=reason,
         precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
     )
-    return CheckResult(**{**result.__dict__, "suggestions": tuple(suggestions_for(result, search))})
+    return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)))

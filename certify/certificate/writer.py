@@ -19,6 +19,7 @@ from importlib import metadata
 from typing import Any
 
 from certify.certificate.hints import exp_bound_hint, norm_hint, qstr
+from certify.numeric.balls import round_decimal
 from certify.numeric.exact import closed_loop
 from certify.result import CheckItem, CheckResult, Enclosure
 from certify.spec.numbers import NumberText
@@ -40,19 +41,7 @@ def decimal_text(q: Fraction, up: bool, digits: int = DIGITS) -> str:
     """
     if q == 0:
         return "0"
-    neg = q < 0
-    a = abs(q)
-    e = len(str(a.numerator)) - len(str(a.denominator))
-    while Fraction(10) ** e > a:
-        e -= 1
-    while Fraction(10) ** (e + 1) <= a:
-        e += 1
-    scaled = a * Fraction(10) ** (digits - 1 - e)
-    n = scaled.numerator // scaled.denominator
-    if (up != neg) and n != scaled:  # away from zero
-        n += 1
-    if n == 10**digits:
-        n, e = 10 ** (digits - 1), e + 1
+    neg, n, e = round_decimal(q, digits, up)
     mant = str(n).rstrip("0")
     return f"{'-' if neg else ''}{mant[0]}{'.' + mant[1:] if len(mant) > 1 else ''}e{e}"
 

@@ -10,6 +10,7 @@ from flint import fmpq_mat
 from numpy.typing import NDArray
 
 from certify.constants._expb_spectrum import _q
+from certify.numeric.float_expm import estimate_expm
 
 FloatMat = NDArray[np.float64]
 
@@ -17,25 +18,6 @@ FloatMat = NDArray[np.float64]
 def _float(F: fmpq_mat) -> FloatMat:
     n = F.nrows()
     return np.array([[float(_q(F[i, j])) for j in range(n)] for i in range(n)])
-
-
-def _expm_float(A: FloatMat) -> FloatMat:
-    """Float e^A by Taylor (degree 13) with scaling and squaring: an estimate only.
-
-    Used instead of scipy.linalg.expm, whose Pade step is ~100x slower on small matrices when
-    BLAS threads contend for the cores.
-    """
-    n = A.shape[0]
-    nrm = float(np.abs(A).sum(axis=1).max())
-    s = max(0, math.ceil(math.log2(nrm / 0.5))) if nrm > 0 else 0
-    X = A / 2.0**s
-    T, term = np.eye(n), np.eye(n)
-    for j in range(1, 14):
-        term = term @ X / j
-        T = T + term
-    for _ in range(s):
-        T = T @ T
-    return T
 
 
 def _estimate(Ff: FloatMat) -> tuple[float, float]:
@@ -51,7 +33,7 @@ def _estimate(Ff: FloatMat) -> tuple[float, float]:
     decay = float(-np.max(stable)) if stable.size else 1.0
     horizon = 40.0 / decay + 4.0 / nu
     h = max(0.1 / nu, horizon / 2000.0)
-    E = _expm_float(Ff * h)
+    E = estimate_expm(Ff * h)
     G = np.eye(n)
     best, tbest = 1.0, 0.0
     prev = G
@@ -72,7 +54,7 @@ def _estimate(Ff: FloatMat) -> tuple[float, float]:
     lo, hi = max(0.0, tbest - h), tbest + h
 
     def f(t: float) -> float:
-        return float(np.linalg.norm(_expm_float(Ff * t), 2))
+        return float(np.linalg.norm(estimate_expm(Ff * t), 2))
 
     g = (math.sqrt(5) - 1) / 2
     a, b = hi - g * (hi - lo), lo + g * (hi - lo)

@@ -10,6 +10,7 @@ import numpy as np
 from flint import fmpq, fmpq_mat, fmpq_poly
 from numpy.typing import NDArray
 
+from certify.numeric.exact import qmat
 from certify.spec.plant import Matrix
 
 FloatMat = NDArray[np.float64]
@@ -19,15 +20,11 @@ def _q(x: fmpq) -> Fraction:
     return Fraction(int(x.p), int(x.q))
 
 
-def _fmat(M: Matrix) -> fmpq_mat:
-    return fmpq_mat(len(M), len(M), [fmpq(x.numerator, x.denominator) for r in M for x in r])
-
-
 def _shifted(Acl: Matrix, sigma: Fraction) -> fmpq_mat:
     n = len(Acl)
     if n == 0 or any(len(r) != n for r in Acl):
         raise ValueError(f"A+BK must be a non-empty square matrix, got {len(Acl)} rows")
-    return _fmat(tuple(tuple(x + (sigma if i == j else 0) for j, x in enumerate(r))
+    return qmat(tuple(tuple(x + (sigma if i == j else 0) for j, x in enumerate(r))
                        for i, r in enumerate(Acl)))
 
 

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from certify.constants._expb_float import _float
 from certify.constants._expb_spectrum import _ident, _q
 from certify.numeric.balls import ball, decimal_down, decimal_up, le, lower_q, upper_q
-from certify.numeric.norms import enclose_norm2
+from certify.numeric.norms import enclose_norm2, frobenius_upper, holder_upper
 from certify.numeric.truth import Truth
 
 FloatMat = NDArray[np.float64]
@@ -25,28 +25,12 @@ _MAX_STEPS = 20000
 
 def _frob_up(X: arb_mat) -> arb:
     """An exact point >= |X|_F >= |X|_2 for every matrix in the ball X."""
-    s = arb(0)
-    for x in X.entries():
-        s += x * x
-    return arb(s.nonnegative_part().sqrt().upper())
+    return arb(frobenius_upper(X).upper())
 
 
 def _holder_up(X: arb_mat) -> arb:
     """An exact point >= sqrt(|X|_1 |X|_inf) >= |X|_2."""
-    r, c = X.nrows(), X.ncols()
-    rows = [arb(0)] * r
-    cols = [arb(0)] * c
-    for i in range(r):
-        for j in range(c):
-            a = abs(X[i, j])
-            rows[i] += a
-            cols[j] += a
-    ri, cj = rows[0], cols[0]
-    for v in rows[1:]:
-        ri = ri.max(v)
-    for v in cols[1:]:
-        cj = cj.max(v)
-    return arb((ri * cj).sqrt().upper())
+    return arb(holder_upper(X).upper())
 
 
 def _split(X: arb_mat) -> tuple[arb_mat, arb]:

@@ -98,6 +98,8 @@ class ExpBoundCheck:
     witness_t: Fraction | None
     detail: str
     evidence: dict[str, object]
+    #: the enclosure of S the decision was taken from (None when none was needed)
+    sup: ExpSup | None = None
 
 
 # ---------------------------------------------------------------- exact algebra (fmpq)
@@ -221,11 +223,13 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
 
 
 def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
-                    prec: int = 128) -> ExpBoundCheck:
+                    prec: int = 128, known: ExpSup | None = None) -> ExpBoundCheck:
     """Decide eq. expABK, |e^{(A+BK)t}| <= M_sigma e^{-sigma t} for all t >= 0.
 
     TRUE iff a proved upper bound of S is <= M_sigma; FALSE iff a rational witness time (or the
     limit Pi) shows |e^{(A+BK+sigma I)t}| > M_sigma, or S = inf; UNKNOWN otherwise.
+    ``known``: an enclosure already computed for this (Acl, sigma) at tolerance 1e-7 (as by
+    :func:`auto_M_sigma`), used instead of the first sweep.
     """
     if M_sigma < 1:
         n = len(Acl)
@@ -238,30 +242,33 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
                              "t = 0 for every sigma", ev)
     rel_tol = Fraction(1, 10**7)
     sup: ExpSup | None = None
-    for _ in range(3):
-        sup = enclose_exp_sup(Acl, sigma, rel_tol=rel_tol, prec=prec)
+    for attempt in range(3):
+        if attempt == 0 and known is not None:
+            sup = known
+        else:
+            sup = enclose_exp_sup(Acl, sigma, rel_tol=rel_tol, prec=prec)
         if sup.kind is ExpSupKind.UNBOUNDED:
             with ctx.workprec(prec):
                 low = _unbounded_witness(arb_mat(_shifted(Acl, sigma)), M_sigma)
             if low is None:
                 return ExpBoundCheck(Truth.UNKNOWN, None, None, None,
                                      "S = inf (" + sup.reason + ") but no witness time found",
-                                     sup.evidence)
+                                     sup.evidence, sup=sup)
             ev = dict(sup.evidence)
             ev["lower"] = low.evidence()
             ev["witness_t"] = None if low.t is None else str(low.t)
             return ExpBoundCheck(Truth.FALSE, None, M_sigma - low.value, low.t,
-                                 f"{sup.reason}; |e^{{Ft}}| > M_sigma at t = {low.t}", ev)
+                                 f"{sup.reason}; |e^{{Ft}}| > M_sigma at t = {low.t}", ev, sup=sup)
         if sup.lower > M_sigma:
             where = "as t -> inf (limit Pi)" if sup.witness_t is None else f"at t = {sup.witness_t}"
             return ExpBoundCheck(Truth.FALSE, None if sup.upper is None else M_sigma - sup.upper,
                                  M_sigma - sup.lower, sup.witness_t,
                                  f"|e^{{Ft}}| >= {float(sup.lower):.12g} > M_sigma {where}",
-                                 sup.evidence)
+                                 sup.evidence, sup=sup)
         if sup.upper is not None and sup.upper <= M_sigma:
             return ExpBoundCheck(Truth.TRUE, M_sigma - sup.upper, M_sigma - sup.lower, None,
                                  f"sup |e^{{Ft}}| <= {float(sup.upper):.12g} <= M_sigma",
-                                 sup.evidence)
+                                 sup.evidence, sup=sup)
         if sup.upper is None:
             break
         rel_tol /= 1000
@@ -274,10 +281,11 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
         if direct.upper is not None and direct.upper <= M_sigma:
             return ExpBoundCheck(Truth.TRUE, Fraction(0), M_sigma - sup.lower, None,
                                  "sup |e^{Ft}| <= M_sigma, proved against M_sigma directly",
-                                 direct.evidence)
+                                 direct.evidence, sup=sup)
     return ExpBoundCheck(Truth.UNKNOWN, None if sup.upper is None else M_sigma - sup.upper,
                          M_sigma - sup.lower, sup.witness_t,
-                         f"M_sigma is within the enclosure of S ({sup.reason})", sup.evidence)
+                         f"M_sigma is within the enclosure of S ({sup.reason})", sup.evidence,
+                         sup=sup)
 
 
 def auto_M_sigma(Acl: Matrix, sigma: Fraction) -> tuple[Fraction, ExpSup] | None:

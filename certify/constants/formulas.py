@@ -18,7 +18,7 @@ from flint import arb
 
 from certify.numeric.balls import ball
 
-__all__ = ["Ctx", "ArbContext", "FloatContext", "Inputs", "theorem_constants", "NAMES"]
+__all__ = ["Ctx", "ArbContext", "FloatContext", "Inputs", "theorem_constants"]
 
 #: A number of the context: an Arb ball, or a float / numpy array (operators only).
 N = Any
@@ -92,14 +92,6 @@ class Inputs:
     M: N
     Delta_P: N
     norm_initial: N  # |X0| + ||u0||_inf
-
-
-#: Every constant produced, in dependency order.
-NAMES = (
-    "M1", "M2", "M3", "Mbar1", "small_gain_lhs", "phi", "varphi1", "small_gain2_lhs", "C0", "C1",
-    "M0", "Mbar", "Omega", "delta1", "delta2", "delta", "T", "rate", "p", "threshold",
-    "Mbar2", "Mbar3", "gamma", "t0_bound", "bound_paper_t0", "bound_coefficient",
-)
 
 
 def theorem_constants(c: Ctx, x: Inputs,

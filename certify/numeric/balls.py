@@ -32,6 +32,7 @@ __all__ = [
     "rel_width",
     "decimal_down",
     "decimal_up",
+    "round_decimal",
 ]
 
 
@@ -143,11 +144,13 @@ def rel_width(a: arb) -> Fraction | None:
     return (hi - lo) / abs(mid)
 
 
-def _decimal(q: Fraction, digits: int, up: bool) -> str:
-    """``q`` rounded to ``digits`` significant decimal digits, down (toward -inf) or up."""
-    if q == 0:
-        return "0"
-    sign = -1 if q < 0 else 1
+def round_decimal(q: Fraction, digits: int, up: bool) -> tuple[bool, int, int]:
+    """Directed rounding of a nonzero ``q`` to ``digits`` significant decimal digits.
+
+    Returns (negative, n, e) with 10^(digits-1) <= n < 10^digits and the rounded value
+    (-1)^negative n 10^(e - digits + 1), rounded toward +inf when ``up`` else toward -inf.
+    """
+    neg = q < 0
     a = abs(q)
     # exponent e with 10^e <= a < 10^(e+1)
     e = len(str(a.numerator)) - len(str(a.denominator))
@@ -155,18 +158,24 @@ def _decimal(q: Fraction, digits: int, up: bool) -> str:
         e -= 1
     while Fraction(10) ** (e + 1) <= a:
         e += 1
-    scale = Fraction(10) ** (digits - 1 - e)
-    scaled = a * scale
-    # rounding direction for |q| depends on the sign of q
-    away = up if sign > 0 else not up
+    scaled = a * Fraction(10) ** (digits - 1 - e)
     n = scaled.numerator // scaled.denominator
-    if away and Fraction(n) != scaled:
+    if (up != neg) and n != scaled:  # away from zero for |q|
         n += 1
+    if n == 10**digits:  # carry: 9.99.. rounded up
+        n, e = 10 ** (digits - 1), e + 1
+    return neg, n, e
+
+
+def _decimal(q: Fraction, digits: int, up: bool) -> str:
+    """``q`` rounded to ``digits`` significant decimal digits, down (toward -inf) or up."""
+    if q == 0:
+        return "0"
+    neg, n, e = round_decimal(q, digits, up)
     s = str(n)
-    exp10 = e - (digits - 1)
     mant = s.rstrip("0") or "0"
-    exp10 += len(s) - len(mant)
-    return ("-" if sign < 0 else "") + _render(mant, exp10)
+    exp10 = e - (digits - 1) + len(s) - len(mant)
+    return ("-" if neg else "") + _render(mant, exp10)
 
 
 def _render(mant: str, exp10: int) -> str:

@@ -5,15 +5,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from fractions import Fraction
 
-from flint import arb_mat, fmpq, fmpq_mat
+from flint import fmpq, fmpq_mat
 
 __all__ = [
     "to_fmpq",
     "qmat",
     "qcol",
-    "qrow",
-    "to_arb_mat",
-    "identity",
     "routh_hurwitz",
     "is_hurwitz",
     "closed_loop",
@@ -31,19 +28,6 @@ def qmat(rows: Sequence[Sequence[Fraction]]) -> fmpq_mat:
 
 def qcol(v: Sequence[Fraction]) -> fmpq_mat:
     return fmpq_mat(len(v), 1, [to_fmpq(x) for x in v])
-
-
-def qrow(v: Sequence[Fraction]) -> fmpq_mat:
-    return fmpq_mat(1, len(v), [to_fmpq(x) for x in v])
-
-
-def identity(n: int) -> fmpq_mat:
-    return fmpq_mat(n, n, [fmpq(1) if i == j else fmpq(0) for i in range(n) for j in range(n)])
-
-
-def to_arb_mat(m: fmpq_mat) -> arb_mat:
-    """Ball matrix enclosing the exact rational matrix at the current precision."""
-    return arb_mat(m)
 
 
 def closed_loop(A: Sequence[Sequence[Fraction]], B: Sequence[Fraction],
@@ -98,7 +82,3 @@ def is_hurwitz(m: fmpq_mat) -> tuple[bool, str]:
     poly = m.charpoly()
     coeffs = [_fraction(x) for x in poly.coeffs()]  # low to high
     return routh_hurwitz(list(reversed(coeffs)))
-
-
-def fraction_entries(m: fmpq_mat) -> list[list[Fraction]]:
-    return [[_fraction(m[i, j]) for j in range(m.ncols())] for i in range(m.nrows())]

@@ -21,24 +21,19 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
-from flint import arb, arb_mat, ctx, fmpq, fmpq_mat
+from flint import arb, arb_mat, ctx
 
-__all__ = ["enclose_norm2", "upper_norm2", "arb_mat_q", "fmpq_mat_q"]
+from certify.numeric.exact import qmat
+
+__all__ = ["enclose_norm2", "upper_norm2", "frobenius_upper", "holder_upper", "arb_mat_q"]
 
 _EXTRA_BITS = 64
 _REFINE_STEPS = 3
 
 
-def fmpq_mat_q(M: tuple[tuple[Fraction, ...], ...]) -> fmpq_mat:
-    """An exact fmpq_mat from a tuple-of-tuples of Fractions (certify.spec.plant.Matrix)."""
-    rows = len(M)
-    cols = len(M[0]) if rows else 0
-    return fmpq_mat(rows, cols, [fmpq(x.numerator, x.denominator) for row in M for x in row])
-
-
 def arb_mat_q(M: tuple[tuple[Fraction, ...], ...]) -> arb_mat:
     """An arb_mat enclosing the exact rational matrix M at the current precision."""
-    return arb_mat(fmpq_mat_q(M))
+    return arb_mat(qmat(M))
 
 
 def _interval(lo: arb, hi: arb) -> arb:
@@ -46,23 +41,17 @@ def _interval(lo: arb, hi: arb) -> arb:
     return arb(lo.lower()).union(arb(hi.upper()))
 
 
-def _frobenius_upper(M: arb_mat) -> arb:
-    """sqrt(sum M_ij^2): an upper bound of |M|_2 (exact-ish for vectors)."""
+def frobenius_upper(M: arb_mat) -> arb:
+    """sqrt(sum M_ij^2) = |M|_F >= |M|_2 for every matrix in the ball (exact-ish for vectors)."""
     s = arb(0)
     for x in M.entries():
         s += x * x
     return s.nonnegative_part().sqrt()
 
 
-def upper_norm2(M: arb_mat) -> arb:
-    """A cheap sound enclosure of |M|_2 whose upper end is min(|M|_F, sqrt(|M|_1 |M|_inf)).
-
-    The lower end is 0 (up to rounding) and carries no information.
-
-    Use when only an upper bound is needed and the Frobenius / Hölder bound suffices.
-    """
+def holder_upper(M: arb_mat) -> arb:
+    """sqrt(|M|_1 |M|_inf) >= |M|_2 (Hoelder), for every matrix in the ball."""
     r, c = M.nrows(), M.ncols()
-    fro = _frobenius_upper(M)
     row_sums = [arb(0)] * r
     col_sums = [arb(0)] * c
     for i in range(r):
@@ -76,8 +65,17 @@ def upper_norm2(M: arb_mat) -> arb:
     n_1 = col_sums[0]
     for x in col_sums[1:]:
         n_1 = n_1.max(x)
-    holder = (n_1 * n_inf).sqrt()
-    up = fro.upper().min(holder.upper())
+    return (n_1 * n_inf).sqrt()
+
+
+def upper_norm2(M: arb_mat) -> arb:
+    """A cheap sound enclosure of |M|_2 whose upper end is min(|M|_F, sqrt(|M|_1 |M|_inf)).
+
+    The lower end is 0 (up to rounding) and carries no information.
+
+    Use when only an upper bound is needed and the Frobenius / Hölder bound suffices.
+    """
+    up = frobenius_upper(M).upper().min(holder_upper(M).upper())
     return _interval(arb(0), up)
 
 
@@ -105,7 +103,7 @@ def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
         for j in range(n):
             d = S[i, j] - (lam[i] if i == j else 0)
             off += d * d
-    delta = (2 * (off.sqrt() + _frobenius_upper(G) * _frobenius_upper(R))).mid()
+    delta = (2 * (off.sqrt() + frobenius_upper(G) * frobenius_upper(R))).mid()
     E = arb_mat(n, n)
     for i in range(n):
         for j in range(n):
@@ -171,7 +169,7 @@ def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
         if Q is None:
             return upper_norm2(N)
         ident = arb_mat(k, k, [1 if i == j else 0 for i in range(k) for j in range(k)])
-        e = _frobenius_upper(Q.transpose() * Q - ident)
+        e = frobenius_upper(Q.transpose() * Q - ident)
         one_minus_e = 1 - arb(e.upper())
         NQ = N * Q
         H = NQ.transpose() * NQ

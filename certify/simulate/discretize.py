@@ -5,16 +5,15 @@ Everything here is an *estimate* (IEEE doubles) for simulation; nothing is decid
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import scipy.linalg
 
 from certify.errors import SpecError
+from certify.numeric.float_expm import estimate_expm
 from certify.spec.plant import Floor, Plant, U0Constant, U0Expression, U0Samples
 
 __all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "sample_u0", "estimate_norm2",
@@ -50,28 +49,6 @@ def float_plant(plant: Plant) -> FloatPlant:
         D=float(plant.D), M=float(q.M), step=float(q.Delta),
         paper_floor=q.floor is Floor.PAPER,
         layer=float(q.layer) if q.layer is not None else 0.0)
-
-
-def estimate_expm(M: F64) -> F64:
-    """e^M (float): Taylor of degree 19 after scaling to |M|_inf <= 1/4, then squaring.
-
-    For the small matrices here this is several times faster than scipy.linalg.expm, whose
-    LAPACK calls also stall erratically when other threads hold the cores; the truncation error
-    (1/4)^20 / 20! is far below double rounding.  Larger matrices go to scipy."""
-    n = M.shape[0]
-    if n > 12:
-        return np.asarray(scipy.linalg.expm(M), dtype=np.float64)
-    nrm = float(np.abs(M).sum(axis=1).max())
-    s = max(0, math.ceil(math.log2(nrm / 0.25))) if nrm > 0.25 else 0
-    X = M / (2.0 ** s)
-    E = np.eye(n)
-    term = np.eye(n)
-    for k in range(1, 20):
-        term = term @ X / k
-        E = E + term
-    for _ in range(s):
-        E = E @ E
-    return E
 
 
 def estimate_norm2(A: F64) -> float:
