@@ -41,7 +41,9 @@ def add_parser(sub: Any) -> None:
                    help="switching constants from simulation.overrides, not the theorem")
     p.add_argument("--tau", type=float, default=None, help="override design.tau")
     p.add_argument("--scheme", choices=[s.value for s in Scheme],
-                   default=Scheme.CHARACTERISTICS.value)
+                   default=Scheme.CHARACTERISTICS.value,
+                   help="characteristics (2nd order, default), characteristics4 (4th order, "
+                        "--law unquantized only), lax-friedrichs (the paper's, 1st order)")
     p.add_argument("--N", type=int, default=None, help="space cells on [0, D]")
     p.add_argument("--horizon", type=float, default=None)
     p.add_argument("--out", default=None, help="directory for summary, data, figure")
@@ -113,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     scheme = Scheme(args.scheme)
     horizon = args.horizon if args.horizon is not None else float(plant.simulation.horizon)
     if args.N is not None:
-        step = float(plant.D) / args.N if scheme is Scheme.CHARACTERISTICS else float(
+        step = float(plant.D) / args.N if scheme is not Scheme.LAX_FRIEDRICHS else float(
             plant.simulation.dt)
     else:
         step = float(plant.simulation.dt)

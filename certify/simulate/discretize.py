@@ -5,8 +5,10 @@ Everything here is an *estimate* (IEEE doubles) for simulation; nothing is decid
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -16,8 +18,9 @@ from certify.errors import SpecError
 from certify.numeric.float_expm import estimate_expm
 from certify.spec.plant import Floor, Plant, U0Constant, U0Expression, U0Samples
 
-__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "sample_u0", "estimate_norm2",
-           "estimate_expm"]
+__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "cached_steps", "cubic_steps",
+           "PlantKey", "plant_key", "steps_for_key", "cubic_for_key",
+           "sample_u0", "estimate_norm2", "estimate_expm"]
 
 F64 = npt.NDArray[np.float64]
 
@@ -98,6 +101,72 @@ def exact_steps(fp: FloatPlant, N: int, h: float | None = None) -> Steps:
     G = np.ascontiguousarray(rows[N::-1])
     KeAD = fp.K @ estimate_expm(fp.A * fp.D)
     return Steps(Phi=Phi, Gam0=Pv - Pw, Gam1=Pw, E=E, G=G, KeAD=KeAD)
+
+
+PlantKey = tuple[bytes, int, bytes, bytes, float]
+
+
+def plant_key(fp: FloatPlant) -> PlantKey:
+    """(A, n, B, K, D) as a hashable memo key."""
+    return (np.ascontiguousarray(fp.A).tobytes(), fp.n, np.ascontiguousarray(fp.B).tobytes(),
+            np.ascontiguousarray(fp.K).tobytes(), fp.D)
+
+
+@lru_cache(maxsize=64)
+def steps_for_key(key: PlantKey, N: int, h: float | None) -> Steps:
+    """:func:`exact_steps` of the plant with this :func:`plant_key` (memoised, read-only)."""
+    Ab, n, Bb, Kb, D = key
+    fp = FloatPlant(A=np.frombuffer(Ab).reshape(n, n), B=np.frombuffer(Bb),
+                    K=np.frombuffer(Kb), D=D, M=0.0, step=0.0, paper_floor=False, layer=0.0)
+    st = exact_steps(fp, N, h)
+    for arr in (st.Phi, st.Gam0, st.Gam1, st.E, st.G, st.KeAD):
+        arr.setflags(write=False)  # shared between calls
+    return st
+
+
+def cached_steps(fp: FloatPlant, N: int, h: float | None = None) -> Steps:
+    """:func:`exact_steps`, memoised on (A, B, K, D, N, h) (read-only arrays): campaigns and
+    benchmarks call the simulator many times on one plant."""
+    return steps_for_key(plant_key(fp), N, h)
+
+
+@lru_cache(maxsize=64)
+def cubic_for_key(key: PlantKey, N: int) -> tuple[F64, F64]:
+    """:func:`cubic_steps` of the plant with this :func:`plant_key` (memoised, read-only)."""
+    Ab, n, Bb, Kb, D = key
+    A = np.frombuffer(Ab).reshape(n, n)
+    B = np.frombuffer(Bb)
+    K = np.frombuffer(Kb)
+    h = D / N
+    # (X, v0..v3)' = (h A X + h B v0, v1, v2, v3, 0) on theta in [0, 1]: the top-right block of
+    # the exponential is int_0^1 e^{hA(1-theta)} h B (1, theta, theta^2/2, theta^3/6) dtheta
+    Maug = np.zeros((n + 4, n + 4))
+    Maug[:n, :n] = A * h
+    Maug[:n, n] = B * h
+    for j in range(3):
+        Maug[n + j, n + j + 1] = 1.0
+    Ex = estimate_expm(Maug)
+    moments = np.stack([Ex[:n, n + j] * math.factorial(j) for j in range(4)])  # (4, n)
+    gam = np.empty((3, 4, n))
+    for o in (-2, -1, 0):
+        nodes = np.arange(o, o + 4, dtype=np.float64)
+        V = np.vander(nodes, 4, increasing=True)  # V[i, j] = nodes_i^j
+        C = np.linalg.inv(V).T  # Lagrange basis l_m(theta) = sum_j C[m, j] theta^j
+        gam[o + 2] = C @ moments
+    st = steps_for_key(key, N, None)
+    kG = st.G @ K
+    gam.setflags(write=False)
+    kG.setflags(write=False)
+    return gam, kG
+
+
+def cubic_steps(fp: FloatPlant, N: int) -> tuple[F64, F64]:
+    """Input weights of the fourth-order ODE step and K G_i (memoised).
+
+    ``gam[o + 2, m]`` (o = -2, -1, 0): X+ = e^{A h} X + sum_m gam[o + 2, m] s_{a + o + m} is
+    exact when u(0, t_a + theta h) is the cubic through the stream values s_{a+o} ..
+    s_{a+o+3} at theta = o .. o + 3.  ``kG[i] = K e^{A(D - i h)} B``, i = 0..N."""
+    return cubic_for_key(plant_key(fp), N)
 
 
 def _expr_evaluator() -> Callable[[object, F64], F64] | None:

@@ -27,13 +27,13 @@ def simulate_plant(plant: Plant, law: Law, *, constants: SwitchingConstants | No
                    want_w: bool = True) -> Trajectories:
     """One trajectory from the plant file's X0, u0, mu0, tau, horizon and dt.
 
-    Characteristics: N defaults to round(D / dt) (dx = dt).  Lax-Friedrichs: dt is the file's
+    Characteristics (orders 2 and 4): N defaults to round(D / dt) (dx = dt).  Lax-Friedrichs: dt is the file's
     dt and N defaults to round(D / (2 dt)) (the paper's dt = 0.01, dx = 0.02).
     """
     fp = float_plant(plant)
     dt_file = float(plant.simulation.dt)
     if N is None:
-        ratio = 1.0 if scheme is Scheme.CHARACTERISTICS else 2.0
+        ratio = 2.0 if scheme is Scheme.LAX_FRIEDRICHS else 1.0
         N = max(2, int(round(fp.D / (ratio * dt_file))))
     x = np.linspace(0.0, fp.D, N + 1)
     u0 = sample_u0(plant, x)[None, :]
