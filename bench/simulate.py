@@ -2,12 +2,15 @@
 
 Paper's plant (Section simulation), quantized switched law (Theorem 1, constants as printed,
 tau = 1), horizon 20: trajectory-steps per second for 1 trajectory and a batch of 1000, for
-N = 100 and N = 1000, next to a plain numpy reference implementation timed in the same run; and,
-on the unquantized law (the only one jitcdde can express: the quantized law re-quantizes the whole
-delay window when mu switches, which no discrete-delay DDE state captures), jitcdde installed in
-its own venv (bench/.venv-jitcdde, never the project venv), with the accuracy of each at t = 20.
+N = 100 and N = 1000, next to a plain numpy reference implementation timed in the same run.
 
-Run: .venv/bin/python bench/simulate.py [--quick] [--no-jitcdde]
+Unquantized law (the only one jitcdde can express: the quantized law re-quantizes the whole delay
+window when mu switches, which no discrete-delay DDE state captures): both characteristics
+schemes over a range of N, and jitcdde (installed in its own venv, bench/.venv-jitcdde, never the
+project venv) over a range of tolerances, each with its accuracy at t = 20 against the exact
+solution; for each jitcdde run, the cheapest of ours at equal or better accuracy.
+
+Run: .venv/bin/python bench/simulate.py [--quick] [--no-jitcdde] [--only quantized|unquantized]
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from certify.laws.quantizer import estimate_q
 from certify.laws.registry import Law
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import FloatPlant, exact_steps
-from certify.simulate.run import simulate
+from certify.simulate.run import Scheme, prepare, simulate
 
 HERE = Path(__file__).resolve().parent
 A = np.array([[-1.0, 1.0], [0.0, 1.0]])
@@ -122,11 +125,13 @@ def numpy_reference(N: int, nb: int, steps: int, X0: np.ndarray, u0: float) -> n
 
 JITCDDE_SCRIPT = textwrap.dedent(r'''
     import json, sys, time, math, warnings
-    warnings.simplefilter('ignore')  # sampling finer than jitcdde's own steps is intended
+    warnings.simplefilter('ignore')
     import numpy as np, scipy.linalg, symengine
     from jitcdde import jitcdde, y, t
+    from jitcdde._jitcdde import UnsuccessfulIntegration
     A = np.array(json.loads(sys.argv[3])); B = np.array([0.0, 1.0]); K = np.array([0.0, -3.0])
-    D = 1.0; X0 = np.array([10.0, 5.0]); c = float(sys.argv[1]); rtol = float(sys.argv[2])
+    D = 1.0; X0 = np.array([10.0, 5.0]); c = float(sys.argv[1]); rtols = json.loads(sys.argv[2])
+    samples = int(sys.argv[4])
     eAD = scipy.linalg.expm(A * D); KeAD = K @ eAD; eADB = eAD @ B
     Mg = np.zeros((3, 3)); Mg[:2, :2] = A * D; Mg[:2, 2] = B * D
     Z0 = scipy.linalg.expm(Mg)[:2, 2] * c
@@ -138,22 +143,32 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
     f += [sum(A[a, b] * y(2 + b) for b in range(2)) + B[a] * Unow - eADB[a] * U(D)
           for a in range(2)]
     dde = jitcdde(f, max_delay=D, verbose=False)
-    dde.compile_C(verbose=False)
-    times = np.arange(0.0, 20.0 + 1e-9, 0.01)
-    best = math.inf
-    for _ in range(3):
-        dde.purge_past(); dde.constant_past([X0[0], X0[1], Z0[0], Z0[1]], time=0.0)
-        dde.set_integration_parameters(rtol=rtol, atol=rtol * 1e-3)
-        t1 = time.perf_counter()
-        dde.adjust_diff()
-        for tt in times[1:]:
-            s = dde.integrate(tt)
-        best = min(best, time.perf_counter() - t1)
-    print(json.dumps({"seconds": best, "X20": [float(s[0]), float(s[1])]}))
+    dde.compile_C(verbose=False)  # built once, outside the timed region (as our prepare())
+    times = np.linspace(0.0, 20.0, samples + 1)[1:]
+    out = []
+    for rtol in rtols:
+        best = math.inf
+        try:
+            for _ in range(3):
+                dde.purge_past(); dde.constant_past([X0[0], X0[1], Z0[0], Z0[1]], time=0.0)
+                dde.set_integration_parameters(rtol=rtol, atol=rtol * 1e-3)
+                t1 = time.perf_counter()
+                # jitcdde's accurate start: integrate onto the derivative jumps of the
+                # constant past (t = 0, D, 2D, ...); adjust_diff() would smooth the past
+                # instead and cap the accuracy near 4e-5 here
+                dde.step_on_discontinuities()
+                for tt in times:
+                    s = dde.integrate(tt)
+                best = min(best, time.perf_counter() - t1)
+        except UnsuccessfulIntegration:
+            continue  # rtol below what its minimal step can reach
+        out.append({"rtol": rtol, "seconds": best, "X20": [float(s[0]), float(s[1])]})
+    print(json.dumps(out))
 ''')
 
 
-def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A) -> list[dict] | str:
+def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A,
+                samples: int = 100) -> list[dict] | str:
     venv = HERE / ".venv-jitcdde"
     py = venv / "bin" / "python"
     try:
@@ -166,21 +181,17 @@ def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A) -> list[dict
         if chk.returncode != 0:
             subprocess.run([str(py), "-m", "pip", "install", "-q", "jitcdde", "numpy", "scipy",
                             "sympy"], check=True, capture_output=True, timeout=900)
-        out = []
-        for rt in rtols:
-            # a neutral cwd: jitcdde compiles through setuptools, which would read our
-            # pyproject.toml
-            with tempfile.TemporaryDirectory() as cwd:
-                r = subprocess.run([str(py), "-c", JITCDDE_SCRIPT, repr(c), repr(rt),
-                                    json.dumps(Amat.tolist())],
-                                   capture_output=True, text=True, timeout=900, cwd=cwd)
-            if r.returncode != 0:
-                last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "?"
-                return f"jitcdde unavailable (run failed: {last})"
-            d = json.loads(r.stdout.strip().splitlines()[-1])
-            d["rtol"] = rt
-            out.append(d)
-        return out
+        # a neutral cwd: jitcdde compiles through setuptools, which would read our
+        # pyproject.toml
+        with tempfile.TemporaryDirectory() as cwd:
+            r = subprocess.run([str(py), "-c", JITCDDE_SCRIPT, repr(c), json.dumps(rtols),
+                                json.dumps(Amat.tolist()), str(samples)],
+                               capture_output=True, text=True, timeout=1800, cwd=cwd)
+        if r.returncode != 0:
+            last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "?"
+            return f"jitcdde unavailable (run failed: {last})"
+        res: list[dict] = json.loads(r.stdout.strip().splitlines()[-1])
+        return res
     except (subprocess.SubprocessError, OSError) as exc:
         return f"jitcdde unavailable ({type(exc).__name__})"
 
@@ -192,47 +203,93 @@ def _int_expA_B(t: float, Am: np.ndarray = A) -> np.ndarray:
     return np.asarray(scipy.linalg.expm(Mg)[:2, 2])
 
 
-def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool) -> None:
+NS = {Scheme.CHARACTERISTICS4: (5, 7, 10, 14, 20, 28, 40, 56, 80, 113, 160, 226, 320),
+      Scheme.CHARACTERISTICS: (10, 20, 40, 80, 160, 320, 640, 1280, 2560)}
+JIT_RTOLS = [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
+SAMPLES = 100  # recorded times, ours and jitcdde's alike
+NB = 1000
+
+
+def best_of(fn, repeat: int) -> float:
+    best = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
+                           quick: bool) -> None:
     """Unquantized law, X0 = (10, 5), compatible u0 = U_nom(0): exact solution known.
 
-    (With the paper's X0 = (10, 0) the compatible u0 is 0 and X2 stays 0: too easy.)"""
+    (With the paper's X0 = (10, 0) the compatible u0 is 0 and X2 stays 0: too easy.)
+    Like for like: jitcdde's DDE is built and compiled once outside its timing, so ours is
+    timed as ``prepare()`` once, then ``run()`` (also reported: the whole ``simulate()`` call,
+    set-up included, and the cost per trajectory in a batch of 1000 identical ones)."""
     fp = FloatPlant(A=Am, B=B, K=K, D=D, M=2.0, step=0.02, paper_floor=False, layer=0.0)
     X0u = np.array([10.0, 5.0])
     c = float(K @ scipy.linalg.expm(Am * D) @ X0u / (1.0 - K @ _int_expA_B(D, Am)))
     XD = scipy.linalg.expm(Am * D) @ X0u + _int_expA_B(D, Am) * c
     exact = scipy.linalg.expm((Am + np.outer(B, K)) * (H - D)) @ XD
     print(f"\n== unquantized law (eq. nominalU), {label}: exact solution known ==")
-    rows = []
-    for N in (100, 1000, 10000):
-        def go(N: int = N):
-            return simulate([fp], Law.UNQUANTIZED, N=N, horizon=H, X0=X0u[None, :],
-                            u0_nodes=np.full((1, N + 1), c), samples=100, want_w=False)
-        tot, ker = timed_kernel(go)
-        err = float(np.linalg.norm(go().X_end[0] - exact) / np.linalg.norm(exact))
-        rows.append((N, tot, err))
-        print(f"ours N = {N:>5}: {ker * 1e3:8.2f} ms loop, {tot * 1e3:8.2f} ms whole call;"
-              f" relative error at t = 20: {err:.2e}")
+    print("relative error |X(20) - exact| / |exact| (the state has decayed to"
+          f" {np.linalg.norm(exact):.1e}); times are best of several runs")
+    print(f"{'scheme':>17} {'N':>5} {'rel. error':>10} {'run()':>9} {'simulate()':>11}"
+          f" {'per traj. in batch':>19}")
+    rows = []  # (error, run seconds, whole-call seconds, per-trajectory seconds, scheme, N)
+    for scheme, Ns in NS.items():
+        for N in Ns:
+            u0 = np.full((1, N + 1), c)
+            pr = prepare([fp], Law.UNQUANTIZED, N=N, horizon=H, samples=SAMPLES,
+                         want_w=False, scheme=scheme)
+            tr = pr.run(X0u[None, :], u0)
+            err = float(np.linalg.norm(tr.X_end[0] - exact) / np.linalg.norm(exact))
+            reps = 5 if quick else 30
+            t_run = best_of(lambda pr=pr, u0=u0: pr.run(X0u[None, :], u0), reps)
+            t_sim = best_of(lambda N=N, u0=u0, scheme=scheme: simulate(
+                [fp], Law.UNQUANTIZED, N=N, horizon=H, X0=X0u[None, :], u0_nodes=u0,
+                samples=SAMPLES, want_w=False, scheme=scheme), reps)
+            nb = 100 if quick else NB
+            Xb = np.tile(X0u, (nb, 1))
+            ub = np.full((nb, N + 1), c)
+            t_b = best_of(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2) / nb
+            rows.append((err, t_run, t_sim, t_b, scheme, N))
+            print(f"{scheme.value:>17} {N:>5} {err:>10.2e} {t_run * 1e6:>7.1f}us"
+                  f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us")
     if not use_jitcdde:
         print("jitcdde skipped (--no-jitcdde)")
         return
-    jr = jitcdde_run(c, [1e-6, 1e-9, 1e-12], Am)
+    jr = jitcdde_run(c, JIT_RTOLS, Am, SAMPLES)
     if isinstance(jr, str):
         print(jr)
         return
+    print(f"\njitcdde (step_on_discontinuities, atol = rtol/1000, {SAMPLES} output times) vs"
+          " the cheapest of ours at equal or better accuracy:")
+    print(f"{'rtol':>7} {'jitcdde':>9} {'rel. error':>10}   {'ours':>22} {'run()':>7}"
+          f" {'simulate()':>10} {'batch':>7}")
     for d in jr:
         err = float(np.linalg.norm(np.array(d["X20"]) - exact) / np.linalg.norm(exact))
-        better = [(N, s) for N, s, e in rows if e <= err]
-        cmp_ = (f"ours (N = {better[0][0]}, whole call) is {d['seconds'] / better[0][1]:.1f}x"
-                " faster at equal or better accuracy") if better else \
-            "ours is less accurate at every N tried"
-        print(f"jitcdde rtol = {d['rtol']:.0e}: {d['seconds'] * 1e3:8.1f} ms, relative error"
-              f" at t = 20: {err:.2e}; {cmp_}")
+        ok = [r for r in rows if r[0] <= err]
+        head = f"{d['rtol']:>7.0e} {d['seconds'] * 1e3:>7.2f}ms {err:>10.2e}"
+        if not err < 1.0:
+            print(f"{head}   jitcdde diverged (the realization's hidden modes, eig(A))")
+            continue
+        if not ok:
+            print(f"{head}   ours less accurate at every N tried")
+            continue
+        best = min(ok, key=lambda r: r[1])
+        print(f"{head}   {best[4].value + ' N=' + str(best[5]):>22}"
+              f" {d['seconds'] / best[1]:>6.0f}x {d['seconds'] / min(r[2] for r in ok):>9.0f}x"
+              f" {d['seconds'] / min(r[3] for r in ok):>6.0f}x")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="batch of 100, fewer repeats")
     ap.add_argument("--no-jitcdde", action="store_true")
+    ap.add_argument("--only", choices=("quantized", "unquantized"), default=None,
+                    help="run one of the two sections")
     a = ap.parse_args()
     nb_batch = 100 if a.quick else 1000
     load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
@@ -241,6 +298,19 @@ def main() -> None:
           f" horizon {H:g}")
     run_ours(20, 2)  # JIT warm-up (cached compile) outside the timed region
     run_ours(20, 1)  # the serial kernel too
+    if a.only != "unquantized":
+        quantized_section(a.quick, nb_batch)
+    if a.only != "quantized":
+        print("\njitcdde needs a discrete-delay DDE: the predictor integral becomes Z' = AZ + BU"
+              " - e^{AD} B U(t-D),\nwhose hidden modes are the eigenvalues of A (Mondie &"
+              " Michiels 2003): unstable for the paper's A.")
+        unquantized_vs_jitcdde(A, "paper's A (unstable)", not a.no_jitcdde, a.quick)
+        unquantized_vs_jitcdde(np.array([[-1.0, 1.0], [0.0, -0.5]]),
+                               "Hurwitz variant A = [[-1, 1], [0, -0.5]]", not a.no_jitcdde,
+                               a.quick)
+
+
+def quantized_section(quick: bool, nb_batch: int) -> None:
     # reference for the quantized law's accuracy at t = 20: the same scheme at N = 20000
     ref = run_ours(20000, 1).X_end[0]
     print("\n== quantized switched law (Theorem 1, as printed, tau = 1) ==")
@@ -252,7 +322,7 @@ def main() -> None:
     for N in (100, 1000):
         steps = int(H * N / D)
         for nb in (1, nb_batch):
-            tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if a.quick else 3)
+            tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if quick else 3)
             rate = steps * nb / sec
             cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb))
             ours_err = float(np.linalg.norm(run_ours(N, 1).X_end[0] - ref))
@@ -268,12 +338,6 @@ def main() -> None:
             print(f"{N:>6} {nb:>6} {rate:>14.3e} {cpu:>11.3e} {steps * nb / tot:>13.3e}"
                   f" {nrate:>14.3e} {rate / nrate:>8.1f}"
                   f" {ours_err:>18.2e} {nerr:>10}")
-    print("\njitcdde needs a discrete-delay DDE: the predictor integral becomes Z' = AZ + BU"
-          " - e^{AD} B U(t-D),\nwhose hidden modes are the eigenvalues of A (Mondie & Michiels"
-          " 2003): unstable for the paper's A.")
-    unquantized_vs_jitcdde(A, "paper's A (unstable)", not a.no_jitcdde)
-    unquantized_vs_jitcdde(np.array([[-1.0, 1.0], [0.0, -0.5]]),
-                           "Hurwitz variant A = [[-1, 1], [0, -0.5]]", not a.no_jitcdde)
 
 
 if __name__ == "__main__":

@@ -27,8 +27,8 @@ def simulate_plant(plant: Plant, law: Law, *, constants: SwitchingConstants | No
                    want_w: bool = True) -> Trajectories:
     """One trajectory from the plant file's X0, u0, mu0, tau, horizon and dt.
 
-    Characteristics (orders 2 and 4): N defaults to round(D / dt) (dx = dt).  Lax-Friedrichs: dt is the file's
-    dt and N defaults to round(D / (2 dt)) (the paper's dt = 0.01, dx = 0.02).
+    Characteristics (orders 2 and 4): N defaults to round(D / dt) (dx = dt).  Lax-Friedrichs:
+    dt is the file's dt and N defaults to round(D / (2 dt)) (the paper's dt = 0.01, dx = 0.02).
     """
     fp = float_plant(plant)
     dt_file = float(plant.simulation.dt)

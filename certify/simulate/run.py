@@ -225,12 +225,14 @@ class Prepared:
         if bar is not None:
             bar.close()
         t0 = out["t0"]
-        t0[t0 < 0] = np.nan
         sw_t: list[list[float]] = [[] for _ in range(nb)]
         sw_mu: list[list[float]] = [[] for _ in range(nb)]
         notes: tuple[str, ...] = ()
         sw_n = out["sw_n"]
-        if nb and int(sw_n.max()) > 0:
+        if self.law not in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
+            t0.fill(np.nan)  # no event, no switch (the fixed and unquantized laws)
+        elif nb:
+            t0[t0 < 0] = np.nan
             for b in range(nb):
                 m = min(int(sw_n[b]), maxsw)
                 sw_t[b] = out["sw_t"][b, :m].tolist()
