@@ -80,6 +80,23 @@ def test_lax_friedrichs_option(capsys: pytest.CaptureFixture[str]) -> None:
                  "--as-printed"]) == 2  # dt = 0.01 > dx = 0.001 violates CFL
 
 
+def test_fourth_order_option(capsys: pytest.CaptureFixture[str]) -> None:
+    base = ["simulate", PAPER, "--law", "unquantized", "--horizon", "3", "--format", "json"]
+    d4 = _json(capsys, base + ["--N", "160", "--scheme", "characteristics4"])
+    d2 = _json(capsys, base + ["--N", "160"])
+    ref = _json(capsys, base + ["--N", "1280", "--scheme", "characteristics4"])
+    assert d4["scheme"] == "characteristics4" and d4["dt"] == pytest.approx(1 / 160)
+    # the example's u0 = 10 jumps against U(0+): both schemes are first order there (measured
+    # errors 0.2% and 0.8% at N = 160, relative to N = 1280) and the fourth-order one is closer
+    e4 = abs(d4["norm_final"] - ref["norm_final"])
+    e2 = abs(d2["norm_final"] - ref["norm_final"])
+    assert e4 < e2 < 0.02 * ref["norm_final"]
+    assert main(["simulate", PAPER, "--law", "fixed", "--mu", "1", "--scheme",
+                 "characteristics4"]) == 2
+    err = capsys.readouterr().err
+    assert "unquantized law only" in err and len(err.strip().splitlines()) == 1
+
+
 def test_theorem_constants_or_clear_refusal(capsys: pytest.CaptureFixture[str]) -> None:
     # without --as-printed the constants come from certify check; for the paper's example
     # some are meaningless (Omega < 1 is not proved), which must be one clear stderr line
