@@ -12,6 +12,7 @@ own test (a tuning loop, like a SAT solver trimming its proof for drat-trim).
   Lyapunov matrix P of G - Pi with bounds c_lo I <= P <= c_hi I, a bound on |Pi|, and a
   partition of [0, T] into segments [h, count] (proofs/certificate-format.md).
 * exp_bound FALSE: a time t and a vector v with |e^{Gt} v| > M_sigma |v|.
+* -(G + G^T) >= 0 exactly (dissipative): ``{"dissipative": true}``, S = 1 at t = 0.
 """
 
 from __future__ import annotations
@@ -248,6 +249,11 @@ def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sig
     """
     G = _shift([list(r) for r in Acl], sigma)
     M = M_sigma
+    if expbound.dissipative(G):
+        # S = 1 exactly, at t = 0 (no partition can prove a bound attained at t = 0 itself)
+        e1 = [qstr(Fraction(int(i == 0))) for i in range(len(G))]
+        return ({"upper": {"dissipative": True}, "lower": {"t": "0", "v": e1}},
+                (M - 1, M - 1))
     lower = _witness(G, witness)
     Pi = _projector(G)
     parts = _tail_parts(G, Pi) if Pi is not None else None

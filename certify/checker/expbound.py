@@ -140,6 +140,12 @@ def _scaled(m: Mat) -> tuple[list[list[int]], int]:
     return [[int(x * d) for x in r] for r in m], d
 
 
+def dissipative(G: Mat) -> bool:
+    """-(G + G^T) >= 0 exactly: d/dt |e^{Gt} x|^2 = x^T (G + G^T) x <= 0 along solutions, so
+    |e^{Gt}| <= 1 = |e^{G 0}| for all t >= 0 (proofs/exp-bound-evidence.md, dissipative case)."""
+    return is_psd(lin(eye(len(G), Fraction(0)), lin(G, tr(G)), Fraction(-1)))
+
+
 def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     """True when the evidence proves |e^{Gt}| <= M for all t >= 0.
 

@@ -287,6 +287,8 @@ def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any, margin: I | None) -
     def prove(bound: Fraction) -> bool:
         if up is None:
             return False
+        if isinstance(up, dict) and up.get("dissipative") is True:  # S = 1 exactly
+            return bound >= 1 and expbound.dissipative(G)
         segs = [(num(h, "h"), int(c)) for h, c in _get(up, "segments", list, "exp_bound")]
         if len(segs) > 10000 or any(c > 10**6 for _, c in segs):
             raise Malformed("/hints/exp_bound/upper/segments: too many")

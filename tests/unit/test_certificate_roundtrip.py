@@ -51,6 +51,11 @@ GENERATED = {
                        [-7, -11, -6], "1/4", "state", "1e-12",
                        {"lambda": 200, "sigma": "1/2", "M_sigma": 20, "epsilon": "1/10",
                         "nu": "1/10"}, [1, 0, 0], 0),
+    # A + BK + sigma I = [[-1/2, 1], [-1, -3/2]]: F + F^T <= 0, so S = 1 exactly at t = 0 and
+    # M_sigma = 1 is proved only by the dissipative evidence (no partition can reach it)
+    "n2_dissipative": _plant("dissipative closed loop, M_sigma = 1", [[-1, 1], [0, 1]], [0, 1],
+                             [-1, -3], 1, "state", "1e-9", {**_FIXED, "M_sigma": 1}, [10, 0],
+                             10),
     "n2_auto": _plant("paper plant, auto", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1, "state",
                       "1e-9", {"lambda": "auto", "sigma": 1, "M_sigma": "auto",
                                "epsilon": "auto", "nu": "auto"}, [10, 0], 10),
@@ -119,7 +124,9 @@ def _numeric_fields(cert: dict[str, Any]) -> list[tuple[str, list[Any], str]]:
     return out
 
 
-CORRUPTED = ["n2_certified", "n1_input", str(ROOT / "examples" / "paper_as_printed.json")]
+# n2_certified and n1_input carry the dissipative exp_bound evidence, n3_state a partition
+CORRUPTED = ["n2_certified", "n1_input", "n3_state",
+             str(ROOT / "examples" / "paper_as_printed.json")]
 
 
 @pytest.mark.parametrize("key", CORRUPTED)
@@ -163,14 +170,28 @@ def _mutate(key: str, f: Any) -> tuple[str, str]:
 def test_hint_matrix_not_positive_definite_is_rejected() -> None:
     def bad_p(c: dict[str, Any]) -> None:
         up = c["hints"]["exp_bound"]["upper"]
-        up["P"] = [["1", "2"], ["2", "1"]]  # indefinite
+        up["P"] = [["1", "2", "0"], ["2", "1", "0"], ["0", "0", "1"]]  # indefinite
 
-    assert _mutate("n2_certified", bad_p) == ("rejected", "checks/exp_bound/margin")
+    assert _mutate("n3_state", bad_p) == ("rejected", "checks/exp_bound/margin")
 
     def bad_clo(c: dict[str, Any]) -> None:
         c["hints"]["exp_bound"]["upper"]["c_lo"] = "10"  # P - 10 I is not PSD
 
-    assert _mutate("n2_certified", bad_clo) == ("rejected", "checks/exp_bound/margin")
+    assert _mutate("n3_state", bad_clo) == ("rejected", "checks/exp_bound/margin")
+
+
+def test_dissipative_evidence() -> None:
+    cert = json.loads(certificate("n2_dissipative"))
+    exp = next(c for c in cert["checks"] if c["id"] == "exp_bound")
+    assert cert["hints"]["exp_bound"]["upper"] == {"dissipative": True}
+    assert exp["verdict"] == "true" and exp["margin"] == {"lower": "0", "upper": "0"}
+    assert cert["verdict"] == "certified"
+
+    def claim_dissipative(c: dict[str, Any]) -> None:
+        c["hints"]["exp_bound"]["upper"] = {"dissipative": True}
+
+    # the triple chain's companion-form F has F + F^T indefinite: the claim must not pass
+    assert _mutate("n3_state", claim_dissipative) == ("rejected", "checks/exp_bound/margin")
 
 
 def test_norm_hint_below_the_norm_is_rejected() -> None:

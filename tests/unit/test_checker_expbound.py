@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fractions import Fraction as F
 
-from certify.checker.expbound import ONE, expm, proved, refuted
+from certify.checker.expbound import ONE, dissipative, expm, proved, refuted
 
 # the paper's A+BK + sigma I with sigma = 1: e^{Gt} = Pi + e^{-t}(I - Pi), sup |e^{Gt}| = sqrt 2
 G = [[F(0), F(1)], [F(0), F(-1)]]
@@ -49,3 +49,14 @@ def test_bad_evidence_is_refused() -> None:
     assert not proved(G, F(2), {**EV, "segments": segs, "Pi": [[F(1), F(0)], [F(0), F(0)]]})
     assert not proved(G, F(2), {**EV, "segments": [(F(4), 10)]})  # step too long for Taylor
     assert not proved(G, F(2), {**EV, "segments": [(F(1, 8), 3)]})  # ends before the tail
+
+
+def test_dissipative_is_exact() -> None:
+    assert dissipative([[F(-1, 2), F(1)], [F(-1), F(-3, 2)]])  # F + F^T = diag(-1, -3)
+    assert dissipative([[F(0), F(1)], [F(-1), F(0)]])  # skew-symmetric: F + F^T = 0
+    # F + F^T = [[-2, 2], [2, -2]] = -2 (1, -1)^T (1, -1): semidefinite and singular
+    assert dissipative([[F(-1), F(1)], [F(1), F(-1)]])
+    # one ulp-sized positive part is enough to refuse
+    assert not dissipative([[F(1, 10**30), F(0)], [F(0), F(-1)]])
+    # F + F^T = [[-1, 2], [2, -3]] has determinant -1: indefinite
+    assert not dissipative([[F(-1, 2), F(2)], [F(0), F(-3, 2)]])
