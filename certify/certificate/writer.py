@@ -22,8 +22,10 @@ from certify.certificate.hints import exp_bound_hint, norm_hint, qstr
 from certify.numeric.balls import round_decimal
 from certify.numeric.exact import closed_loop
 from certify.result import CheckItem, CheckResult, Enclosure
+from certify.spec.exprtree import Expr
 from certify.spec.numbers import NumberText
-from certify.spec.plant import QuantMode, QuantType, U0Constant, U0Samples
+from certify.spec.plant import QuantMode, QuantType, U0Constant, U0Expression, U0Samples
+from certify.spec.u0eval import sup_evidence
 
 __all__ = ["FORMAT", "DIGITS", "build_certificate", "to_json", "decimal_text", "plant_text"]
 
@@ -181,6 +183,10 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
     hints["exp_bound"], exp_margin = exp_bound_hint(
         Acl, result.params["sigma"], result.params["M_sigma"],
         exp_item.verdict.value if exp_item is not None else "unknown", _witness(result))
+    u0 = plant.initial.u0
+    if isinstance(u0, U0Expression) and isinstance(u0.tree, Expr):
+        ev = sup_evidence(u0.tree, plant.D, result.precision_bits)
+        hints["u0_sup"] = {"breaks": [qstr(b) for b in ev.breaks], "at": qstr(ev.at)}
     from certify import __version__
 
     exact = exact_values(result)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from . import expbound
+from . import expbound, u0expr
 from .exact import Mat, charpoly, eye, fro2, hurwitz_poly, is_psd, lin, matmul, stabilizable, tr
 from .rational import I, bmax, bmin, exp, log, sqrt
 
@@ -147,7 +147,7 @@ def _norm2(m: Mat, hint: Any, name: str) -> I:
 
 
 def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
-               theorem: int) -> dict[str, I | None]:
+               theorem: int, u0_hint: Any = None) -> dict[str, I | None]:
     """Every constant of the theorem, eqs. (M1)-(T), (M0), (phi and psy), gamma, t0, ..."""
     out: dict[str, I | None] = {}
     one, two, zero = I(1), I(2), I(0)
@@ -173,7 +173,8 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     kind, mode = p.q.get("type"), p.q.get("mode")
     put("Delta_P", lambda: I(prm["Delta"]) if kind == "abstract" else
         (sqrt(I(p.n)) + one) * half if mode == "state" else half)
-    put("norm_initial", lambda: sqrt(I(sum((x * x for x in p.X0), Fraction(0)))) + _u0_sup(p.u0))
+    put("norm_initial", lambda: sqrt(I(sum((x * x for x in p.X0), Fraction(0))))
+        + _u0_sup(p.u0, u0_hint, D))
     eAD, mx = exp(nA * D), bmax(one, D * nB)
     ms, ope, eD = Ms / sig * nB, one + eps, exp(D)
     put("M1", lambda: nK * eAD * mx + one)
@@ -220,12 +221,16 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     return out
 
 
-def _u0_sup(u0: Any) -> I:
+def _u0_sup(u0: Any, hint: Any, D: I) -> I:
     if isinstance(u0, dict):
         return I(max(abs(num(x, "u0")) for x in u0["u"]))
     if isinstance(u0, str) and not isinstance(u0, _Num) and not _RAT.fullmatch(u0) \
-            and not _DEC.fullmatch(u0):
-        raise ValueError("u0 is an expression in x: its sup is not re-derived by the checker")
+            and not _DEC.fullmatch(u0):  # an expression in x: the pieces of hints/u0_sup
+        breaks = [num(b, "breaks") for b in _get(hint, "breaks", list, "/hints/u0_sup")]
+        if len(breaks) > 10001 or len(u0) > 1000:
+            raise Malformed("/hints/u0_sup/breaks: too many (or u0 too long)")
+        at = num(_get(hint, "at", str, "/hints/u0_sup"), "at")
+        return u0expr.sup_abs(u0, D.v[0], breaks, at)
     return I(abs(num(u0, "u0")))
 
 
@@ -362,7 +367,7 @@ def _check(cert: dict[str, Any]) -> None:
     Acl = [[p.A[i][j] + p.B[i] * p.K[j] for j in range(n)] for i in range(n)]
     nA = _norm2(p.A, _get(hints, "norm_A", dict, "/hints"), "norm_A")
     nAcl = _norm2(Acl, _get(hints, "norm_Acl", dict, "/hints"), "norm_Acl")
-    k = _constants(p, prm, nA, nAcl, theorem)
+    k = _constants(p, prm, nA, nAcl, theorem, hints.get("u0_sup"))
     for name, rec in sorted(_get(cert, "constants", dict, "").items()):
         if name not in k or name in ("inv", "expo", "E"):
             raise Malformed(f"/constants/{name}: unknown constant")

@@ -39,7 +39,8 @@ from certify.spec.limits import (
 )
 from certify.spec.plant import U0, U0Constant, U0Expression, U0Samples
 
-__all__ = ["enclose_at", "enclose_sup_abs", "enclose_u0_sup", "validate"]
+__all__ = ["enclose_at", "enclose_sup_abs", "enclose_u0_sup", "validate", "sup_evidence",
+           "SupEvidence"]
 
 _VALIDATE_PREC = 64
 #: exp(y) is refused above this argument: exp(50000) > 2^72000 > 2^MAX_MAGNITUDE_BITS.
@@ -228,9 +229,27 @@ def _size(node: Node) -> int:
     return 1 + sum(_size(c) for c in node.args)
 
 
+@dataclass(frozen=True)
+class SupEvidence:
+    """What :func:`sup_evidence` found: ``breaks`` 0 = x_0 < ... < x_m = D, the pieces on whose
+    interval evaluation the upper bound rests, and ``at``, the point whose value gave the lower
+    bound (the certificate's ``hints.u0_sup``, re-checked by :mod:`certify.checker.u0expr`)."""
+
+    lower: arb
+    upper: arb
+    breaks: tuple[Fraction, ...]
+    at: Fraction
+
+
 def _sup(expr: Expr, D: Fraction, prec: int, rel_tol: Fraction | None,
          max_evals: int) -> tuple[arb, arb]:
     """(L, U) with L <= sup_{[0, D]} |u0| <= U; rel_tol None: stop once every piece is bounded."""
+    ev = _sup_evidence(expr, D, prec, rel_tol, max_evals)
+    return ev.lower, ev.upper
+
+
+def _sup_evidence(expr: Expr, D: Fraction, prec: int, rel_tol: Fraction | None,
+                  max_evals: int) -> SupEvidence:
     max_evals = max(16, min(max_evals, MAX_SUP_WORK // _size(expr.root)))
     with ctx.workprec(prec):
         big = _big()
@@ -247,10 +266,11 @@ def _sup(expr: Expr, D: Fraction, prec: int, rel_tol: Fraction | None,
                 return None
 
         lower = arb(0)
+        at = Fraction(0)
         for q in (Fraction(0), D):
             v = point(q)
-            if v is not None:
-                lower = lower.max(v)
+            if v is not None and v > lower:
+                lower, at = v, q
         # heap of (priority, tie, a, b, depth, upper); undecided pieces first (priority 0).
         heap: list[tuple[int, float, int, Fraction, Fraction, int, arb | None, str]] = []
         tie = 0
@@ -291,12 +311,13 @@ def _sup(expr: Expr, D: Fraction, prec: int, rel_tol: Fraction | None,
             heapq.heappop(heap)
             m = (a + b) / 2
             v = point(m)
-            if v is not None:
-                lower = lower.max(v)
+            if v is not None and v > lower:
+                lower, at = v, m
             push(a, m, depth + 1)
             push(m, b, depth + 1)
         upper = reduce(lambda p, q: p.max(q), (h[6] for h in heap if h[6] is not None))
-        return lower, upper
+        breaks = tuple(sorted(h[3] for h in heap)) + (D,)
+        return SupEvidence(lower, upper, breaks, at)
 
 
 def validate(expr: Expr, D: Fraction) -> None:
@@ -315,6 +336,12 @@ def enclose_sup_abs(expr: Expr, D: Fraction, prec: int, *,
     lo, up = _sup(expr, D, prec, rel_tol, max_evals)
     with ctx.workprec(prec):
         return lo.union(up)
+
+
+def sup_evidence(expr: Expr, D: Fraction, prec: int) -> SupEvidence:
+    """The pieces and the point behind :func:`enclose_sup_abs` at ``prec`` (same defaults, so
+    the same deterministic subdivision)."""
+    return _sup_evidence(expr, D, prec, Fraction(1, 2**20), MAX_SUP_EVALS)
 
 
 def enclose_at(expr: Expr | Node, x: arb) -> arb:

@@ -56,6 +56,9 @@ GENERATED = {
     "n2_dissipative": _plant("dissipative closed loop, M_sigma = 1", [[-1, 1], [0, 1]], [0, 1],
                              [-1, -3], 1, "state", "1e-9", {**_FIXED, "M_sigma": 1}, [10, 0],
                              10),
+    # an expression u0: sup |u0| is re-derived on the hinted pieces (hints/u0_sup)
+    "n2_expr_u0": _plant("paper plant, expression u0", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1,
+                         "state", "1e-9", _FIXED, [10, 0], "10*cos(3*x - 1) + sin(x)^2 - x/2"),
     "n2_auto": _plant("paper plant, auto", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1, "state",
                       "1e-9", {"lambda": "auto", "sigma": 1, "M_sigma": "auto",
                                "epsilon": "auto", "nu": "auto"}, [10, 0], 10),
@@ -125,7 +128,7 @@ def _numeric_fields(cert: dict[str, Any]) -> list[tuple[str, list[Any], str]]:
 
 
 # n2_certified and n1_input carry the dissipative exp_bound evidence, n3_state a partition
-CORRUPTED = ["n2_certified", "n1_input", "n3_state",
+CORRUPTED = ["n2_certified", "n1_input", "n3_state", "n2_expr_u0",
              str(ROOT / "examples" / "paper_as_printed.json")]
 
 
@@ -192,6 +195,29 @@ def test_dissipative_evidence() -> None:
 
     # the triple chain's companion-form F has F + F^T indefinite: the claim must not pass
     assert _mutate("n3_state", claim_dissipative) == ("rejected", "checks/exp_bound/margin")
+
+
+def test_u0_sup_hint_corruptions_are_rejected() -> None:
+    cert = json.loads(certificate("n2_expr_u0"))
+    hint = cert["hints"]["u0_sup"]
+    assert len(hint["breaks"]) > 2 and hint["breaks"][0] == "0" and hint["breaks"][-1] == "1"
+
+    def coarse(c: dict[str, Any]) -> None:  # one piece: a valid but looser upper bound
+        c["hints"]["u0_sup"]["breaks"] = ["0", "1"]
+
+    def short(c: dict[str, Any]) -> None:  # the pieces stop before D
+        c["hints"]["u0_sup"]["breaks"] = c["hints"]["u0_sup"]["breaks"][:-1]
+
+    def elsewhere(c: dict[str, Any]) -> None:  # the witness point moved off the maximum
+        c["hints"]["u0_sup"]["at"] = "1/2"
+
+    for f in (coarse, short, elsewhere):
+        assert _mutate("n2_expr_u0", f) == ("rejected", "constants/bound_coefficient"), f
+
+    def missing(c: dict[str, Any]) -> None:
+        del c["hints"]["u0_sup"]
+
+    assert _mutate("n2_expr_u0", missing)[0] == "malformed"
 
 
 def test_norm_hint_below_the_norm_is_rejected() -> None:

@@ -11,11 +11,12 @@ from pathlib import Path
 
 CHECKER = Path(__file__).resolve().parents[2] / "certify" / "checker"
 ALLOWED = {"__future__", "fractions", "json", "hashlib", "math", "re", "dataclasses", "typing",
-           "collections.abc"}
-#: issue 4 aims at ~600 lines; the checker is ~700 lines of code (the exp_bound evidence check is
-#: the bulk) plus docstrings; these bounds keep it reviewable in one sitting
-MAX_CODE_LINES = 720
-MAX_LINES = 1000
+           "collections.abc", "functools"}
+#: issue 4 aims at ~600 lines; the checker is ~715 lines of code for the theorem (the exp_bound
+#: evidence check is the bulk) plus ~215 that re-derive sup |u0| when u0 is an expression (its
+#: own parser and interval sin/cos/tan, u0expr.py); these bounds keep it reviewable in a sitting
+MAX_CODE_LINES = 940
+MAX_LINES = 1260
 
 
 def _code_lines(path: Path) -> int:
