@@ -177,3 +177,47 @@ def test_random_expressions_inside_the_generators(text: str, D: Fraction) -> Non
     except ValueError:  # e.g. exp(exp(...)) beyond the magnitude limit: refused as input
         return
     _check_inside_generator(text, D)
+
+
+def _mp_eval(node: u0expr.Node, x: mpmath.mpf) -> mpmath.mpf:
+    """The same tree in 100-digit mpmath (an independent reading of the checker's tree)."""
+    op = node[0]
+    if op == "num":
+        return _mp(node[1])
+    if op == "x":
+        return x
+    if op in ("pi", "e"):
+        return mpmath.pi if op == "pi" else mpmath.e
+    if op == "neg":
+        return -_mp_eval(node[1], x)
+    if op == "pow":
+        return _mp_eval(node[1], x) ** node[2]
+    if op == "call":
+        args = [_mp_eval(c, x) for c in node[2:]]
+        fn = {"min": min, "max": max, "abs": lambda v: abs(v)}.get(node[1])
+        return fn(*args) if fn else getattr(mpmath, node[1])(*args)
+    u, v = _mp_eval(node[1], x), _mp_eval(node[2], x)
+    return u + v if op == "+" else u - v if op == "-" else u * v if op == "*" else u / v
+
+
+_pts = st.fractions(min_value=-4, max_value=4, max_denominator=97)
+
+
+@settings(max_examples=60, deadline=None)
+@given(text=_expr(3), a=_pts, w=st.fractions(min_value=0, max_value=3, max_denominator=61))
+def test_interval_evaluation_contains_sampled_values(text: str, a: Fraction,
+                                                     w: Fraction) -> None:
+    root = u0expr.parse(text)
+    try:
+        got = u0expr.evaluate(root, I(a, a + w))
+    except (ValueError, ZeroDivisionError):  # refusing to bound is always sound
+        return
+    lo, hi = _mp(got.v[0]), _mp(got.v[1])
+    for k in range(9):
+        x = _mp(a) + _mp(w) * k / 8
+        v = _mp_eval(root, x)
+        # mpmath rounds x and every operation at 100 digits (x = 17/11 may land just past the
+        # piece): 1e-80 relative covers that rounding, amplified through these shallow trees,
+        # and is far below any error an enclosure bug makes
+        tol = mpmath.mpf(10) ** -80 * (1 + abs(v))
+        assert lo - tol <= v <= hi + tol, (text, a, w, k)
