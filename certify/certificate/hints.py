@@ -13,11 +13,14 @@ own test (a tuning loop, like a SAT solver trimming its proof for drat-trim).
   partition of [0, T] into segments [h, count] (proofs/certificate-format.md).
 * exp_bound FALSE: a time t and a vector v with |e^{Gt} v| > M_sigma |v|.
 * -(G + G^T) >= 0 exactly (dissipative): ``{"dissipative": true}``, S = 1 at t = 0.
+* imaginary-axis eigenvalues (e^{Gt} does not converge): ``{"lyapunov": {P, c_lo, c_hi}}``, one
+  P for all t from the check's oscillatory evidence.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from fractions import Fraction
 from typing import Any
 
@@ -123,7 +126,9 @@ def _tail_parts(G: Mat, Pi: Mat) -> dict[str, Any] | None:
     n = len(G)
     Gh = _floatm(lin(G, Pi, Fraction(-1)))
     try:
-        Pf = scipy.linalg.solve_continuous_lyapunov(Gh.T, -np.eye(n))
+        with warnings.catch_warnings():  # a float guess only: the checker's test decides
+            warnings.simplefilter("ignore", RuntimeWarning)
+            Pf = scipy.linalg.solve_continuous_lyapunov(Gh.T, -np.eye(n))
     except (np.linalg.LinAlgError, ValueError):
         return None
     Pf = (Pf + Pf.T) / 2
@@ -239,8 +244,22 @@ def _short_up(q: Fraction, digits: int = 8) -> Fraction:
     return math.ceil(q / unit) * unit
 
 
+def _lyapunov(G: Mat, osc: Any) -> tuple[dict[str, Any], Fraction] | None:
+    """The check's oscillatory evidence (a P for all t, proofs/exp-bound-evidence.md) as the
+    checker's ``lyapunov`` hint, with the bound it proves (re-checked here first)."""
+    if not isinstance(osc, dict) or "P" not in osc:
+        return None
+    P = [[Fraction(x) for x in r] for r in osc["P"]]
+    c_lo, c_hi, bound = (Fraction(osc[k]) for k in ("c_lo", "c_hi", "bound"))
+    if not expbound.lyapunov(G, P, c_lo, c_hi, bound):
+        return None
+    return {"P": [[qstr(x) for x in r] for r in P], "c_lo": qstr(c_lo),
+            "c_hi": qstr(c_hi)}, bound
+
+
 def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sigma: Fraction,
-                   verdict: str, witness: Fraction | None = None
+                   verdict: str, witness: Fraction | None = None,
+                   check_evidence: Any = None
                    ) -> tuple[dict[str, Any], tuple[Fraction, Fraction] | None]:
     """Evidence for eq. (expABK) and the margin interval [M - M', M - w] it supports.
 
@@ -280,6 +299,10 @@ def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sig
                 "c_lo": qstr(parts["c_lo"]), "c_hi": qstr(parts["c_hi"]),
                 "segments": [[qstr(h), c] for h, c in segs],
             }
+    if upper is None and isinstance(check_evidence, dict):
+        ly = _lyapunov(G, check_evidence.get("oscillatory"))
+        if ly is not None:
+            upper, bound = {"lyapunov": ly[0]}, ly[1]
     ev = {"upper": upper, "lower": None if lower is None else lower[0]}
     margin = None if bound is None or lower is None else (M - bound, M - lower[1])
     return ev, margin

@@ -182,7 +182,8 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
     hints: dict[str, Any] = {"norm_A": norm_hint(plant.A), "norm_Acl": norm_hint(Acl)}
     hints["exp_bound"], exp_margin = exp_bound_hint(
         Acl, result.params["sigma"], result.params["M_sigma"],
-        exp_item.verdict.value if exp_item is not None else "unknown", _witness(result))
+        exp_item.verdict.value if exp_item is not None else "unknown", _witness(result),
+        result.evidence.get("exp_bound"))
     u0 = plant.initial.u0
     if isinstance(u0, U0Expression) and isinstance(u0.tree, Expr):
         ev = sup_evidence(u0.tree, plant.D, result.precision_bits)

@@ -146,6 +146,16 @@ def dissipative(G: Mat) -> bool:
     return is_psd(lin(eye(len(G), Fraction(0)), lin(G, tr(G)), Fraction(-1)))
 
 
+def lyapunov(G: Mat, P: Mat, c_lo: Fraction, c_hi: Fraction, M: Fraction) -> bool:
+    """P = P^T, c_lo I <= P <= c_hi I (c_lo > 0), G^T P + P G <= 0 and c_hi <= M^2 c_lo: then
+    x^T P x never increases along x' = G x, so |e^{Gt}| <= sqrt(c_hi / c_lo) <= M, t >= 0."""
+    n, zero = len(G), eye(len(G), Fraction(0))
+    return (tr(P) == P and c_lo > 0 and c_hi <= M * M * c_lo
+            and is_psd(lin(P, eye(n, c_lo), Fraction(-1)))
+            and is_psd(lin(eye(n, c_hi), P, Fraction(-1)))
+            and is_psd(lin(zero, lin(matmul(tr(G), P), matmul(P, G)), Fraction(-1))))
+
+
 def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     """True when the evidence proves |e^{Gt}| <= M for all t >= 0.
 

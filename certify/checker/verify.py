@@ -294,6 +294,13 @@ def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any, margin: I | None) -
             return False
         if isinstance(up, dict) and up.get("dissipative") is True:  # S = 1 exactly
             return bound >= 1 and expbound.dissipative(G)
+        if isinstance(up, dict) and "lyapunov" in up:  # one P for all t (no convergence)
+            ly = up["lyapunov"]
+            P = [[num(x, "P") for x in r] for r in _get(ly, "P", list, "/hints/exp_bound")]
+            c_lo, c_hi = (num(_get(ly, k, str, "/hints/exp_bound/lyapunov"), k)
+                          for k in ("c_lo", "c_hi"))
+            return (len(P) == n and all(len(r) == n for r in P)
+                    and expbound.lyapunov(G, P, c_lo, c_hi, bound))
         segs = [(num(h, "h"), int(c)) for h, c in _get(up, "segments", list, "exp_bound")]
         if len(segs) > 10000 or any(c > 10**6 for _, c in segs):
             raise Malformed("/hints/exp_bound/upper/segments: too many")

@@ -95,7 +95,7 @@ def _oscillatory_bound(F: fmpq_mat) -> tuple[Fraction, dict[str, object]] | None
             and _prove_pd(arb_mat(_ident(n) * hi - P))):
         return None
     bound = _up((ball(c_hi) / ball(c_lo)).sqrt())
-    return bound, {"W": _mat_str(W), "Pcc": _mat_str(Pcc),
+    return bound, {"W": _mat_str(W), "Pcc": _mat_str(Pcc), "P": _mat_str(P),
                    "Pss": _mat_str(blocks[1]) if n > c else None,
                    "c_lo": str(c_lo), "c_hi": str(c_hi), "bound": str(bound)}
 

@@ -20,7 +20,8 @@ def test_schema_is_valid() -> None:
     jsonschema.Draft202012Validator.check_schema(SCHEMA)
 
 
-@pytest.mark.parametrize("key", EXAMPLES + ["n2_certified", "n1_input"])
+@pytest.mark.parametrize("key", EXAMPLES + ["n2_certified", "n1_input", "n3_state", "n2_expr_u0",
+                                            "n2_oscillatory"])
 def test_certificates_match_the_schema(key: str) -> None:
     assert key in GENERATED or key in EXAMPLES
     jsonschema.validate(json.loads(certificate(key)), SCHEMA)

@@ -59,6 +59,11 @@ GENERATED = {
     # an expression u0: sup |u0| is re-derived on the hinted pieces (hints/u0_sup)
     "n2_expr_u0": _plant("paper plant, expression u0", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1,
                          "state", "1e-9", _FIXED, [10, 0], "10*cos(3*x - 1) + sin(x)^2 - x/2"),
+    # A + BK has eigenvalues -1 +- 2i and sigma = 1: e^{Gt} rotates for ever (no tail), so
+    # exp_bound rests on one Lyapunov matrix for all t (hints/exp_bound/upper/lyapunov)
+    "n2_oscillatory": _plant("shifted loop on the imaginary axis", [[0, 1], [0, 0]], [0, 1],
+                             [-5, -2], "1/10", "state", "1e-12",
+                             {**_FIXED, "lambda": 400, "sigma": 1, "M_sigma": 5}, [1, 0], 0),
     "n2_auto": _plant("paper plant, auto", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1, "state",
                       "1e-9", {"lambda": "auto", "sigma": 1, "M_sigma": "auto",
                                "epsilon": "auto", "nu": "auto"}, [10, 0], 10),
@@ -218,6 +223,27 @@ def test_u0_sup_hint_corruptions_are_rejected() -> None:
         del c["hints"]["u0_sup"]
 
     assert _mutate("n2_expr_u0", missing)[0] == "malformed"
+
+
+def test_lyapunov_evidence() -> None:
+    cert = json.loads(certificate("n2_oscillatory"))
+    assert cert["verdict"] == "certified"
+    assert set(cert["hints"]["exp_bound"]["upper"]) == {"lyapunov"}
+
+    def loose(c: dict[str, Any]) -> None:  # c_hi / c_lo above M_sigma^2 - margin
+        ly = c["hints"]["exp_bound"]["upper"]["lyapunov"]
+        ly["c_hi"] = str(Fraction(ly["c_hi"]) * 2)
+
+    def skew(c: dict[str, Any]) -> None:  # P not symmetric
+        ly = c["hints"]["exp_bound"]["upper"]["lyapunov"]
+        ly["P"][0][1] = str(Fraction(ly["P"][0][1]) + 1)
+
+    def identity(c: dict[str, Any]) -> None:  # P = I: G^T + G is indefinite here
+        c["hints"]["exp_bound"]["upper"]["lyapunov"].update(P=[["1", "0"], ["0", "1"]],
+                                                             c_lo="1", c_hi="1")
+
+    for f in (loose, skew, identity):
+        assert _mutate("n2_oscillatory", f) == ("rejected", "checks/exp_bound/margin"), f
 
 
 def test_norm_hint_below_the_norm_is_rejected() -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fractions import Fraction as F
 
-from certify.checker.expbound import ONE, dissipative, expm, proved, refuted
+from certify.checker.expbound import ONE, dissipative, expm, lyapunov, proved, refuted
 
 # the paper's A+BK + sigma I with sigma = 1: e^{Gt} = Pi + e^{-t}(I - Pi), sup |e^{Gt}| = sqrt 2
 G = [[F(0), F(1)], [F(0), F(-1)]]
@@ -60,3 +60,13 @@ def test_dissipative_is_exact() -> None:
     assert not dissipative([[F(1, 10**30), F(0)], [F(0), F(-1)]])
     # F + F^T = [[-1, 2], [2, -3]] has determinant -1: indefinite
     assert not dissipative([[F(-1, 2), F(2)], [F(0), F(-3, 2)]])
+
+
+def test_lyapunov_is_exact() -> None:
+    G = [[F(0), F(1)], [F(-4), F(0)]]  # x'' = -4 x: |e^{Gt}| = 2 at t = pi/4, never above
+    P = [[F(4), F(0)], [F(0), F(1)]]  # the energy: G^T P + P G = 0
+    assert lyapunov(G, P, F(1), F(4), F(2))  # sqrt(c_hi / c_lo) = 2 <= M = 2
+    assert not lyapunov(G, P, F(1), F(4), F(199, 100))  # the bound it proves is 2, not less
+    assert not lyapunov(G, P, F(2), F(4), F(2))  # P - 2 I is not PSD
+    assert not lyapunov(G, [[F(4), F(1, 10**20)], [F(0), F(1)]], F(1), F(4), F(3))  # not P^T
+    assert not lyapunov(G, [[F(1), F(0)], [F(0), F(1)]], F(1), F(1), F(5))  # G^T + G indefinite
