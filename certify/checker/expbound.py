@@ -190,6 +190,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     GGt = [[Gi[i][j] + Gi[j][i] for j in range(n)] for i in range(n)]
     g = _up64(_norm(G))
     Em, rad = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
+    tk = Fraction(0)
     for h, count in segments:
         if h <= 0 or count < 0:
             return False
@@ -223,5 +224,8 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
             if not (_psd_int(l0) and _psd_int(l1)):
                 return False
             Em, rad = _mul((Em, rad), S)
+            tk += h
+            if rad > ONE >> 64:  # products amplify the radius like |e^{Gh}|^k (non-normal G,
+                Em, rad = expm(G, tk)  # slow decay): re-anchor on e^{G t_k} by squaring
     dif = [[Em[i][j] * dP - Pis[i][j] for j in range(n)] for i in range(n)]
     return pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M

@@ -64,6 +64,12 @@ GENERATED = {
     "n2_oscillatory": _plant("shifted loop on the imaginary axis", [[0, 1], [0, 0]], [0, 1],
                              [-5, -2], "1/10", "state", "1e-12",
                              {**_FIXED, "lambda": 400, "sigma": 1, "M_sigma": 5}, [1, 0], 0),
+    # all "auto": sigma = 19/40 leaves A + BK + sigma I a slow mode (-1/40) under a non-normal
+    # coupling; the checker's product of 500 steps amplified its radius ~1e70 (it re-anchors)
+    "n2_slow_mode": _plant("slow mode after the shift", [[0, 1], [0, 0]], [0, 1],
+                           ["-1/2", "-3/2"], "1/10", "state", "1e-12",
+                           {"lambda": "auto", "sigma": "auto", "M_sigma": "auto",
+                            "epsilon": "auto", "nu": "auto"}, [0, 0], 1),
     "n2_auto": _plant("paper plant, auto", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1, "state",
                       "1e-9", {"lambda": "auto", "sigma": 1, "M_sigma": "auto",
                                "epsilon": "auto", "nu": "auto"}, [10, 0], 10),

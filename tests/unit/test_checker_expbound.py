@@ -70,3 +70,18 @@ def test_lyapunov_is_exact() -> None:
     assert not lyapunov(G, P, F(2), F(4), F(2))  # P - 2 I is not PSD
     assert not lyapunov(G, [[F(4), F(1, 10**20)], [F(0), F(1)]], F(1), F(4), F(3))  # not P^T
     assert not lyapunov(G, [[F(1), F(0)], [F(0), F(1)]], F(1), F(1), F(5))  # G^T + G indefinite
+
+
+def test_long_partition_of_a_non_normal_slow_loop() -> None:
+    # G = A + BK + sigma I of the n2_slow_mode plant: eigenvalues -1/40 and -21/40, |e^{Gh}| > 1
+    # on every step, so 500 multiplied step enclosures grew the radius past M (the re-anchoring
+    # on e^{G t_k} keeps it near 2^-64); the partition is the generator's, here for M = 27/10
+    from certify.certificate import hints
+
+    G = [[F(19, 40), F(1)], [F(-1, 2), F(-41, 40)]]
+    parts = hints._tail_parts(G, hints._projector(G))
+    assert parts is not None
+    segs = hints._partition(G, F(27, 10), parts, 1e-9)
+    assert sum(float(h) * c for h, c in segs) > 100  # the slow mode needs t > 100
+    assert proved(G, F(27, 10), {**parts, "segments": segs})
+    assert not proved(G, F(26, 10), {**parts, "segments": segs})  # S = 2.6008...
