@@ -289,11 +289,14 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
 
 
 def auto_M_sigma(Acl: Matrix, sigma: Fraction) -> tuple[Fraction, ExpSup] | None:
-    """A short rational M_sigma >= S (proved), within 1e-6 relative of S; None if unresolved."""
+    """A short rational M_sigma >= S (proved), within 1e-5 relative of S; None if unresolved."""
     sup = enclose_exp_sup(Acl, sigma, rel_tol=Fraction(1, 10**7))
     if sup.upper is None or sup.kind not in (ExpSupKind.ATTAINED, ExpSupKind.ASYMPTOTIC):
         return None
-    # 1e-8 of headroom above the proved bound: an independent checker with its own (coarser)
-    # partition can then re-prove it, also when S = 1 exactly (dissipative F, proved in closed
-    # form here); the result stays within 1e-7 of S
-    return Fraction(decimal_up(sup.upper * (1 + Fraction(1, 10**8)), 12)), sup
+    # headroom above the proved bound, so that the independent checker's partition (a Taylor
+    # test per step, proofs/certificate-format.md) can re-prove it: 1e-8 when S is attained at
+    # a finite t (or S = 1, dissipative); 1e-5 when S is only approached as t -> oo, where the
+    # checker needs steps h ~ sqrt(headroom) all the way to its tail test (1e-8 would take
+    # millions of steps; 1e-5 about 15 000 on the plant of test_certificate_props)
+    room = Fraction(1, 10**5) if sup.kind is ExpSupKind.ASYMPTOTIC else Fraction(1, 10**8)
+    return Fraction(decimal_up(sup.upper * (1 + room), 12)), sup

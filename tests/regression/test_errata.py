@@ -36,11 +36,12 @@ def test_E1_M_sigma_half_fails_at_t0_and_true_sup_is_sqrt2() -> None:
     doc["design"]["M_sigma"] = "auto"
     r2 = run_check(_plant(doc))
     ms = r2.params["M_sigma"]
-    # auto M_sigma: a certified upper bound within 1e-6 of sqrt(2), the supremum as t -> inf
+    # auto M_sigma: a certified upper bound within 1e-5 of sqrt(2), the supremum as t -> inf
+    # (the headroom auto_M_sigma leaves an approached-only sup so that verify re-proves it)
     with ctx.workprec(128):
         s2 = arb(2).sqrt()
         assert lt(s2, ball(ms)) is Truth.TRUE
-        assert lt(ball(ms), s2 * (1 + ball(Fraction(1, 10**6)))) is Truth.TRUE
+        assert lt(ball(ms), s2 * (1 + ball(Fraction(11, 10**6)))) is Truth.TRUE
 
 
 def test_E2_printed_M1_M2_Mbar_are_not_the_formulas() -> None:

@@ -70,6 +70,13 @@ GENERATED = {
                            ["-1/2", "-3/2"], "1/10", "state", "1e-12",
                            {"lambda": "auto", "sigma": "auto", "M_sigma": "auto",
                             "epsilon": "auto", "nu": "auto"}, [0, 0], 1),
+    # sigma at the decay rate 2: A + BK + sigma I has the simple eigenvalue 0, so S = |Pi| is
+    # approached only as t -> oo; auto leaves 1e-5 of headroom, which the checker's partition
+    # reaches in ~15 000 steps (1e-8 would need millions)
+    "n2_asymptotic": _plant("sup approached as t -> oo", [[0, 1], ["5/3", 2]], [0, 1],
+                            ["-20/3", "-13/2"], "1/2", "input", "1e-12",
+                            {**_FIXED, "lambda": 200, "sigma": 2, "M_sigma": "auto"},
+                            [1, "-5/4"], "sqrt(1 + x^2)"),
     "n2_auto": _plant("paper plant, auto", [[-1, 1], [0, 1]], [0, 1], [0, -3], 1, "state",
                       "1e-9", {"lambda": "auto", "sigma": 1, "M_sigma": "auto",
                                "epsilon": "auto", "nu": "auto"}, [10, 0], 10),

@@ -76,7 +76,9 @@ def test_paper_auto_M_sigma() -> None:
     res = auto_M_sigma(PAPER_ACL, Fraction(1))
     assert res is not None
     M, sup = res
-    assert M >= SQRT2 and Fraction(1, 10**6) > M / SQRT2 - 1
+    # sqrt(2) is approached only as t -> oo: 1e-5 of headroom (auto_M_sigma), plus the rounding
+    # up to 12 significant digits
+    assert M >= SQRT2 and Fraction(11, 10**6) > M / SQRT2 - 1
     assert sup.upper is not None and sup.upper <= M
     assert len(str(M.numerator)) <= 13  # a short rational (<= 12 significant digits)
     assert prove_exp_bound(PAPER_ACL, Fraction(1), M).truth is Truth.TRUE
