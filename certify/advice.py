@@ -26,6 +26,9 @@ def suggestions_for(result: CheckResult, search: SearchResult | None) -> list[st
     if by_id["norm_A_positive"].verdict is Truth.FALSE:
         out.append("A = 0: the zoom-out of eq. (switching_parameter) never grows; the paper's "
                    "Lemma 1 does not cover this plant")
+    if by_id["norm_K_positive"].verdict is Truth.FALSE:
+        out.append("K = 0: no feedback (A must then be Hurwitz and the open loop is stable), but "
+                   "the theorems' constants degenerate (Omega = 0, T infinite); nothing to certify")
     if by_id["exp_bound"].verdict is Truth.FALSE:
         out.append('set "M_sigma": "auto" (certify computes the smallest certified M_sigma '
                    "for this sigma), or a value at least the supremum stated in the exp_bound line")

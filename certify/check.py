@@ -40,9 +40,9 @@ START_PREC = 64
 REPORT_PREC = 128
 
 CHECK_ORDER = (
-    "stabilizable", "hurwitz", "norm_A_positive", "exp_bound", "small_gain", "phi_lt_1",
-    "varphi1_lt_1", "small_gain2", "quantizer_P1", "quantizer_P2", "quantizer_P3", "M_gt_Delta",
-    "delta_over_M", "Omega_lt_1",
+    "stabilizable", "hurwitz", "norm_A_positive", "norm_K_positive", "exp_bound", "small_gain",
+    "phi_lt_1", "varphi1_lt_1", "small_gain2", "quantizer_P1", "quantizer_P2", "quantizer_P3",
+    "M_gt_Delta", "delta_over_M", "Omega_lt_1",
 )
 
 #: reported constants: name -> paper reference
@@ -70,6 +70,7 @@ class _Exact:
     stabilizable: CheckItem
     hurwitz: CheckItem
     norm_A_positive: CheckItem
+    norm_K_positive: CheckItem
 
 
 def _exact_checks(plant: Plant) -> _Exact:
@@ -81,11 +82,17 @@ def _exact_checks(plant: Plant) -> _Exact:
                   "e^{2|A| j tau}", Truth.from_exact(nonzero), Basis.EXACT,
                   "A != 0, so |A| > 0" if nonzero else
                   "A = 0: the zoom-out mu stays Mbar1 mu0 and Lemma 1 fails (proofs/errata.md)")
+    gain = any(x != 0 for x in plant.K)
+    k = CheckItem("norm_K_positive", "eq. (M3) M3 = |K| e^{|A|D}(1+|B|D); eq. (T) takes "
+                  "ln(Omega), Omega proportional to M3", Truth.from_exact(gain), Basis.EXACT,
+                  "K != 0, so M3 > 0 and Omega > 0" if gain else
+                  "K = 0: M3 = 0, so Omega = 0 and T = -ln(Omega/(1+M0))/delta is infinite; the "
+                  "bound's constants are undefined (proofs/errata.md)")
     return _Exact(
         CheckItem("stabilizable", "Theorem 1/2: (A, B) stabilizable", s.truth, Basis.EXACT,
                   s.detail),
         CheckItem("hurwitz", "Lemma 2: A + BK Hurwitz", h.truth, Basis.EXACT, h.detail),
-        a,
+        a, k,
     )
 
 
@@ -235,6 +242,7 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     items["stabilizable"] = exact.stabilizable
     items["hurwitz"] = exact.hurwitz
     items["norm_A_positive"] = exact.norm_A_positive
+    items["norm_K_positive"] = exact.norm_K_positive
     items["exp_bound"] = exp_item
     checks = tuple(items[k] for k in CHECK_ORDER)
     truths = {k: v.verdict for k, v in items.items()}

@@ -22,9 +22,9 @@ from .rational import I, bmax, bmin, exp, log, sqrt
 
 FORMAT = "certify/certificate@1"
 MAX_BYTES = 1 << 24
-CHECK_IDS = ("stabilizable", "hurwitz", "norm_A_positive", "exp_bound", "small_gain", "phi_lt_1",
-             "varphi1_lt_1", "small_gain2", "quantizer_P1", "quantizer_P2", "quantizer_P3",
-             "M_gt_Delta", "delta_over_M", "Omega_lt_1")
+CHECK_IDS = ("stabilizable", "hurwitz", "norm_A_positive", "norm_K_positive", "exp_bound",
+             "small_gain", "phi_lt_1", "varphi1_lt_1", "small_gain2", "quantizer_P1",
+             "quantizer_P2", "quantizer_P3", "M_gt_Delta", "delta_over_M", "Omega_lt_1")
 PARAMS = ("lambda", "sigma", "M_sigma", "epsilon", "nu", "mu0", "tau", "M", "Delta", "M_hat", "D")
 _DEC = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]+))?(?:[eE]([+-]?[0-9]+))?", re.ASCII)
 _RAT = re.compile(r"([+-]?[0-9]+) */ *([+-]?[0-9]+)", re.ASCII)
@@ -343,6 +343,7 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
         "stabilizable": (stabilizable(p.A, p.B), None),
         "hurwitz": (hurwitz_poly(charpoly(Acl)), None),
         "norm_A_positive": (any(x != 0 for r in p.A for x in r), None),
+        "norm_K_positive": (any(x != 0 for x in p.K), None),
         "exp_bound": (_exp_bound(p, prm, _get(hints, "exp_bound", dict, "/hints"), exp_margin),
                       None),
         "small_gain": (None, sub("one", "small_gain_lhs")),

@@ -102,15 +102,18 @@ _NEEDS: dict[str, tuple[str, ...]] = {
     "Mbar": ("phi_lt_1", "varphi1_lt_1"),
     "Omega": ("phi_lt_1", "varphi1_lt_1"),
     "threshold": ("phi_lt_1", "varphi1_lt_1"),
-    "T": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1"),
-    "rate": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1"),
-    "p": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive"),
-    "Mbar2": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1"),
+    "T": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_K_positive"),
+    "rate": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_K_positive"),
+    "p": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "norm_K_positive"),
+    "Mbar2": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_K_positive"),
     "Mbar3": ("phi_lt_1", "varphi1_lt_1", "mmbar"),
-    "gamma": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar"),
+    "gamma": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
+              "norm_K_positive"),
     "t0_bound": ("phi_lt_1", "varphi1_lt_1", "norm_A_positive", "mmbar"),
-    "bound_paper_t0": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar"),
-    "bound_coefficient": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar"),
+    "bound_paper_t0": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
+                       "norm_K_positive"),
+    "bound_coefficient": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
+                          "norm_K_positive"),
 }
 
 _WHY = {
@@ -118,6 +121,7 @@ _WHY = {
     "varphi1_lt_1": "varphi1 < 1 is not proved",
     "Omega_lt_1": "Omega < 1 is not proved (no zoom-in contraction)",
     "norm_A_positive": "|A| = 0 (Lemma 1's t0 bound divides by |A|)",
+    "norm_K_positive": "K = 0 (M3 = 0, Omega = 0: T is infinite)",
     "mmbar": "M Mbar - 2 Delta_P > 0 is not proved",
 }
 

@@ -7,7 +7,9 @@ from fractions import Fraction
 
 from flint import arb, ctx
 
+from certify.certificate.writer import to_json
 from certify.check import run_check
+from certify.checker.verify import verify_bytes
 from certify.numeric.balls import ball, lt
 from certify.numeric.truth import Truth
 from certify.result import Verdict
@@ -142,3 +144,22 @@ def test_E9_fig2_as_printed_diverges_for_small_tau(capsys) -> None:
     d = _simulate_json(capsys, "--tau", "0.1")
     assert d["converged"] is False
     assert d["norm_final"] > 1e4 * 20  # |X0| + ||u0|| = 20
+
+
+def test_E11_K_zero_is_not_covered() -> None:
+    doc = {"format": "certify/plant@1", "name": "K = 0, A Hurwitz", "A": [["-2"]], "B": ["1"],
+           "K": ["0"], "D": "1/10",
+           "quantizer": {"mode": "state", "type": "uniform", "M": "2", "Delta": "1e-12"},
+           "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
+                      "nu": "auto", "mu0": "1", "tau": "1"},
+           "initial": {"X0": ["-2"], "u0": "1"}}
+    r = run_check(_plant(doc))
+    assert r.check("norm_K_positive").verdict is Truth.FALSE
+    assert r.verdict is Verdict.NOT_CERTIFIED  # not "inconclusive": no precision cures it
+    # M3 = 0 exactly, so Omega = 0: T and everything downstream is meaningless, with the reason
+    assert r.constants["M3"].upper == 0 and r.constants["Omega"].upper == 0
+    for name in ("T", "rate", "p", "Mbar2", "gamma", "bound_coefficient"):
+        assert not r.constants[name].meaningful and "K = 0" in r.constants[name].reason
+    # the independent checker re-derives the same verdict from the certificate
+    out = verify_bytes(to_json(r).encode())
+    assert (out.status, out.item) == ("accepted", "")
