@@ -210,15 +210,6 @@ SAMPLES = 100  # recorded times, ours and jitcdde's alike
 NB = 1000
 
 
-def best_of(fn, repeat: int) -> float:
-    best = math.inf
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
-    return best
-
-
 def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
                            quick: bool) -> None:
     """Unquantized law, X0 = (10, 5), compatible u0 = U_nom(0): exact solution known.
@@ -246,14 +237,14 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             tr = pr.run(X0u[None, :], u0)
             err = float(np.linalg.norm(tr.X_end[0] - exact) / np.linalg.norm(exact))
             reps = 5 if quick else 30
-            t_run = best_of(lambda pr=pr, u0=u0: pr.run(X0u[None, :], u0), reps)
-            t_sim = best_of(lambda N=N, u0=u0, scheme=scheme: simulate(
+            t_run = timed(lambda pr=pr, u0=u0: pr.run(X0u[None, :], u0), reps)
+            t_sim = timed(lambda N=N, u0=u0, scheme=scheme: simulate(
                 [fp], Law.UNQUANTIZED, N=N, horizon=H, X0=X0u[None, :], u0_nodes=u0,
                 samples=SAMPLES, want_w=False, scheme=scheme), reps)
             nb = 100 if quick else NB
             Xb = np.tile(X0u, (nb, 1))
             ub = np.full((nb, N + 1), c)
-            t_b = best_of(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2) / nb
+            t_b = timed(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2) / nb
             rows.append((err, t_run, t_sim, t_b, scheme, N))
             print(f"{scheme.value:>17} {N:>5} {err:>10.2e} {t_run * 1e6:>7.1f}us"
                   f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us")

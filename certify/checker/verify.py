@@ -404,7 +404,9 @@ def _check(cert: dict[str, Any]) -> None:
             raise Rejected(f"checks/{cid}", "an abstract quantizer's property must be 'assumed'")
         if (v == "true" and mine is not True) or (v == "false" and mine is not False):
             got = {True: "true", False: "false", None: "not decided"}[mine]
-            raise Rejected(f"checks/{cid}", f"recorded {v}, the checker finds {got}")
+            why = ("" if cid != "exp_bound" or mine is not None else " (its hints do not reach "
+                   "M_sigma: a value within ~1e-5 of the supremum may need a slightly larger one)")
+            raise Rejected(f"checks/{cid}", f"recorded {v}, the checker finds {got}{why}")
         if rec.get("margin") is not None and cid != "exp_bound":
             _contains(_interval(rec["margin"], f"checks/{cid}/margin") or I(0), margin,
                       f"checks/{cid}/margin")

@@ -35,7 +35,15 @@ from certify.laws.zoom import (
     zoom_in_mu,
     zoom_out_mu,
 )
-from certify.simulate.ring import full_sum, push_max, push_min, requantize, w_sup
+from certify.simulate.ring import (
+    finish,
+    full_sum,
+    push_max,
+    push_min,
+    record,
+    requantize,
+    w_sup,
+)
 
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
@@ -294,11 +302,7 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
             nm = norm
         if rec_left == 0 or k == 0:
             r = k // rec_every
-            for a in range(n):
-                rec_X[b, r, a] = X[a]
-            rec_U[b, r] = U_last
-            rec_mu[b, r] = mu
-            rec_norm[b, r] = norm
+            record(b, r, X, U_last, mu, norm, rec_X, rec_U, rec_mu, rec_norm)
             if want_w:
                 rec_w[b, r] = w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
             rec_left = rec_every
@@ -306,10 +310,7 @@ def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
     t0_out[b] = t0
     norm_max[b] = nm
     sw_n[b] = nsw
-    for a in range(n):
-        X_end[b, a] = X[a]
-    for i in range(N1):
-        u_end[b, i] = R[(head + i) % N1]
+    finish(b, X, R, head, X_end, u_end)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

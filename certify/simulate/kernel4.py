@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from certify.simulate.ring import full_sum, push_max, push_min, w_sup
+from certify.simulate.ring import finish, full_sum, push_max, push_min, record, w_sup
 
 __all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W"]
 
@@ -293,20 +293,13 @@ def _trajectory4(b: int, steps: int, rec_every: int, dx: float, Phi: np.ndarray,
             nm = norm
         if rec_left == 0:
             r = k // rec_every
-            for c in range(n):
-                rec_X[b, r, c] = X[c]
-            rec_U[b, r] = U_last
-            rec_mu[b, r] = mu_rec
-            rec_norm[b, r] = norm
+            record(b, r, X, U_last, mu_rec, norm, rec_X, rec_U, rec_mu, rec_norm)
             if want_w:
                 rec_w[b, r] = w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
             rec_left = rec_every
         rec_left -= 1
     norm_max[b] = nm
-    for c in range(n):
-        X_end[b, c] = X[c]
-    for i in range(N1):
-        u_end[b, i] = R[(head + i) % N1]
+    finish(b, X, R, head, X_end, u_end)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

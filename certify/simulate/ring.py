@@ -10,7 +10,7 @@ from numba import njit
 
 from certify.laws.quantizer import estimate_q_mu
 
-__all__ = ["full_sum", "requantize", "w_sup", "push_max", "push_min"]
+__all__ = ["full_sum", "requantize", "w_sup", "push_max", "push_min", "record", "finish"]
 
 
 @njit(cache=True)
@@ -110,3 +110,26 @@ def push_min(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int)
     dv[pos] = v
     di[pos] = j
     return cnt + 1
+
+
+@njit(cache=True, inline="always")
+def record(b: int, r: int, X: np.ndarray, U: float, mu: float, norm: float,
+           rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
+           rec_norm: np.ndarray) -> None:
+    """Recorded sample r of trajectory b (the kernels' common output)."""
+    for a in range(X.shape[0]):
+        rec_X[b, r, a] = X[a]
+    rec_U[b, r] = U
+    rec_mu[b, r] = mu
+    rec_norm[b, r] = norm
+
+
+@njit(cache=True, inline="always")
+def finish(b: int, X: np.ndarray, R: np.ndarray, head: int, X_end: np.ndarray,
+           u_end: np.ndarray) -> None:
+    """Final state and node values (node i at ring slot (head + i) mod (N + 1))."""
+    N1 = R.shape[0]
+    for a in range(X.shape[0]):
+        X_end[b, a] = X[a]
+    for i in range(N1):
+        u_end[b, i] = R[(head + i) % N1]
