@@ -56,7 +56,9 @@ def plants(draw: st.DrawFn) -> bytes:
               "nu": "auto", "mu0": "1", "tau": "1"}
     if sigma != "auto":
         design.update({"lambda": "200", "sigma": str(decay if sigma == "edge" else decay / 2),
-                       "epsilon": "1/10", "nu": "1/10"})
+                       "epsilon": "1/10", "nu": "1/10",
+                       # given values too: exp_bound false (a witness), or true with any margin
+                       "M_sigma": draw(st.sampled_from(["auto", "1", "3/2", "4", "25"]))})
     doc = {"format": "certify/plant@1", "name": "generated",
            "A": [[str(x) for x in r] for r in A], "B": ["0"] * (n - 1) + ["1"],
            "K": [str(x) for x in K], "D": str(draw(st.sampled_from(["1/10", "1/2", "1"]))),
