@@ -151,8 +151,10 @@ def _fnorm(m: np.ndarray) -> float:
     return min(float(np.linalg.norm(m)), hold)
 
 
-def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> list[list[Any]]:
-    """Float sizing of the checker's second-order interval test (expbound.proved)."""
+def _partition(G: Mat, M: Fraction, parts: dict[str, Any],
+               safety: float) -> tuple[list[list[Any]], bool]:
+    """Float sizing of the checker's second-order interval test (expbound.proved), and whether
+    it reached the tail test (if not, the exact proof is not worth attempting)."""
     n = len(G)
     Gf, Pif = _floatm(G), _floatm(parts["Pi"])
     Mf = float(M)
@@ -165,8 +167,10 @@ def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> lis
     jmin = max(0, math.ceil(math.log2(g * 1.001))) if g > 0 else 0
     j = jmin
     cache: dict[int, np.ndarray] = {}
+    reached = False
     for _ in range(_MAX_STEPS):
         if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf:
+            reached = True
             break
         j = max(j - 1, jmin)
         while True:
@@ -192,7 +196,7 @@ def _partition(G: Mat, M: Fraction, parts: dict[str, Any], safety: float) -> lis
             segs[-1][1] += 1
         else:
             segs.append([jj, 1])
-    return [[Fraction(1, 1 << jj), c] for jj, c in segs]
+    return [[Fraction(1, 1 << jj), c] for jj, c in segs], reached
 
 
 def _witness(G: Mat, seed: Fraction | None) -> tuple[dict[str, Any], Fraction] | None:
@@ -283,10 +287,13 @@ def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sig
         targets = [_short_up(w * (1 + PROOF_SLACK * 100**k)) for k in range(3)]
         if verdict == "true":
             targets = sorted({min(t, M) for t in targets} | {M})
-        for target in targets:
+        # the largest target is the easiest: when even its float sizing cannot reach the tail
+        # within the step budget, no target will (and the exact test would run all the steps)
+        hopeless = not _partition(G, max(targets), parts, 1e-9)[1]
+        for target in [] if hopeless else targets:
             for safety in (1e-9, 1e-6):
-                segs = _partition(G, target, parts, safety)
-                if expbound.proved(G, target, {**parts, "segments": segs}):
+                segs, reached = _partition(G, target, parts, safety)
+                if reached and expbound.proved(G, target, {**parts, "segments": segs}):
                     bound = target
                     break
             if bound is not None:

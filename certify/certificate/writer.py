@@ -120,14 +120,21 @@ def _constant(e: Enclosure, exact: Fraction | None) -> dict[str, Any]:
 
 
 def _check(c: CheckItem, exact: dict[str, Fraction], M: Fraction,
-           exp_margin: tuple[Fraction, Fraction] | None) -> dict[str, Any]:
+           exp_margin: tuple[Fraction, Fraction] | None, exp_carried: bool) -> dict[str, Any]:
     margin = _interval(c.margin_lower, c.margin_upper)
     if c.id == "exp_bound":  # the margin the certificate's own evidence proves (a superset)
         margin = None if exp_margin is None else _interval(*exp_margin)
     if c.id == "M_gt_Delta" and margin is not None and "Delta_P" in exact:
         margin = _interval(M - exact["Delta_P"], M - exact["Delta_P"])
-    return {"id": c.id, "paper_ref": c.paper_ref, "verdict": c.verdict.value,
-            "basis": c.basis.value, "detail": c.detail, "margin": margin}
+    verdict, detail = c.verdict.value, c.detail
+    if c.id == "exp_bound" and verdict == "true" and not exp_carried:
+        # proved by check's own sweep, but no evidence the checker reads reaches M_sigma: the
+        # certificate claims only what it can carry
+        verdict, margin = "unknown", None
+        detail += ("; proved by certify check, but this certificate's evidence cannot carry "
+                   "the proof (M_sigma very close to the supremum?)")
+    return {"id": c.id, "paper_ref": c.paper_ref, "verdict": verdict,
+            "basis": c.basis.value, "detail": detail, "margin": margin}
 
 
 def _dump_doc(v: Any) -> str:
@@ -191,6 +198,14 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
     from certify import __version__
 
     exact = exact_values(result)
+    carried = hints["exp_bound"]["upper"] is not None
+    checks = [_check(c, exact, result.params["M"], exp_margin, carried) for c in result.checks]
+    verdict, reason = result.verdict.value, result.reason
+    if verdict == "certified" and any(c["verdict"] == "unknown" for c in checks):
+        verdict = "inconclusive"
+        reason = ("certify check proved every hypothesis, but the proof of exp_bound does not "
+                  "fit this certificate's evidence; a slightly larger M_sigma gives a "
+                  "verifiable certificate")
 
     return {
         "format": FORMAT,
@@ -201,9 +216,9 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
         "params": {k: qstr(v) for k, v in result.params.items()},
         "param_sources": dict(result.param_sources),
         "constants": {k: _constant(e, exact.get(k)) for k, e in result.constants.items()},
-        "checks": [_check(c, exact, result.params["M"], exp_margin) for c in result.checks],
-        "verdict": result.verdict.value,
-        "reason": result.reason,
+        "checks": checks,
+        "verdict": verdict,
+        "reason": reason,
         "precision_bits": result.precision_bits,
         "digits": DIGITS,
         "tool": {"name": "certify", "version": __version__},

@@ -225,7 +225,9 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
                 return False
             Em, rad = _mul((Em, rad), S)
             tk += h
-            if rad > ONE >> 64:  # products amplify the radius like |e^{Gh}|^k (non-normal G,
-                Em, rad = expm(G, tk)  # slow decay): re-anchor on e^{G t_k} by squaring
+            # products amplify the radius like |e^{Gh}|^k (a non-normal G): before it can eat
+            # the margin, re-anchor on e^{G t_k} by scaling and squaring
+            if rad * 64 * kappa > m * one:
+                Em, rad = expm(G, tk)
     dif = [[Em[i][j] * dP - Pis[i][j] for j in range(n)] for i in range(n)]
     return pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M

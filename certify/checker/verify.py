@@ -376,7 +376,8 @@ def _check(cert: dict[str, Any]) -> None:
     nA = _norm2(p.A, _get(hints, "norm_A", dict, "/hints"), "norm_A")
     nAcl = _norm2(Acl, _get(hints, "norm_Acl", dict, "/hints"), "norm_Acl")
     k = _constants(p, prm, nA, nAcl, theorem, hints.get("u0_sup"))
-    for name, rec in sorted(_get(cert, "constants", dict, "").items()):
+    consts = _get(cert, "constants", dict, "")
+    for name, rec in sorted(consts.items()):
         if name not in k or name in ("inv", "expo", "E"):
             raise Malformed(f"/constants/{name}: unknown constant")
         r = _interval(rec, f"constants/{name}") if rec.get("lower") is not None else None
@@ -411,8 +412,9 @@ def _check(cert: dict[str, Any]) -> None:
             _contains(_interval(rec["margin"], f"checks/{cid}/margin") or I(0), margin,
                       f"checks/{cid}/margin")
         verdicts.append(v)
-    expect = "not-certified" if "false" in verdicts else (
-        "inconclusive" if "unknown" in verdicts else "certified")
+    blank = any(isinstance(r, dict) and r.get("lower") is None for r in consts.values())
+    expect = "not-certified" if "false" in verdicts else (  # certified states every constant
+        "inconclusive" if "unknown" in verdicts or blank else "certified")
     if _get(cert, "verdict", str, "") != expect:
         raise Rejected("verdict", f"recorded {cert['verdict']}, the checks support {expect}")
 

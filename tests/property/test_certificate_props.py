@@ -28,7 +28,7 @@ _U0 = ["1", "-1/2", {"x": ["0", "1/20"], "u": ["1", "-1"]}, "cos(3*x) - x/2",
 @st.composite
 def plants(draw: st.DrawFn) -> bytes:
     """Companion-form A, B = e_n, K placing the closed-loop poles (real, or one complex pair)."""
-    n = draw(st.integers(1, 3))
+    n = draw(st.integers(1, 4))
     complex_pair = n >= 2 and draw(st.booleans())
     if complex_pair:
         a, b = draw(_rate), draw(st.fractions(min_value=Fraction(1, 2), max_value=3,
@@ -62,8 +62,12 @@ def plants(draw: st.DrawFn) -> bytes:
     doc = {"format": "certify/plant@1", "name": "generated",
            "A": [[str(x) for x in r] for r in A], "B": ["0"] * (n - 1) + ["1"],
            "K": [str(x) for x in K], "D": str(draw(st.sampled_from(["1/10", "1/2", "1"]))),
-           "quantizer": {"mode": draw(st.sampled_from(["state", "input"])), "type": "uniform",
-                         "M": "2", "Delta": "1e-12"},
+           "quantizer": {"mode": draw(st.sampled_from(["state", "input"])),
+                         "M": "2", "Delta": "1e-12",
+                         **draw(st.sampled_from([{"type": "uniform"},
+                                                 {"type": "uniform", "floor": "paper"},
+                                                 {"type": "uniform", "layer": "1e-13"},
+                                                 {"type": "abstract", "M_hat": "1e-13"}]))},
            "design": design,
            "initial": {"X0": [str(draw(_small)) for _ in range(n)],
                        "u0": draw(st.sampled_from(_U0))}}

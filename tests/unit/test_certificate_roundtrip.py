@@ -259,6 +259,41 @@ def test_lyapunov_evidence() -> None:
         assert _mutate("n2_oscillatory", f) == ("rejected", "checks/exp_bound/margin"), f
 
 
+def test_a_proof_the_evidence_cannot_carry_is_claimed_as_unknown(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # check proves exp_bound with its own sweep; when the certificate's evidence cannot reach
+    # M_sigma (a hint search that finds no partition), the certificate claims less, and verifies
+    from certify.certificate import writer
+
+    real = writer.exp_bound_hint
+
+    def no_upper(*args: Any, **kw: Any) -> Any:
+        ev, _ = real(*args, **kw)
+        return {**ev, "upper": None}, None
+
+    monkeypatch.setattr(writer, "exp_bound_hint", no_upper)
+    result = run_check(parse_plant_bytes(GENERATED["n3_state"], "<n3_state>"))
+    assert result.verdict.value == "certified"
+    cert = json.loads(to_json(result))
+    exp = next(c for c in cert["checks"] if c["id"] == "exp_bound")
+    assert exp["verdict"] == "unknown" and "cannot carry" in exp["detail"]
+    assert cert["verdict"] == "inconclusive"
+    assert _status(json.dumps(cert)) == ("accepted", "")
+
+
+def test_certified_needs_every_constant() -> None:
+    def blank(c: dict[str, Any]) -> None:
+        c["constants"]["gamma"].update(lower=None, upper=None, mid=None, reason="test")
+
+    assert _mutate("n2_certified", blank) == ("rejected", "verdict")
+
+    def blank_inconclusive(c: dict[str, Any]) -> None:
+        blank(c)
+        c["verdict"] = "inconclusive"
+
+    assert _mutate("n2_certified", blank_inconclusive) == ("accepted", "")
+
+
 def test_norm_hint_below_the_norm_is_rejected() -> None:
     def low(c: dict[str, Any]) -> None:
         c["hints"]["norm_A"]["upper"] = "1.6"  # |A| = 1.618...

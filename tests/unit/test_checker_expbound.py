@@ -81,7 +81,8 @@ def test_long_partition_of_a_non_normal_slow_loop() -> None:
     G = [[F(19, 40), F(1)], [F(-1, 2), F(-41, 40)]]
     parts = hints._tail_parts(G, hints._projector(G))
     assert parts is not None
-    segs = hints._partition(G, F(27, 10), parts, 1e-9)
+    segs, reached = hints._partition(G, F(27, 10), parts, 1e-9)
+    assert reached
     assert sum(float(h) * c for h, c in segs) > 100  # the slow mode needs t > 100
     assert proved(G, F(27, 10), {**parts, "segments": segs})
     assert not proved(G, F(26, 10), {**parts, "segments": segs})  # S = 2.6008...
