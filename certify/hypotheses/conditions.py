@@ -109,7 +109,7 @@ _NEEDS: dict[str, tuple[str, ...]] = {
     "Mbar3": ("phi_lt_1", "varphi1_lt_1", "mmbar"),
     "gamma": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
               "norm_K_positive"),
-    "t0_bound": ("phi_lt_1", "varphi1_lt_1", "norm_A_positive", "mmbar"),
+    "t0_bound": ("phi_lt_1", "varphi1_lt_1", "norm_A_positive", "mmbar", "norm_K_positive"),
     "bound_paper_t0": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
                        "norm_K_positive"),
     "bound_coefficient": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",

@@ -22,6 +22,7 @@ from certify.laws.zoom import (
     zoom_in_mu,
     zoom_out_mu,
 )
+from certify.simulate.ring import finish, record
 
 __all__ = ["run_lax_friedrichs"]
 
@@ -164,16 +165,8 @@ def run_lax_friedrichs(law: int, steps: int, rec_every: int, dx: float, dt: floa
             if norm > nm or k == 0:
                 nm = norm
             if k % rec_every == 0:
-                rr = k // rec_every
-                for a in range(n):
-                    rec_X[b, rr, a] = X[a]
-                rec_U[b, rr] = u[N]
-                rec_mu[b, rr] = mu
-                rec_norm[b, rr] = norm
+                record(b, k // rec_every, X, u[N], mu, norm, rec_X, rec_U, rec_mu, rec_norm)
         t0_out[b] = t0
         norm_max[b] = nm
         sw_n[b] = nsw
-        for a in range(n):
-            X_end[b, a] = X[a]
-        for i in range(N1):
-            u_end[b, i] = u[i]
+        finish(b, X, u, 0, X_end, u_end)  # a plain array: node i at index i

@@ -163,3 +163,9 @@ def test_E11_K_zero_is_not_covered() -> None:
     # the independent checker re-derives the same verdict from the certificate
     out = verify_bytes(to_json(r).encode())
     assert (out.status, out.item) == ("accepted", "")
+    # Theorem 2 too: there Mbar3 = M3 / (mu0 M Mbar) = 0 and eq. (t0) would take ln 0
+    doc["quantizer"]["mode"] = "input"
+    r2 = run_check(_plant(doc))
+    assert r2.verdict is Verdict.NOT_CERTIFIED and not r2.constants["t0_bound"].meaningful
+    out2 = verify_bytes(to_json(r2).encode())
+    assert (out2.status, out2.item) == ("accepted", "")
