@@ -162,6 +162,8 @@ def _lower_of(X: arb_mat, t: Fraction | None) -> _Lower:
     """|X v| / |v| for v the float top right singular vector, rigorously from below."""
     n = X.ncols()
     Xf = np.array([[float(X[i, j].mid()) for j in range(n)] for i in range(X.nrows())])
+    if not np.all(np.isfinite(Xf)):  # e^{Ft} at a large t lost all precision: no bound here
+        return _Lower(Fraction(0), t, (Fraction(1),) + (Fraction(0),) * (n - 1))
     _, _, vt = np.linalg.svd(Xf)
     v = tuple(_dyadic(float(x), 40) for x in vt[0])
     if all(x == 0 for x in v):
@@ -172,6 +174,8 @@ def _lower_of(X: arb_mat, t: Fraction | None) -> _Lower:
         num += w[i, 0] * w[i, 0]
     den = ball(sum((x * x for x in v), Fraction(0)))
     val = (num.nonnegative_part() / den).sqrt()
+    if not val.is_finite():  # e^{Ft} for a large t lost all precision: no lower bound here
+        return _Lower(Fraction(0), t, v)
     return _Lower(Fraction(decimal_down(max(lower_q(val), Fraction(0)), 20)), t, v)
 
 

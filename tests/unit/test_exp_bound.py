@@ -469,3 +469,24 @@ def test_reference_verifier_accepts_the_evidence(Acl: Matrix) -> None:
     sup = enclose_exp_sup(Acl, Fraction(0))
     assert sup.upper is not None
     assert _verify_evidence(Acl, Fraction(0), sup.upper, sup.evidence)
+
+
+def test_unbounded_witness_survives_precision_loss() -> None:
+    # found by the certificate soak: closed-loop poles -3 +- 2i and a double -1/2 with
+    # sigma = 1/2, so F = A + BK + sigma I has a non-semisimple 0 (|e^{Ft}| ~ t) next to fast
+    # modes; doubling t toward |e^{Ft}| > 1e6 made e^{Ft} lose all precision (a non-finite
+    # ball, then NaN in the SVD), which crashed certify check with a traceback
+    from certify.check import run_check
+    from certify.spec.reader import parse_plant_bytes
+
+    doc = {"format": "certify/plant@1", "name": "double pole on the shifted axis",
+           "A": [["0", "1", "0", "0"], ["0", "0", "1", "0"], ["0", "0", "0", "1"],
+                 ["-4/3", "0", "-3/2", "1"]], "B": ["0", "0", "0", "1"],
+           "K": ["-23/12", "-29/2", "-71/4", "-8"], "D": "1",
+           "quantizer": {"mode": "input", "M": "2", "Delta": "1e-12", "type": "uniform"},
+           "design": {"lambda": "200", "sigma": "1/2", "M_sigma": "25", "epsilon": "1/10",
+                      "nu": "1/10", "mu0": "1", "tau": "1"},
+           "initial": {"X0": ["2/3", "0", "2", "1/2"], "u0": "0"}}
+    r = run_check(parse_plant_bytes(json.dumps(doc).encode(), "g.json"))
+    eb = r.check("exp_bound")
+    assert eb.verdict is Truth.FALSE and "not semisimple" in eb.detail
