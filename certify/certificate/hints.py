@@ -289,10 +289,17 @@ def exp_bound_hint(Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction, M_sig
             targets = sorted({min(t, M) for t in targets} | {M})
         # the largest target is the easiest: when even its float sizing cannot reach the tail
         # within the step budget, no target will (and the exact test would run all the steps)
-        hopeless = not _partition(G, max(targets), parts, 1e-9)[1]
+        sized: dict[tuple[Fraction, float], tuple[list[list[Any]], bool]] = {}
+
+        def sizing(target: Fraction, safety: float) -> tuple[list[list[Any]], bool]:
+            if (target, safety) not in sized:
+                sized[target, safety] = _partition(G, target, parts, safety)
+            return sized[target, safety]
+
+        hopeless = not sizing(max(targets), 1e-9)[1]
         for target in [] if hopeless else targets:
             for safety in (1e-9, 1e-6):
-                segs, reached = _partition(G, target, parts, safety)
+                segs, reached = sizing(target, safety)
                 if reached and expbound.proved(G, target, {**parts, "segments": segs}):
                     bound = target
                     break

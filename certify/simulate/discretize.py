@@ -18,7 +18,7 @@ from certify.errors import SpecError
 from certify.numeric.float_expm import estimate_expm
 from certify.spec.plant import Floor, Plant, U0Constant, U0Expression, U0Samples
 
-__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "cached_steps", "cubic_steps",
+__all__ = ["FloatPlant", "float_plant", "Steps", "exact_steps", "cubic_steps",
            "PlantKey", "plant_key", "steps_for_key", "cubic_for_key",
            "sample_u0", "estimate_norm2", "estimate_expm"]
 
@@ -122,12 +122,6 @@ def steps_for_key(key: PlantKey, N: int, h: float | None) -> Steps:
     for arr in (st.Phi, st.Gam0, st.Gam1, st.E, st.G, st.KeAD):
         arr.setflags(write=False)  # shared between calls
     return st
-
-
-def cached_steps(fp: FloatPlant, N: int, h: float | None = None) -> Steps:
-    """:func:`exact_steps`, memoised on (A, B, K, D, N, h) (read-only arrays): campaigns and
-    benchmarks call the simulator many times on one plant."""
-    return steps_for_key(plant_key(fp), N, h)
 
 
 @lru_cache(maxsize=64)
