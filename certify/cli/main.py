@@ -30,6 +30,8 @@ _COMMANDS: Final = {
     "reproduce": "certify.cli.reproduce_cmd",
     "verify": "certify.cli.verify_cmd",
     "proofs": "certify.cli.proofs_cmd",
+    "tune": "certify.cli.tune_cmd",
+    "sweep": "certify.cli.sweep_cmd",
 }
 
 
