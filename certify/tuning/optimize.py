@@ -32,14 +32,16 @@ from certify.tuning.problem import (
 )
 from certify.tuning.search import SearchSpace, estimate_best_parameters
 
-__all__ = ["SEARCH_TOL", "EPS_NU_FLOOR", "Optimum", "estimate_optimum", "point_from_z",
+__all__ = ["SEARCH_TOL", "EPS_NU_FLOOR", "Optimum", "estimate_optimum",
+           "estimate_optimum_at_sigma", "point_from_z",
            "z_from_point", "sigma_key"]
 
 #: relative tolerance of the search: the optimizer stops when the simplex's objective values
 #: agree to this (log scale), and the property tests allow this much from a +-1 % perturbation
 SEARCH_TOL = 1e-3
 #: lower bound of epsilon and nu: the threshold only grows as they -> 0 (the supremum is not
-#: attained), so the search stops at this floor; the loss is below SEARCH_TOL (proofs/tuning-bound.md)
+#: attained), so the search stops at this floor; the loss is far below SEARCH_TOL
+#: (proofs/tuning-bound.md)
 EPS_NU_FLOOR = 1e-5
 _Z_LO = (-25.0, math.log(EPS_NU_FLOOR), math.log(EPS_NU_FLOOR))
 _Z_HI = (25.0, math.log(1e3), math.log(1e3))
@@ -71,7 +73,9 @@ def z_from_point(problem: TuneProblem, p: Point) -> np.ndarray:
     base = (1 + eps) * math.exp(problem.D * (nu + 1)) * (1 + (1 + eps) * _ms(problem, p.sigma,
                                                                                p.M_sigma))
     excess = max((1 + p.lam) / base - 1, 1e-9)
-    return np.clip(np.array([math.log(excess), math.log(eps), math.log(nu)]), _Z_LO, _Z_HI)
+    z: np.ndarray = np.clip(np.array([math.log(excess), math.log(eps), math.log(nu)]), _Z_LO,
+                            _Z_HI)
+    return z
 
 
 def _inner(problem: TuneProblem, objective: Objective, sigma: float, M_sigma: float,
@@ -103,7 +107,8 @@ def _simplex(z0: np.ndarray) -> np.ndarray:
         z = z0.copy()
         z[k] += 1.0 if z[k] + 1.0 <= _Z_HI[k] else -1.0
         s.append(z)
-    return np.clip(np.array(s), _Z_LO, _Z_HI)
+    out: np.ndarray = np.clip(np.array(s), _Z_LO, _Z_HI)
+    return out
 
 
 def _starts(problem: TuneProblem, objective: Objective, sigma: float, M_sigma: float,
@@ -129,6 +134,16 @@ def _grid_start(problem: TuneProblem, objective: Objective) -> Point | None:
     if objective is Objective.RATE and not res.feasible:
         return None
     return Point(float(res.lam), float(res.sigma), math.nan, float(res.epsilon), float(res.nu))
+
+
+def estimate_optimum_at_sigma(problem: TuneProblem, objective: Objective, sigma: float,
+                              M_sigma: float | None = None) -> Optimum:
+    """The best lambda, epsilon, nu for a fixed sigma (M_sigma estimated unless given)."""
+    ms = estimate_M_sigma(problem, sigma) if M_sigma is None else M_sigma
+    if not math.isfinite(ms):
+        return Optimum(Point(1.0, sigma, ms, 1.0, 1.0), 0.0, 0)
+    best, n = _inner(problem, objective, sigma, ms, _starts(problem, objective, sigma, ms, None))
+    return Optimum(best.point, best.value, n)
 
 
 def estimate_optimum(problem: TuneProblem, objective: Objective,

@@ -20,14 +20,14 @@ import numpy as np
 
 from certify.constants import exp_bound as eb
 from certify.constants.enclose import enclose_norm_initial
-from certify.constants.formulas import FloatContext, Inputs, theorem_constants
+from certify.constants.formulas import Inputs, theorem_constants
 from certify.numeric.balls import is_finite, workprec
 from certify.numeric.exact import closed_loop
 from certify.quantizers.pair import pair_constants
 from certify.spec.plant import Plant
 
 __all__ = ["Objective", "Point", "TuneProblem", "build_problem", "estimate_objective",
-           "estimate_constants", "estimate_M_sigma"]
+           "estimate_constants", "estimate_M_sigma", "ScalarContext"]
 
 Matrix = tuple[tuple[Fraction, ...], ...]
 
@@ -96,14 +96,46 @@ def estimate_M_sigma(problem: TuneProblem, sigma: float) -> float:
     return float(eb.estimate_exp_sup(problem.Acl, Fraction(sigma)))
 
 
+class ScalarContext:
+    """Estimates only: Python floats and :mod:`math` (a numpy scalar costs ~10x more here, and
+    the optimizer evaluates the formulas tens of thousands of times).  Overflow gives inf and a
+    log of a non-positive number nan, like numpy under ``errstate(all="ignore")``."""
+
+    def q(self, x: Fraction) -> float:
+        return float(x)
+
+    def exp(self, x: float) -> float:
+        try:
+            return math.exp(x)
+        except OverflowError:
+            return math.inf
+
+    def log(self, x: float) -> float:
+        if x > 0:
+            return math.log(x)
+        return -math.inf if x == 0 else math.nan
+
+    def max(self, a: float, b: float) -> float:
+        return a if a >= b or math.isnan(a) else b
+
+    def min(self, a: float, b: float) -> float:
+        return a if a <= b or math.isnan(a) else b
+
+
+_SCALAR = ScalarContext()
+
+
 def estimate_constants(problem: TuneProblem, p: Point) -> dict[str, float]:
     x = Inputs(theorem=problem.theorem, norm_A=problem.norm_A, norm_B=problem.norm_B,
                norm_K=problem.norm_K, norm_Acl=problem.norm_Acl, D=problem.D, lam=p.lam,
                sigma=p.sigma, M_sigma=p.M_sigma, epsilon=p.epsilon, nu=p.nu, mu0=problem.mu0,
                tau=problem.tau, M=problem.M, Delta_P=problem.Delta_P,
                norm_initial=problem.norm_initial)
-    with np.errstate(all="ignore"):  # far from the optimum values overflow to inf
-        return {k: float(v) for k, v in theorem_constants(FloatContext(), x).items()}
+    try:
+        return theorem_constants(_SCALAR, x)
+    except (ZeroDivisionError, OverflowError):  # far outside the domain: no value
+        return {"phi": math.inf, "varphi1": math.inf, "threshold": 0.0, "Omega": math.inf,
+                "Mbar": 0.0, "rate": 0.0}
 
 
 def estimate_objective(problem: TuneProblem, objective: Objective, p: Point) -> float:

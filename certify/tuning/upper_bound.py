@@ -40,10 +40,13 @@ __all__ = ["UpperBound", "enclose_objective_bound"]
 
 _PREC = 128
 #: end points of the initial partition of each axis (None = +inf)
-_LAM_EDGES = (0, Fraction(1, 100), *(Fraction(10) ** k for k in range(0, 9)), None)
-_EPS_EDGES = (0, Fraction(1, 10**5), *(Fraction(10) ** k for k in range(-4, 5)), None)
-_NU_EDGES = (0, Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 10**3), Fraction(1, 100),
-             Fraction(1, 10), Fraction(1, 2), Fraction(1), None)
+_LAM_EDGES: tuple[Fraction | None, ...] = (
+    Fraction(0), Fraction(1, 100), *(Fraction(10) ** k for k in range(0, 9)), None)
+_EPS_EDGES: tuple[Fraction | None, ...] = (
+    Fraction(0), Fraction(1, 10**5), *(Fraction(10) ** k for k in range(-4, 5)), None)
+_NU_EDGES: tuple[Fraction | None, ...] = (
+    Fraction(0), Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 10**3), Fraction(1, 100),
+    Fraction(1, 10), Fraction(1, 2), Fraction(1), None)
 
 Interval = tuple[Fraction, Fraction | None]
 
@@ -173,6 +176,13 @@ Box = tuple[Interval, Interval, Interval]
 _HUGE = Fraction(10**30)  # heap key of a box whose bound is not finite (split it first)
 
 
+def _with(box: Box, axis: int, iv: Interval) -> Box:
+    lam, eps, nu = box
+    if axis == 0:
+        return (iv, eps, nu)
+    return (lam, iv, nu) if axis == 1 else (lam, eps, iv)
+
+
 def _widest_split(box: Box, bound_of: Callable[[Box], Fraction | None]
                   ) -> list[tuple[Box, Fraction | None]] | None:
     """Split the box along its widest axis (log scale)."""
@@ -180,8 +190,8 @@ def _widest_split(box: Box, bound_of: Callable[[Box], Fraction | None]
     halves = _split(box[axis]) if _width(box[axis], axis) > 0 else None
     if halves is None:
         return None
-    kids = [tuple(h if k == axis else box[k] for k in range(3)) for h in halves]
-    return [(kid, bound_of(kid)) for kid in kids]  # type: ignore[misc]
+    kids = [_with(box, axis, h) for h in halves]
+    return [(kid, bound_of(kid)) for kid in kids]
 
 
 def _best_split(box: Box, bound_of: Callable[[Box], Fraction | None]
@@ -194,11 +204,10 @@ def _best_split(box: Box, bound_of: Callable[[Box], Fraction | None]
         halves = _split(box[axis]) if _width(box[axis], axis) > 0 else None
         if halves is None:
             continue
-        kids = [tuple(h if k == axis else box[k] for k in range(3)) for h in halves]
-        out = [(kid, bound_of(kid)) for kid in kids]  # type: ignore[arg-type]
+        out = [(kid, bound_of(kid)) for kid in (_with(box, axis, h) for h in halves)]
         key = max(_HUGE if ub is None else ub for _, ub in out)
         if key < best_key:
-            best, best_key = out, key  # type: ignore[assignment]
+            best, best_key = out, key
     return best
 
 
@@ -235,7 +244,8 @@ def enclose_objective_bound(plant: Plant, problem: TuneProblem, objective: Objec
         for la, lb in zip(_LAM_EDGES[:-1], _LAM_EDGES[1:], strict=True):
             for ea, eb2 in zip(_EPS_EDGES[:-1], _EPS_EDGES[1:], strict=True):
                 for na, nb in zip(_NU_EDGES[:-1], _NU_EDGES[1:], strict=True):
-                    box0 = ((Fraction(la), lb), (Fraction(ea), eb2), (Fraction(na), nb))
+                    assert la is not None and ea is not None and na is not None  # left ends
+                    box0: Box = ((la, lb), (ea, eb2), (na, nb))
                     push(box0, bound_of(box0))
         converged = False
         while heap and count < max_boxes:
