@@ -78,7 +78,7 @@ def number_json(q: Fraction) -> int | str:
             s = str(n)
             if len(s) + e > 0:  # plain decimal, e.g. 226.7
                 text = f"{sign}{s[:len(s) + e]}.{s[len(s) + e:]}"
-            elif len(s) - e <= 8:  # small but short: 0.00125
+            elif -e - len(s) <= 3:  # at most three leading zeros: 0.00125
                 text = f"{sign}0.{'0' * (-e - len(s))}{s}"
             else:  # scientific: 9.91e-7
                 text = f"{sign}{s[0]}{'.' + s[1:] if len(s) > 1 else ''}e{e + len(s) - 1}"
@@ -124,6 +124,20 @@ def _design(doc: Any, p: Point, digits: int, Acl: Any) -> tuple[Any, str] | None
                  "plus headroom")
 
 
+def _coarsest_step(doc: Any, plant: Plant, result: CheckResult
+                   ) -> tuple[Any, Plant, CheckResult, str] | None:
+    """Delta set just below the largest step the design's threshold certifies; checked."""
+    thr = result.constants["threshold"].lower
+    if thr is None:
+        return None  # phi < 1 or varphi1 < 1 not proved: no threshold
+    step = largest_step(plant, thr)
+    doc = dict(doc, quantizer=dict(doc["quantizer"], Delta=number_json(step)))
+    plant = plant_from_document(doc, plant.source)
+    return (doc, plant, run_check(plant),
+            f"Delta set to {number_json(step)}, just below the largest step the threshold "
+            "certifies")
+
+
 def _round_and_check(plant: Plant, doc: Any, objective: Objective,
                      opt: Optimum) -> tuple[Any, Plant, CheckResult, list[str]]:
     """The shortest rounding whose float objective stays within the search tolerance and that
@@ -144,7 +158,13 @@ def _round_and_check(plant: Plant, doc: Any, objective: Objective,
         if digits != _DIGITS[-1] and value < opt.value * (1 - SEARCH_TOL / 2):
             continue
         result = run_check(new_plant)
-        last = (new_doc, new_plant, result, [note, f"rounded to {digits} significant digits"])
+        notes = [note, f"rounded to {digits} significant digits"]
+        if objective is Objective.COARSEST:
+            stepped = _coarsest_step(new_doc, new_plant, result)
+            if stepped is not None:
+                new_doc, new_plant, result, more = stepped
+                notes.append(more)
+        last = (new_doc, new_plant, result, notes)
         if result.verdict is Verdict.CERTIFIED:
             return last
     if last is None:
@@ -171,14 +191,6 @@ def tune_plant(plant: Plant, options: TuneOptions = TuneOptions()) -> TuneOutcom
         return TuneOutcome(options.objective, doc, plant, result, opt, None, tuple(notes))
     doc, plant, result, more = _round_and_check(plant, doc, options.objective, opt)
     notes += more
-    if options.objective is Objective.COARSEST and result.verdict is Verdict.CERTIFIED:
-        thr = result.constants["threshold"].lower
-        assert thr is not None  # certified: every constant is meaningful
-        step = largest_step(plant, thr)
-        doc = dict(doc, quantizer=dict(doc["quantizer"], Delta=number_json(step)))
-        plant = plant_from_document(doc, plant.source)
-        result = run_check(plant)
-        notes.append(f"Delta set to {step}, just below the largest step the threshold certifies")
     bound = None
     if options.bound:
         bound = enclose_objective_bound(plant, build_problem(plant), options.objective,
