@@ -147,10 +147,18 @@ def estimate_optimum_at_sigma(problem: TuneProblem, objective: Objective, sigma:
 
 
 def estimate_optimum(problem: TuneProblem, objective: Objective,
-                     progress: Callable[[int], None] | None = None) -> Optimum:
-    """The best design found (floats); ``value`` 0 when nothing feasible was found."""
+                     progress: Callable[[int], None] | None = None, *,
+                     quick: bool = False) -> Optimum:
+    """The best design found (floats); ``value`` 0 when nothing feasible was found.
+
+    ``quick``: three sigmas, no grid start and no refinement (to rank candidate gains).
+    """
     if not problem.sigma_max > 0:
         return Optimum(Point(1.0, 1.0, math.inf, 1.0, 1.0), 0.0, 0)
+    if quick:
+        outs = [estimate_optimum_at_sigma(problem, objective, problem.sigma_max * f)
+                for f in (0.3, 0.6, 0.9)]
+        return max(outs, key=lambda o: o.value)
     grid = _grid_start(problem, objective)
     cache: dict[float, Optimum] = {}
     n_eval = 0
