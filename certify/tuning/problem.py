@@ -142,6 +142,8 @@ def estimate_objective(problem: TuneProblem, objective: Objective, p: Point) -> 
     """The objective at ``p`` (0 where a hypothesis it needs fails; see the module doc)."""
     if min(p.lam, p.sigma, p.epsilon, p.nu) <= 0 or not math.isfinite(p.M_sigma):
         return 0.0
+    if not (problem.norm_A > 0 and problem.norm_K > 0):
+        return 0.0  # norm_A_positive / norm_K_positive fail: nothing is certifiable
     v = estimate_constants(problem, p)
     if not (v["phi"] < 1 and 0 < v["varphi1"] < 1):
         return 0.0

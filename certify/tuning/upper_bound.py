@@ -36,17 +36,19 @@ from certify.quantizers.pair import pair_constants
 from certify.spec.plant import Plant
 from certify.tuning.problem import Objective, Point, TuneProblem, estimate_objective
 
-__all__ = ["UpperBound", "enclose_objective_bound"]
+__all__ = ["UpperBound", "enclose_objective_bound", "box_data", "box_bound", "BoxData"]
 
 _PREC = 128
 #: end points of the initial partition of each axis (None = +inf)
 _LAM_EDGES: tuple[Fraction | None, ...] = (
-    Fraction(0), Fraction(1, 100), *(Fraction(10) ** k for k in range(0, 9)), None)
+    Fraction(0), Fraction(1, 100), Fraction(1), Fraction(10), Fraction(100), Fraction(10**3),
+    Fraction(10**4), Fraction(10**6), None)
 _EPS_EDGES: tuple[Fraction | None, ...] = (
-    Fraction(0), Fraction(1, 10**5), *(Fraction(10) ** k for k in range(-4, 5)), None)
+    Fraction(0), Fraction(1, 10**5), Fraction(1, 10**3), Fraction(1, 10), Fraction(1),
+    Fraction(10), Fraction(10**3), None)
 _NU_EDGES: tuple[Fraction | None, ...] = (
-    Fraction(0), Fraction(1, 10**5), Fraction(1, 10**4), Fraction(1, 10**3), Fraction(1, 100),
-    Fraction(1, 10), Fraction(1, 2), Fraction(1), None)
+    Fraction(0), Fraction(1, 10**5), Fraction(1, 10**3), Fraction(1, 10), Fraction(1, 2),
+    Fraction(1), None)
 
 Interval = tuple[Fraction, Fraction | None]
 
@@ -66,7 +68,7 @@ class UpperBound:
 
 
 @dataclass(frozen=True)
-class _Data:
+class BoxData:
     theorem: int
     D: arb
     eD: arb
@@ -80,14 +82,14 @@ class _Data:
     Delta_P: arb
 
 
-def _data(plant: Plant, sigma: Fraction, m: Fraction) -> _Data:
+def box_data(plant: Plant, sigma: Fraction, m: Fraction) -> BoxData:
     nrm = enclose_norms(plant)
     pair = pair_constants(plant.quantizer, plant.n)
     one = arb(1)
     D = ball(plant.D)
     maxDB = bmax(one, D * nrm["norm_B"])
     eAD = (nrm["norm_A"] * D).exp()
-    return _Data(
+    return BoxData(
         theorem=plant.theorem, D=D, eD=D.exp(), sigma=ball(sigma), m=ball(m),
         ms=ball(m) * nrm["norm_B"] / ball(sigma),
         M1=nrm["norm_K"] * eAD * maxDB + one,  # eq. (M1)
@@ -97,7 +99,7 @@ def _data(plant: Plant, sigma: Fraction, m: Fraction) -> _Data:
     )
 
 
-def _box_bound(d: _Data, objective: Objective, lam: Interval, eps: Interval,
+def box_bound(d: BoxData, objective: Objective, lam: Interval, eps: Interval,
                nu: Interval) -> Fraction | None:
     """Upper bound over the box; Fraction(0) when no point of it satisfies the hypotheses the
     objective needs (decided, never guessed), None when the bound is not finite."""
@@ -218,10 +220,13 @@ def enclose_objective_bound(plant: Plant, problem: TuneProblem, objective: Objec
 
     ``known``: an objective value the float search reached (only used to stop earlier).
     """
+    if all(x == 0 for r in plant.A for x in r) or all(x == 0 for x in plant.K):
+        # exact: A = 0 or K = 0 fails norm_A_positive / norm_K_positive for every design
+        return UpperBound(objective, sigma, Fraction(1), Fraction(0), 0.0, 0, True)
     Acl = closed_loop(plant.A, plant.B, plant.K)
     m = eb.enclose_exp_sup(Acl, sigma).lower
     with workprec(_PREC):
-        d = _data(plant, sigma, m)
+        d = box_data(plant, sigma, m)
         heap: list[tuple[Fraction, int, Box]] = []
         done: list[Fraction | None] = []  # bounds of boxes that cannot be split further
         reached = known
@@ -230,7 +235,7 @@ def enclose_objective_bound(plant: Plant, problem: TuneProblem, objective: Objec
         def bound_of(box: Box) -> Fraction | None:
             nonlocal count
             count += 1
-            return _box_bound(d, objective, *box)
+            return box_bound(d, objective, *box)
 
         def push(box: Box, ub: Fraction | None) -> None:
             nonlocal reached
