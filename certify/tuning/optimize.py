@@ -90,7 +90,7 @@ def _inner(problem: TuneProblem, objective: Objective, sigma: float, M_sigma: fl
     n_eval = 0
     for z0 in starts:
         r = minimize(f, z0, method="Nelder-Mead", bounds=list(zip(_Z_LO, _Z_HI, strict=True)),
-                     options={"xatol": 1e-6, "fatol": SEARCH_TOL / 10, "maxfev": 4000,
+                     options={"xatol": 1e-3, "fatol": SEARCH_TOL / 10, "maxfev": 4000,
                               "initial_simplex": _simplex(z0)})
         n_eval += int(r.nfev)
         p = point_from_z(problem, sigma, M_sigma, r.x)
