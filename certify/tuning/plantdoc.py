@@ -39,10 +39,31 @@ def exact_json(q: Fraction) -> int | str:
     return q.numerator if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
 
 
+def _scalar(v: Any) -> bool:
+    return not isinstance(v, (dict, list))
+
+
+def _dump(v: Any, indent: str) -> str:
+    """JSON with objects one key per line and lists of numbers (rows of A) on one line."""
+    if isinstance(v, dict):
+        if not v:
+            return "{}"
+        inner = indent + "  "
+        items = [f"{inner}{json.dumps(k, ensure_ascii=False)}: {_dump(x, inner)}"
+                 for k, x in v.items()]
+        return "{\n" + ",\n".join(items) + "\n" + indent + "}"
+    if isinstance(v, list) and all(_scalar(x) for x in v):
+        return json.dumps(v, ensure_ascii=False, allow_nan=False)
+    if isinstance(v, list):
+        inner = indent + "  "
+        return "[\n" + ",\n".join(inner + _dump(x, inner) for x in v) + "\n" + indent + "]"
+    return json.dumps(v, ensure_ascii=False, allow_nan=False)
+
+
 def document_bytes(doc: Any) -> bytes:
-    """The deterministic text of a plant document (sorted keys are not used: a plant file reads
-    best in its own key order)."""
-    return (json.dumps(doc, indent=2, ensure_ascii=False, allow_nan=False) + "\n").encode()
+    """The deterministic text of a plant document, in its own key order (a plant file reads
+    best that way), rows of numbers on one line."""
+    return (_dump(doc, "") + "\n").encode("utf-8")
 
 
 def plant_from_document(doc: Any, source: str) -> Plant:
