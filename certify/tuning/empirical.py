@@ -2,8 +2,11 @@
 
 A float experiment, never a proof (``estimate_*``).  The law is the switched law of Theorem 1
 (state) or 2 (input) with the switching constants (Mbar, Mbar1, Omega, T, |A|, M3) of a
-certified design, held fixed; only the quantizer's step Delta changes (and with it Delta_P in
-the event first_time_t0, which is the quantizer's own error bound).  For each Delta a batch of
+certified plant, held fixed; only the quantizer's step Delta changes (and with it Delta_P in
+the event first_time_t0, which is the quantizer's own error bound).  The theorem certifies that
+law for the plant's own step (the constants depend on Delta through Omega and T), so the
+reference is the plant's Delta/M: empirical / certified is how much coarser the quantizer can be
+for the law the theorem designed and certified.  For each Delta a batch of
 initial conditions is simulated (method of characteristics, the plant file's dt, N = D/dt) over
 t0_bound + ``periods`` T; Delta "converges" when every trajectory does by
 :func:`certify.simulate.run.summarize`'s reading (finite, the last quarter's maximum below half
@@ -52,7 +55,7 @@ class EmpiricalOptions:
 
 @dataclass(frozen=True)
 class EmpiricalThreshold:
-    certified: float  # largest Delta/M the theorem certifies for this design (Delta_P/M < thr)
+    certified: float  # Delta/M of the certified plant (the law's constants are certified there)
     converged: float  # largest Delta/M found converging (lower end of the bracket)
     failed: float | None  # smallest Delta/M found failing (None: none below the search limit)
     ratio: float  # converged / certified: the theorem's conservatism at this design
@@ -68,7 +71,7 @@ class EmpiricalThreshold:
         return (f"the switched law converges up to Delta/M = {self.converged:.4g} ({up}; "
                 f"resolution {self.resolution_text}, dt = {self.dt:g}, N = {self.N}, "
                 f"{self.initial_conditions} initial conditions, horizon {self.horizon:.4g}); "
-                f"certified Delta/M < {self.certified:.4g}; empirical / certified = "
+                f"certified at Delta/M = {self.certified:.4g}; empirical / certified = "
                 f"{self.ratio:.4g}")
 
     @property
@@ -146,9 +149,8 @@ def estimate_empirical_threshold(plant: Plant, result: CheckResult,
                                  options: EmpiricalOptions = EmpiricalOptions()
                                  ) -> EmpiricalThreshold:
     """Bracket and bisect the coarsest converging Delta/M for the certified design."""
-    thr = result.constants["threshold"].lower
-    if thr is None:
-        raise ValueError("the design is not certified: no threshold")
+    if result.verdict.value != "certified":
+        raise ValueError("the plant is not certified: its switching constants prove nothing")
     fp = float_plant(plant)
     M = float(plant.quantizer.M)
     pair = pair_constants(plant.quantizer, plant.n)
@@ -167,7 +169,7 @@ def estimate_empirical_threshold(plant: Plant, result: CheckResult,
     rng = np.random.default_rng(options.seed)
     Xr, Ur = _random_ics(rng, plant.n, options.n_random, size, N + 1)
     X, U = np.vstack([X_own, Xr]), np.vstack([U_own, Ur])
-    cert = certified_step(plant, thr)
+    cert = float(plant.quantizer.Delta / plant.quantizer.M)
 
     def ok(ratio: float, XX: np.ndarray, UU: np.ndarray) -> bool:
         return bool(np.all(np.isfinite(_run(setup, ratio * M, XX, UU))))

@@ -7,8 +7,9 @@ the coarsest threshold over every design); a design field (under ``/design``) is
 file's other design values kept, "auto" ones chosen as ``certify check`` does.  Every figure
 comes from ``run_check`` on the plant written for that value (certified lower ends; a value that
 is not certified has empty certified columns).  With ``empirical`` the coarsest Delta/M at which
-the tuned switched law still converges in simulation is measured too
-(:mod:`certify.tuning.empirical`).
+a certified switched law still converges in simulation is measured too
+(:mod:`certify.tuning.empirical`): the law ``certify tune`` designs (rate) for a quantizer 10x
+finer than the coarsest certifiable one at that value.
 """
 
 from __future__ import annotations
@@ -24,10 +25,17 @@ from certify.check import run_check
 from certify.errors import SpecError
 from certify.numeric.balls import decimal_down
 from certify.result import CheckResult, Verdict
-from certify.tuning.plantdoc import get_pointer, plant_from_document, set_pointer
+from certify.spec.plant import Plant
+from certify.tuning.plantdoc import get_pointer, plain_document, plant_from_document, set_pointer
 from certify.tuning.problem import Objective
 from certify.tuning.search import round_sig
-from certify.tuning.tune import TuneOptions, certified_value, number_json, tune_plant
+from certify.tuning.tune import (
+    TuneOptions,
+    TuneOutcome,
+    certified_value,
+    number_json,
+    tune_plant,
+)
 
 __all__ = ["ALIASES", "SweepOptions", "resolve_pointer", "sweep_values", "sweep_rows",
            "COLUMNS"]
@@ -42,8 +50,8 @@ ALIASES = {
 #: CSV columns, in order
 COLUMNS = ("value", "verdict", "threshold", "rate", "T", "Omega", "lambda", "sigma", "M_sigma",
            "epsilon", "nu", "Delta_over_M", "certified_Delta_over_M", "coarsest_threshold",
-           "coarsest_Delta_over_M", "coarsest_lambda", "empirical_Delta_over_M",
-           "empirical_over_certified", "empirical_over_coarsest")
+           "coarsest_Delta_over_M", "coarsest_lambda", "law_Delta_over_M", "empirical_Delta_over_M",
+           "empirical_over_certified", "empirical_over_coarsest", "law_converges_at_certified")
 
 
 @dataclass(frozen=True)
@@ -134,6 +142,7 @@ def sweep_one(doc: Any, source: str, pointer: str, value: Fraction, o: SweepOpti
     if not outcome.certified:  # the file's own design was checked: not a tuned one
         for k in ("lambda", "sigma", "M_sigma", "epsilon", "nu"):
             row[k] = ""
+    coarse_step: Fraction | None = None
     if o.coarsest:
         coarse = tune_plant(plant, TuneOptions(objective=Objective.COARSEST, bound=False))
         thr = certified_value(Objective.COARSEST, coarse.result)
@@ -143,17 +152,33 @@ def sweep_one(doc: Any, source: str, pointer: str, value: Fraction, o: SweepOpti
             row["coarsest_threshold"] = _down(thr)
             row["coarsest_Delta_over_M"] = f"{certified_step(coarse.plant, thr):.6g}"
             row["coarsest_lambda"] = str(number_json(coarse.result.params["lambda"]))
-    if o.empirical and outcome.certified:
-        from certify.tuning.empirical import EmpiricalOptions, estimate_empirical_threshold
-
-        e = estimate_empirical_threshold(outcome.plant, outcome.result,
-                                         EmpiricalOptions(seed=o.seed + index))
-        row["empirical_Delta_over_M"] = f"{e.converged:.6g}"
-        row["empirical_over_certified"] = f"{e.ratio:.6g}"
-        if row["coarsest_Delta_over_M"]:
-            row["empirical_over_coarsest"] = (
-                f"{e.converged / float(row['coarsest_Delta_over_M']):.6g}")
+            coarse_step = coarse.plant.quantizer.Delta
+    if o.empirical:
+        _empirical(row, plant, outcome, coarse_step, o.seed + index)
     return row
+
+
+def _empirical(row: dict[str, str], plant: Plant, outcome: TuneOutcome,
+               coarse_step: Fraction | None, seed: int) -> None:
+    """The empirical columns: the law certify tune designs (rate) for a quantizer 10x finer than
+    the coarsest certifiable one (the file's quantizer without --coarsest), simulated."""
+    from certify.tuning.empirical import EmpiricalOptions, estimate_empirical_threshold
+
+    law = outcome
+    if coarse_step is not None:
+        step = Fraction(decimal_down(coarse_step / 10, 3))
+        doc = plain_document(plant.document)
+        doc = dict(doc, quantizer=dict(doc["quantizer"], Delta=number_json(step)))
+        law = tune_plant(plant_from_document(doc, plant.source), TuneOptions(bound=False))
+    if not law.certified:
+        return
+    e = estimate_empirical_threshold(law.plant, law.result, EmpiricalOptions(seed=seed))
+    row["law_Delta_over_M"] = f"{e.certified:.6g}"
+    row["law_converges_at_certified"] = "yes" if e.certified_converges else "no"
+    row["empirical_Delta_over_M"] = f"{e.converged:.6g}"
+    row["empirical_over_certified"] = f"{e.ratio:.6g}"
+    if row["coarsest_Delta_over_M"]:
+        row["empirical_over_coarsest"] = f"{e.converged / float(row['coarsest_Delta_over_M']):.6g}"
 
 
 def sweep_rows(doc: Any, source: str, o: SweepOptions,
