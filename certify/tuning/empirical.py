@@ -42,6 +42,9 @@ __all__ = ["EmpiricalOptions", "EmpiricalThreshold", "estimate_empirical_thresho
            "certified_step"]
 
 
+_SAMPLES = 400  # recorded times per trajectory
+
+
 @dataclass(frozen=True)
 class EmpiricalOptions:
     seed: int = 0
@@ -128,7 +131,7 @@ def _run(s: _Setup, step: float, X0: np.ndarray, U0: np.ndarray) -> np.ndarray:
     law = switched_law_for(s.plant)
     tr = simulate([fp], law, N=s.N, horizon=s.horizon, X0=X0, u0_nodes=U0, constants=[sc],
                   mu0=[s.mu0], tau=[s.tau], event_rhs=[sc.event_rhs(s.plant.quantizer.mode)],
-                  samples=400, want_w=False)
+                  samples=_SAMPLES, want_w=False)
     out = np.empty(X0.shape[0])
     for b in range(X0.shape[0]):
         ok = summarize(tr, b).converged
@@ -160,8 +163,14 @@ def estimate_empirical_threshold(plant: Plant, result: CheckResult,
     N = max(2, round(fp.D / dt))
     base = _constants(result, plant)
     t0 = result.constants["t0_bound"].mid or 0.0
-    setup = _Setup(plant, fp, base, dps, N, float(t0) + options.periods * base.T,
-                   float(plant.design.mu0), float(plant.design.tau))
+    # a whole number of recording blocks: the simulator records every k-th step only when k
+    # divides the step count, and falls back to the two end points otherwise (a prime count),
+    # which leaves the convergence reading nothing to compare
+    h = fp.D / N
+    wanted = float(t0) + options.periods * base.T
+    horizon = h * _SAMPLES * math.ceil(wanted / (h * _SAMPLES))
+    setup = _Setup(plant, fp, base, dps, N, horizon, float(plant.design.mu0),
+                   float(plant.design.tau))
     x = np.linspace(0.0, fp.D, N + 1)
     X_own = np.array([[float(v) for v in plant.initial.X0]])
     U_own = sample_u0(plant, x)[None, :]
