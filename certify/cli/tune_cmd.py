@@ -3,7 +3,8 @@
 The float search proposes; ``run_check`` on the written plant decides.  Exit codes: 0 the tuned
 plant is certified, 1 no design found that certifies it (the output says the best threshold),
 2 usage or input error, 3 inconclusive, 4 an output could not be written.  stdout: the summary
-(text, or JSON with sorted keys); ``--out FILE`` writes the tuned plant file atomically.
+(text, or JSON with sorted keys); ``--out FILE`` writes the tuned plant file atomically, and
+only when it is certified.
 """
 
 from __future__ import annotations
@@ -65,7 +66,10 @@ def run(args: argparse.Namespace) -> int:
         if bar is not None:
             bar.close()
     summary = tune_summary(outcome, empirical)
-    if args.out:
+    if args.out and not outcome.certified:
+        sys.stderr.write(f"certify tune: {args.out} not written: no tuned design is certified "
+                         f"({outcome.result.verdict.value})\n")
+    elif args.out:
         from certify.io.output import OutputDir
         from certify.tuning.plantdoc import document_bytes
 

@@ -69,12 +69,17 @@ def tune_text(s: dict[str, Any]) -> str:
     lines = [f"certify tune: objective {s['objective']} ({what}), Theorem {s['theorem']}",
              f"verdict of certify check on the tuned plant: {s['verdict'].upper()} "
              f"({text_safe(s['reason'])})"]
+    if s["estimated_objective"] <= 0:
+        lines.append("parameters: the file's own (the search found no certifiable design)")
     for k, v in s["parameters"].items():
         lines.append(f"  {k:8} = {v}")
     lines.append(f"  K        = [{', '.join(s['K'])}]")
-    lines.append(f"certified {what} >= {s['certified_objective']}")
-    lines.append(f"  (threshold >= {s['certified_threshold']}, rate >= {s['certified_rate']}, "
-                 f"Delta/M = {s['Delta_over_M']})")
+    if s["certified_objective"] is None:
+        lines.append(f"nothing certified (Delta/M = {s['Delta_over_M']})")
+    else:
+        lines.append(f"certified {what} >= {s['certified_objective']}")
+        lines.append(f"  (threshold >= {s['certified_threshold']}, rate >= "
+                     f"{s['certified_rate']}, Delta/M = {s['Delta_over_M']})")
     lines.append(f"search estimate (float, before rounding): {s['estimated_objective']:.6g}")
     ub = s.get("upper_bound")
     if ub is not None:

@@ -188,6 +188,15 @@ def tune_plant(plant: Plant, options: TuneOptions = TuneOptions()) -> TuneOutcom
     if opt.value <= 0:
         result = run_check(plant)
         notes.append("the search found no design for which every hypothesis holds")
+        if options.objective is Objective.RATE:
+            coarse = estimate_optimum(problem, Objective.COARSEST)
+            if coarse.value > 0:
+                q = plant.quantizer
+                notes.append(
+                    f"the quantizer is too coarse: Delta/M = {float(q.Delta / q.M):.4g}, but the "
+                    f"largest threshold found is Delta_P/M = {coarse.value:.4g} (estimate), i.e. "
+                    f"Delta/M below about {coarse.value * problem.step_per_Delta_P:.4g}; "
+                    "--objective coarsest certifies the coarsest step")
         return TuneOutcome(options.objective, doc, plant, result, opt, None, tuple(notes))
     doc, plant, result, more = _round_and_check(plant, doc, options.objective, opt)
     notes += more

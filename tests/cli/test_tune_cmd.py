@@ -71,3 +71,16 @@ def test_sweep_writes_csv_json_png(tmp_path: Path, capsys: pytest.CaptureFixture
     # the file's other design values are kept: lambda = 300 certifies, 10 does not (phi > 1)
     assert [r["verdict"] for r in doc["rows"]] == ["not-certified", "certified"]
     assert "/design/lambda" in capsys.readouterr().out
+
+
+def test_tune_writes_nothing_when_nothing_certifies(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    doc = json.loads(Path(PAPER).read_text())
+    doc["quantizer"]["Delta"] = "1/10"  # far coarser than any design certifies (~1e-6)
+    f = tmp_path / "coarse.json"
+    f.write_text(json.dumps(doc))
+    out = tmp_path / "tuned.json"
+    assert main(["tune", str(f), "--out", str(out), "--no-bound"]) == 1
+    captured = capsys.readouterr()
+    assert "NOT-CERTIFIED" in captured.out and "not written" in captured.err
+    assert not out.exists()
