@@ -30,8 +30,9 @@ from flint import arb
 
 from certify.constants import exp_bound as eb
 from certify.constants.enclose import enclose_norms
-from certify.numeric.balls import ball, bmax, bmin, is_finite, upper_q, workprec
+from certify.numeric.balls import ball, bmax, bmin, is_finite, lt, upper_q, workprec
 from certify.numeric.exact import closed_loop
+from certify.numeric.truth import Truth
 from certify.quantizers.pair import pair_constants
 from certify.spec.plant import Plant
 from certify.tuning.problem import Objective, Point, TuneProblem, estimate_objective
@@ -107,15 +108,13 @@ def box_bound(d: BoxData, objective: Objective, lam: Interval, eps: Interval,
     ea = ball(eps[0])
     phi = arb(0) if lam[1] is None else (one + ea) * (d.D * (ball(nu[0]) + one)).exp() / (
         one + ball(lam[1]))
-    if phi >= 1:  # Arb: true only when the whole ball is >= 1 (phi < 1 fails on the box)
-        return Fraction(0)
-    if not phi < 1:
-        return None
+    below = lt(phi, one)  # three-valued: FALSE means phi >= 1 on the whole box
+    if below is not Truth.TRUE:
+        return Fraction(0) if below is Truth.FALSE else None
     varphi1 = (one + ea) * phi * d.ms / (one - phi)
-    if varphi1 >= 1:
-        return Fraction(0)
-    if not varphi1 < 1:
-        return None
+    below = lt(varphi1, one)
+    if below is not Truth.TRUE:
+        return Fraction(0) if below is Truth.FALSE else None
     inv = one / ((one - phi) * (one - varphi1))
     C0 = bmax(inv * d.eD, inv * phi * d.m)
     C1 = bmax(d.m / (one - varphi1), (one + ea) * inv * d.eD * d.ms)
@@ -128,13 +127,12 @@ def box_bound(d: BoxData, objective: Objective, lam: Interval, eps: Interval,
             v = d.M2 / (d.M3 * opl * opM0 * opM0)
         return upper_q(v) if is_finite(v) else None
     Omega = opl * opM0 * opM0 * d.Delta_P * d.M3 / (d.M2 * d.M)
-    if Omega >= 1:
-        return Fraction(0)
-    if d.theorem == 1 and d.M * d.M2 / (d.M1 * opM0) <= 2 * d.Delta_P:
+    contracts = lt(Omega, one)
+    if contracts is not Truth.TRUE:
+        return Fraction(0) if contracts is Truth.FALSE else None
+    if d.theorem == 1 and lt(2 * d.Delta_P, d.M * d.M2 / (d.M1 * opM0)) is Truth.FALSE:
         return Fraction(0)  # M Mbar > 2 Delta_P fails on the whole box
-    L = -Omega.log()
-    if not L > 0:
-        return None
+    L = -Omega.log()  # > 0: Omega < 1 was proved
     eb_ = eps[1]
     d1 = d.sigma if eb_ is None else d.sigma * ball(eb_) / (one + ball(eb_))
     d2 = one / (one + ea) if nu[1] is None else bmin(ball(nu[1]), one) / (one + ea)
