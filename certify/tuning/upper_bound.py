@@ -133,6 +133,8 @@ def box_bound(d: BoxData, objective: Objective, lam: Interval, eps: Interval,
     if d.theorem == 1 and lt(2 * d.Delta_P, d.M * d.M2 / (d.M1 * opM0)) is Truth.FALSE:
         return Fraction(0)  # M Mbar > 2 Delta_P fails on the whole box
     L = -Omega.log()  # > 0: Omega < 1 was proved
+    if not is_finite(L):
+        return None  # Omega's ball reaches 0 (K = 0 gives M3 = 0): no finite bound here
     eb_ = eps[1]
     d1 = d.sigma if eb_ is None else d.sigma * ball(eb_) / (one + ball(eb_))
     d2 = one / (one + ea) if nu[1] is None else bmin(ball(nu[1]), one) / (one + ea)
