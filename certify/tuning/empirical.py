@@ -8,9 +8,11 @@ law for the plant's own step (the constants depend on Delta through Omega and T)
 reference is the plant's Delta/M: empirical / certified is how much coarser the quantizer can be
 for the law the theorem designed and certified.  For each Delta a batch of
 initial conditions is simulated (method of characteristics, the plant file's dt, N = D/dt) over
-t0_bound + ``periods`` T; Delta "converges" when every trajectory does by
-:func:`certify.simulate.run.summarize`'s reading (finite, the last quarter's maximum below half
-the second quarter's and below the initial norm).
+t0_bound + ``periods`` T; Delta "converges" when every trajectory is finite and the maximum of
+its norm over the last quarter of the horizon is at most half the maximum over the second
+quarter (the zoom-in is shrinking the state; :func:`certify.simulate.run.summarize` also asks
+for the end to be below the initial norm, which the theorem's bound, gamma N0^p e^{rate t} with a
+large gamma, does not promise within a few periods).
 
 Initial conditions: the plant file's own, random ones of the same size |X0| + |u0| (constant
 u0), and worst cases found by search: the ones with the largest final / initial norm at a Delta
@@ -35,7 +37,7 @@ from certify.result import CheckResult
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import FloatPlant, float_plant, sample_u0
 from certify.simulate.from_plant import switched_law_for
-from certify.simulate.run import simulate, summarize
+from certify.simulate.run import simulate
 from certify.spec.plant import Plant
 
 __all__ = ["EmpiricalOptions", "EmpiricalThreshold", "estimate_empirical_threshold",
@@ -133,10 +135,14 @@ def _run(s: _Setup, step: float, X0: np.ndarray, U0: np.ndarray) -> np.ndarray:
                   mu0=[s.mu0], tau=[s.tau], event_rhs=[sc.event_rhs(s.plant.quantizer.mode)],
                   samples=_SAMPLES, want_w=False)
     out = np.empty(X0.shape[0])
+    R = tr.norm.shape[1]
+    q = R // 4
     for b in range(X0.shape[0]):
-        ok = summarize(tr, b).converged
-        n0 = float(tr.norm[b, 0])
-        out[b] = float(tr.norm[b, -1]) / n0 if ok and n0 > 0 else math.inf
+        norm = tr.norm[b]
+        ok = bool(np.all(np.isfinite(norm))) and q >= 1 and (
+            float(np.max(norm[R - q:])) <= 0.5 * float(np.max(norm[q:2 * q])))
+        n0 = float(norm[0])
+        out[b] = float(norm[-1]) / n0 if ok and n0 > 0 else math.inf
     return out
 
 
