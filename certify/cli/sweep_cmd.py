@@ -87,7 +87,8 @@ def run(args: argparse.Namespace) -> int:
             out.write_text("sweep.csv", csv_text(rows))
             out.write_json("sweep.json", document)
             if not args.no_plot:
-                title = f"certify sweep of {pointer}: {json.dumps(plant.name)[1:-1][:80]}"
+                name = json.dumps(os.path.basename(args.file))[1:-1][:60]
+                title = f"certify sweep of {pointer} for {name}"
                 out.write_bytes("sweep.png", figure_png(pointer, rows, args.log, title))
     if args.format == "json":
         sys.stdout.write(json.dumps(document, sort_keys=True, indent=2) + "\n")

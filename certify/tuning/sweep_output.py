@@ -75,9 +75,13 @@ def figure_png(pointer: str, rows: list[dict[str, str]], log_x: bool, title: str
     a2.plot(x, _col(rows, "rate"), "o-", ms=3)
     a2.set_xlabel(xl)
     a2.set_ylabel(r"certified rate $|\ln\Omega|/T$")
-    a3.semilogy(x, _col(rows, "lambda"), "o-", ms=3, label=r"$\lambda$")
+    a3.semilogy(x, _col(rows, "lambda"), "o-", ms=3, label=r"$\lambda$, tuned for rate")
+    if any(not math.isnan(v) for v in _col(rows, "coarsest_lambda")):
+        a3.semilogy(x, _col(rows, "coarsest_lambda"), "s-", ms=3,
+                    label=r"$\lambda$, coarsest design")
+    a3.legend(fontsize=7, loc="upper left")
     a3.set_xlabel(xl)
-    a3.set_ylabel(r"$\lambda$ (tuned)")
+    a3.set_ylabel(r"$\lambda$")
     cons = _col(rows, "empirical_over_certified")
     if any(not math.isnan(v) for v in cons):
         b3 = a3.twinx()
