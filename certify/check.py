@@ -25,7 +25,15 @@ from certify.hypotheses.conditions import (
     meaningless_reasons,
 )
 from certify.hypotheses.structural import decide_hurwitz, decide_stabilizable
-from certify.numeric.balls import decimal_down, decimal_up, is_finite, lower_q, upper_q, workprec
+from certify.numeric.balls import (
+    decimal_down,
+    decimal_up,
+    is_finite,
+    lower_q,
+    unrecorded_reason,
+    upper_q,
+    workprec,
+)
 from certify.numeric.exact import closed_loop
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
@@ -204,8 +212,8 @@ def _enclosure(name: str, value: arb, reason: str) -> Enclosure:
     ref = CONSTANT_REFS.get(name, "")
     if reason:
         return Enclosure(name, ref, None, None, None, reason)
-    if not is_finite(value):
-        return Enclosure(name, ref, None, None, None, "not finite at this precision")
+    if unrecorded_reason(value):  # not finite, or beyond the Fractions a certificate records
+        return Enclosure(name, ref, None, None, None, unrecorded_reason(value))
     return Enclosure(name, ref, lower_q(value), upper_q(value), float(value.mid()))
 
 

@@ -18,6 +18,9 @@ import math
 from fractions import Fraction
 
 BITS = 330  # significant bits kept by outward rounding (~99 decimal digits)
+#: exp refuses |x| above this (a ValueError, i.e. "cannot re-derive"): e^(2^20) ~ 2^1512775 is
+#: still cheap, and certify records no value beyond 2^65536 anyway (docs/conventions.md).
+MAX_EXP_ARG = Fraction(1 << 20)
 _W = BITS + 40  # fixed-point bits inside the series
 
 Iv = tuple[Fraction, Fraction]
@@ -97,6 +100,8 @@ def exp_pt(x: Fraction) -> Iv:
     """Enclosure of e^x for a rational x."""
     if x == 0:
         return iv(1)
+    if abs(x) > MAX_EXP_ARG:
+        raise ValueError("exp of an argument beyond 2^20")
     if x < 0:
         lo, hi = exp_pt(-x)
         return (rdn(1 / hi), rup(1 / lo))

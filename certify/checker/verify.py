@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -26,6 +27,8 @@ CHECK_IDS = ("stabilizable", "hurwitz", "norm_A_positive", "norm_K_positive", "e
              "small_gain", "phi_lt_1", "varphi1_lt_1", "small_gain2", "quantizer_P1",
              "quantizer_P2", "quantizer_P3", "M_gt_Delta", "delta_over_M", "Omega_lt_1")
 PARAMS = ("lambda", "sigma", "M_sigma", "epsilon", "nu", "mu0", "tau", "M", "Delta", "M_hat", "D")
+#: Largest |decimal exponent| read: certify records values up to 2^65536 ~ 1e19729 in magnitude.
+MAX_DECIMAL_EXPONENT = 19800
 _DEC = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]+))?(?:[eE]([+-]?[0-9]+))?", re.ASCII)
 _RAT = re.compile(r"([+-]?[0-9]+) */ *([+-]?[0-9]+)", re.ASCII)
 
@@ -63,7 +66,7 @@ def num(v: Any, where: str) -> Fraction:
     if m and int(m[2]) != 0:
         return Fraction(int(m[1]), int(m[2]))
     m = _DEC.fullmatch(v)
-    if not m or abs(int(m[4] or 0)) > 400:
+    if not m or abs(int(m[4] or 0)) > MAX_DECIMAL_EXPONENT:
         raise Malformed(f"{where}: expected a number, got {v[:40]!r}")
     frac = m[3] or ""
     q = int(m[2] + frac) * Fraction(10) ** (int(m[4] or 0) - len(frac))
@@ -150,7 +153,7 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
                theorem: int, u0_hint: Any = None) -> dict[str, I | None]:
     """Every constant of the theorem, eqs. (M1)-(T), (M0), (phi and psy), gamma, t0, ..."""
     out: dict[str, I | None] = {}
-    one, two, zero = I(1), I(2), I(0)
+    one, two = I(1), I(2)
 
     def put(name: str, f: Callable[[], I]) -> None:
         try:
@@ -171,23 +174,27 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     out.update(norm_A=nA, norm_B=nB, norm_K=nK, norm_Acl=nAcl, M_sigma=Ms)
     half = I(prm["Delta"] / 2)
     kind, mode = p.q.get("type"), p.q.get("mode")
+    root = math.isqrt(p.n)  # exact (sqrt n + 1) Delta / 2 when n is a square: no rounding
     put("Delta_P", lambda: I(prm["Delta"]) if kind == "abstract" else
-        (sqrt(I(p.n)) + one) * half if mode == "state" else half)
+        half if mode != "state" else I((root + 1) * prm["Delta"] / 2) if root * root == p.n
+        else (sqrt(I(p.n)) + one) * half)
     put("norm_initial", lambda: sqrt(I(sum((x * x for x in p.X0), Fraction(0))))
         + _u0_sup(p.u0, u0_hint, D))
-    eAD, mx = exp(nA * D), bmax(one, D * nB)
-    ms, ope, eD = Ms / sig * nB, one + eps, exp(D)
-    put("M1", lambda: nK * eAD * mx + one)
+    mx, ms, ope = bmax(one, D * nB), Ms / sig * nB, one + eps
+    put("_eAD", lambda: exp(nA * D))  # "_" names: intermediates, None when exp refuses
+    put("_eD", lambda: exp(D))
+    put("_e2", lambda: exp(two * nA * tau))
+    put("M1", lambda: nK * g("_eAD") * mx + one)
     put("M2", lambda: one / (nK * exp(nAcl * D) * mx + one))
-    put("M3", lambda: nK * eAD * (one + nB * D))
+    put("M3", lambda: nK * g("_eAD") * (one + nB * D))
     put("Mbar1", lambda: one + D * nB)
-    put("small_gain_lhs", lambda: eD / (one + lam) * (ms + one))
+    put("small_gain_lhs", lambda: g("_eD") / (one + lam) * (ms + one))
     put("phi", lambda: ope / (one + lam) * exp(D * (nu + one)))
     put("varphi1", lambda: ope / (one - g("phi")) * g("phi") * ms)
     put("small_gain2_lhs", lambda: g("phi") * (ms * ope + one))
     put("inv", lambda: one / ((one - g("phi")) * (one - g("varphi1"))))
-    put("C0", lambda: bmax(g("inv") * eD, g("inv") * g("phi") * Ms))
-    put("C1", lambda: bmax(Ms / (one - g("varphi1")), ope * g("inv") * eD * ms))
+    put("C0", lambda: bmax(g("inv") * g("_eD"), g("inv") * g("phi") * Ms))
+    put("C1", lambda: bmax(Ms / (one - g("varphi1")), ope * g("inv") * g("_eD") * ms))
     put("M0", lambda: g("C0") + g("C1"))
     put("Mbar", lambda: g("M2") / (g("M1") * (one + g("M0"))))
     put("Omega", lambda: (one + lam) * (one + g("M0")) * (one + g("M0")) * g("Delta_P")
@@ -199,26 +206,35 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("rate", lambda: log(g("Omega")) / g("T"))
     put("expo", lambda: one - g("rate") / nA)
     put("p", lambda: one + g("expo"))
-    e2 = exp(two * nA * tau)
     if theorem == 1:
         put("threshold", lambda: g("M2") / ((one + g("M0")) * bmax(
             g("M3") * (one + lam) * (one + g("M0")), two * g("M1"))))
-        put("Mbar2", lambda: g("Mbar1") / g("M2") * bmax(g("M2") * M / g("Omega") * e2 * mu0,
-                                                         g("M1")))
+        put("Mbar2", lambda: g("Mbar1") / g("M2") * bmax(
+            g("M2") * M / g("Omega") * g("_e2") * mu0, g("M1")))
         put("Mbar3", lambda: one / (mu0 * (M * g("Mbar") - two * g("Delta_P"))))
     else:
         put("threshold", lambda: g("M2") / (g("M3") * (one + lam) * (one + g("M0"))
                                             * (one + g("M0"))))
         put("Mbar2", lambda: g("Mbar1") / g("M2") * bmax(
-            g("M2") * M / (g("Omega") * g("M3")) * e2 * mu0, g("M1")))
+            g("M2") * M / (g("Omega") * g("M3")) * g("_e2") * mu0, g("M1")))
         put("Mbar3", lambda: g("M3") / (mu0 * M * g("Mbar")))
     put("gamma", lambda: g("Mbar2") * bmax(g("Mbar3"), one) * exp(g("expo") * log(g("Mbar3"))))
-    put("t0_bound", lambda: bmax(zero, log(g("Mbar3") * g("norm_initial")) / nA))
-    put("bound_paper_t0", lambda: g("gamma") * exp(g("p") * log(g("norm_initial"))))
     put("E", lambda: bmax(one, g("Mbar3") * g("norm_initial")))
+    put("t0_bound", lambda: log(g("E")) / nA)  # = max(0, ln(Mbar3 N0) / |A|), finite at N0 = 0
+    put("bound_paper_t0", lambda: g("gamma") * _pow(g("norm_initial"), g("p")))
     put("bound_coefficient", lambda: g("Mbar2") * bmax(g("E"), g("norm_initial"))
         * exp(g("expo") * log(g("E"))))
     return out
+
+
+def _pow(a: I, p: I) -> I:
+    """a^p for a >= 0 and p > 0 (so 0^p = 0: N0 = 0 is allowed)."""
+    lo, hi = a.v
+    if lo < 0 or p.v[0] <= 0:
+        raise ValueError("a power needs a >= 0 and p > 0")
+    if lo > 0 or hi == 0:
+        return exp(p * log(a)) if lo > 0 else I(0)
+    return I(0, exp(I(p.v[hi >= 1]) * log(I(hi))).v[1])  # x^p is largest at x = hi
 
 
 def _u0_sup(u0: Any, hint: Any, D: I) -> I:
@@ -263,9 +279,14 @@ def _contains(rec: I, mine: I | None, where: str) -> None:
     if mine is None:
         raise Rejected(where, "the checker cannot re-derive this value")
     if not (rec.v[0] <= mine.v[0] and mine.v[1] <= rec.v[1]):
-        raise Rejected(where, f"recorded [{float(rec.v[0]):.17g}, {float(rec.v[1]):.17g}] does "
-                              f"not contain the checker's [{float(mine.v[0]):.17g}, "
-                              f"{float(mine.v[1]):.17g}]")
+        raise Rejected(where, f"recorded [{_show(rec.v[0])}, {_show(rec.v[1])}] does not "
+                              f"contain the checker's [{_show(mine.v[0])}, {_show(mine.v[1])}]")
+
+
+def _show(q: Fraction) -> str:
+    """``q`` to 17 digits for a message; ~2^k beyond a float's range (float() would raise)."""
+    k = q.numerator.bit_length() - q.denominator.bit_length()
+    return f"{float(q):.17g}" if k < 1000 else f"{'-' if q < 0 else ''}~2^{k}"
 
 
 def _truth(m: I | None) -> bool | None:
@@ -378,7 +399,7 @@ def _check(cert: dict[str, Any]) -> None:
     k = _constants(p, prm, nA, nAcl, theorem, hints.get("u0_sup"))
     consts = _get(cert, "constants", dict, "")
     for name, rec in sorted(consts.items()):
-        if name not in k or name in ("inv", "expo", "E"):
+        if name not in k or name in ("inv", "expo", "E") or name.startswith("_"):
             raise Malformed(f"/constants/{name}: unknown constant")
         r = _interval(rec, f"constants/{name}") if rec.get("lower") is not None else None
         if r is not None:

@@ -1,8 +1,10 @@
 """``certify`` entry point: dispatch to one module per subcommand.
 
 Each subcommand module exposes ``add_parser(subparsers) -> None`` and ``run(args) -> int``.
-Exit codes (DESIGN.md): check: 0 certified, 1 not certified, 2 usage or input error,
-3 inconclusive; other commands: 0 success, 2 usage or input error, others documented per command.
+Exit codes (README.md, "Exit codes"): check: 0 certified, 1 not certified, 2 usage or input
+error, 3 inconclusive, 4 an output could not be written; other commands: 0 success, 2 usage or
+input error, others documented per command.  Every command: 70 an internal error (a bug: one
+stderr line asking for a report, never a traceback, never read as a verdict), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -15,11 +17,13 @@ from typing import Final, NoReturn
 
 from certify.errors import CertifyError, OutputError, SpecError
 
-__all__ = ["main", "entry", "EXIT_USAGE", "EXIT_OUTPUT", "EXIT_INTERRUPTED"]
+__all__ = ["main", "entry", "EXIT_USAGE", "EXIT_OUTPUT", "EXIT_INTERNAL", "EXIT_INTERRUPTED"]
 
 EXIT_USAGE: Final = 2
 #: An output could not be written (disk full, permission): earlier outputs are intact.
 EXIT_OUTPUT: Final = 4
+#: An unexpected exception inside certify (like sysexits' EX_SOFTWARE): a bug, never a verdict.
+EXIT_INTERNAL: Final = 70
 #: Interrupted (Ctrl-C): nothing partial was left behind.
 EXIT_INTERRUPTED: Final = 130
 
@@ -60,6 +64,20 @@ def _build(only: str | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one subcommand; its exit code (see the module docstring)."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        sys.stderr.write("certify: interrupted; no partial output was written\n")
+        return EXIT_INTERRUPTED
+    except Exception as exc:  # noqa: BLE001 - any bug becomes exit 70 and one line, by design
+        what = " ".join(str(exc).split())[:200]
+        sys.stderr.write(f"certify: internal error ({type(exc).__name__}: {what}); this is a "
+                         "bug, please report it with the command and input file\n")
+        return EXIT_INTERNAL
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     first = args_list[0] if args_list else None
     parser = _build(first if first in _COMMANDS else None)
@@ -79,9 +97,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except CertifyError as exc:
         sys.stderr.write(f"certify: {exc}\n")
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        sys.stderr.write("certify: interrupted; no partial output was written\n")
-        return EXIT_INTERRUPTED
 
 
 def entry() -> NoReturn:

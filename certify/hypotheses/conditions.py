@@ -14,7 +14,7 @@ from fractions import Fraction
 
 from flint import arb
 
-from certify.numeric.balls import ball, is_finite, lower_q, lt, upper_q
+from certify.numeric.balls import ball, lower_q, lt, unrecorded_reason, upper_q
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants
 from certify.result import Basis, CheckItem
@@ -25,7 +25,7 @@ _ONE = arb(1)
 
 
 def margin_of(value: arb) -> tuple[Fraction | None, Fraction | None]:
-    if not is_finite(value):
+    if unrecorded_reason(value):  # not finite, or beyond what a certificate records exactly
         return None, None
     return lower_q(value), upper_q(value)
 

@@ -11,29 +11,36 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Iterator
 from fractions import Fraction
+from typing import Final
 
 from flint import arb, ctx, fmpq, fmpz
 
 from certify.numeric.truth import Truth
 
 __all__ = [
+    "MAX_RECORD_BITS",
     "workprec",
     "ball",
     "lt",
     "le",
-    "gt",
-    "ge",
-    "positive",
     "bmax",
     "bmin",
     "lower_q",
     "upper_q",
     "is_finite",
-    "rel_width",
+    "unrecorded_reason",
     "decimal_down",
     "decimal_up",
     "round_decimal",
 ]
+
+#: Largest binary magnitude of a value recorded exactly (as a Fraction): a finite ball whose
+#: midpoint or radius is at least 2^MAX_RECORD_BITS (about 10^19728), or whose nonzero midpoint
+#: is below 2^-MAX_RECORD_BITS, is not turned into a Fraction (2^(2^38) would need 32 GiB).
+#: Such a constant is reported as not recorded (docs/conventions.md, "Magnitudes").
+MAX_RECORD_BITS: Final = 65536
+#: A nonzero radius below 2^-_RAD_FLOOR_BITS is rounded up to it (outward, so still sound).
+_RAD_FLOOR_BITS: Final = 4 * MAX_RECORD_BITS
 
 
 @contextlib.contextmanager
@@ -77,18 +84,6 @@ def le(a: arb, b: arb) -> Truth:
     return Truth.UNKNOWN
 
 
-def gt(a: arb, b: arb) -> Truth:
-    return lt(b, a)
-
-
-def ge(a: arb, b: arb) -> Truth:
-    return le(b, a)
-
-
-def positive(a: arb) -> Truth:
-    return lt(arb(0), a)
-
-
 def bmax(*xs: arb) -> arb:
     """Enclosure of the maximum, with Arb's own max (never Python's)."""
     out = xs[0]
@@ -104,21 +99,61 @@ def bmin(*xs: arb) -> arb:
     return out
 
 
-def _exact_to_fraction(e: arb) -> Fraction:
-    """An exact Arb value (a dyadic number) as a Fraction."""
+def _magnitude_bits(e: arb) -> int | None:
+    """For an exact nonzero ``e`` = m 2^x: the bit position of its leading bit (None for 0)."""
+    man, exp = e.man_exp()
+    m = int(man)
+    return None if m == 0 else int(exp) + m.bit_length()
+
+
+def unrecorded_reason(a: arb) -> str:
+    """Why ``a`` cannot be recorded as exact Fraction endpoints ("" when it can)."""
+    if not is_finite(a):
+        return "not finite at this precision"
+    mid_bits, rad_bits = _magnitude_bits(a.mid()), _magnitude_bits(a.rad())
+    huge = max(b for b in (mid_bits, rad_bits, 0) if b is not None) > MAX_RECORD_BITS
+    tiny = mid_bits is not None and mid_bits < -MAX_RECORD_BITS and (
+        rad_bits is None or rad_bits < -MAX_RECORD_BITS)
+    if not (huge or tiny):
+        return ""
+    size = a.mid().str(3, radius=False) if mid_bits is not None else a.rad().str(3, radius=False)
+    bound = "above" if huge else "below"
+    sign = "" if huge else "-"
+    return (f"about {size}, {bound} 2^{sign}{MAX_RECORD_BITS} in magnitude: not recorded as an "
+            f"exact rational")
+
+
+def _exact_to_fraction(e: arb, *, radius: bool = False) -> Fraction:
+    """An exact Arb value (a dyadic number) as a Fraction; ``radius`` rounds a tiny one up."""
     man, exp = e.man_exp()
     m = int(man)
     x = int(exp)
+    if m == 0:
+        return Fraction(0)
+    top = x + m.bit_length()
+    if top > MAX_RECORD_BITS or (not radius and top < -MAX_RECORD_BITS):
+        raise ArithmeticError(f"a value of magnitude 2^{top} is not recorded exactly")
+    if radius and top < -_RAD_FLOOR_BITS:
+        return Fraction(1, 1 << _RAD_FLOOR_BITS)  # >= the radius: the enclosure only widens
     if x >= 0:
-        return Fraction(m * (1 << x))
+        return Fraction(m << x)
     return Fraction(m, 1 << (-x))
 
 
 def _mid_rad(a: arb) -> tuple[Fraction, Fraction]:
-    """Exact midpoint and radius (``arb.lower()`` would round to the *current* precision)."""
+    """Exact midpoint and radius (``arb.lower()`` would round to the *current* precision).
+
+    Raises ArithmeticError for a ball that :func:`unrecorded_reason` refuses.
+    """
     if not is_finite(a):
         raise ArithmeticError("endpoint of a non-finite ball")
-    return _exact_to_fraction(a.mid()), _exact_to_fraction(a.rad())
+    rad = _exact_to_fraction(a.rad(), radius=True)
+    top = _magnitude_bits(a.mid())
+    if top is not None and top < -MAX_RECORD_BITS:  # a tiny midpoint: widen to centre 0
+        if unrecorded_reason(a):
+            raise ArithmeticError(f"a value of magnitude 2^{top} is not recorded exactly")
+        return Fraction(0), rad + Fraction(1, 1 << MAX_RECORD_BITS)
+    return _exact_to_fraction(a.mid()), rad
 
 
 def lower_q(a: arb) -> Fraction:
@@ -133,17 +168,6 @@ def upper_q(a: arb) -> Fraction:
     return m + r
 
 
-def rel_width(a: arb) -> Fraction | None:
-    """(upper - lower) / |mid|, exactly; None when the ball contains 0 or is not finite."""
-    if not is_finite(a):
-        return None
-    lo, hi = lower_q(a), upper_q(a)
-    if lo <= 0 <= hi:
-        return None if hi != lo else Fraction(0)
-    mid = (lo + hi) / 2
-    return (hi - lo) / abs(mid)
-
-
 def round_decimal(q: Fraction, digits: int, up: bool) -> tuple[bool, int, int]:
     """Directed rounding of a nonzero ``q`` to ``digits`` significant decimal digits.
 
@@ -152,8 +176,8 @@ def round_decimal(q: Fraction, digits: int, up: bool) -> tuple[bool, int, int]:
     """
     neg = q < 0
     a = abs(q)
-    # exponent e with 10^e <= a < 10^(e+1)
-    e = len(str(a.numerator)) - len(str(a.denominator))
+    # exponent e with 10^e <= a < 10^(e+1); from bit lengths (str() of a 5000-digit int raises)
+    e = ((a.numerator.bit_length() - a.denominator.bit_length()) * 30103) // 100000
     while Fraction(10) ** e > a:
         e -= 1
     while Fraction(10) ** (e + 1) <= a:

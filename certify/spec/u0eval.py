@@ -334,8 +334,8 @@ def enclose_sup_abs(expr: Expr, D: Fraction, prec: int, *,
     width is about ``rel_tol`` relative unless the evaluation budget ran out first.
     """
     lo, up = _sup(expr, D, prec, rel_tol, max_evals)
-    with ctx.workprec(prec):
-        return lo.union(up)
+    with ctx.workprec(prec):  # a sup of |.| is >= 0: the union's rounding may dip below it
+        return lo.union(up).nonnegative_part()
 
 
 def sup_evidence(expr: Expr, D: Fraction, prec: int) -> SupEvidence:
