@@ -5,12 +5,16 @@ Implements the hypotheses and constants of Theorems 1 and 2 of Koudohode & Bekia
 switched predictor feedback*.
 """
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.errors import CertifyError, OutputError, SpecError
 from certify.numeric.truth import Truth
-from certify.spec.plant import Plant
-from certify.spec.reader import read_plant
+
+if TYPE_CHECKING:
+    from certify.check import run_check
+    from certify.result import CheckResult, Verdict
+    from certify.spec.plant import Plant
+    from certify.spec.reader import read_plant
 
 __version__ = "0.1.0"
 
@@ -29,7 +33,16 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    """Lazy public names: ``import certify`` stays light (no scipy) until they are used."""
+    """Lazy public names: ``import certify`` (and so ``certify --help``) loads neither numpy nor
+    flint until one of them is used."""
+    if name == "Plant":
+        from certify.spec.plant import Plant
+
+        return Plant
+    if name == "read_plant":
+        from certify.spec.reader import read_plant
+
+        return read_plant
     if name == "run_check":
         from certify.check import run_check
 

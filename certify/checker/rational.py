@@ -160,15 +160,24 @@ class I:  # noqa: E742 - the interval type reads best as a single letter in the 
     def __init__(self, lo: Fraction | int, hi: Fraction | int | None = None) -> None:
         self.v: Iv = (Fraction(lo), Fraction(lo if hi is None else hi))
 
+    def _points(self, o: I) -> bool:
+        """Exact operands stay exact under + - * (what certify records exactly, e.g. |X0| +
+        |u0| = 1e399 + 10, is then re-derived exactly, not rounded to BITS)."""
+        return self.v[0] == self.v[1] and o.v[0] == o.v[1]
+
     def __add__(self, o: I) -> I:
+        if self._points(o):
+            return I(self.v[0] + o.v[0])
         return I(rdn(self.v[0] + o.v[0]), rup(self.v[1] + o.v[1]))
 
     def __sub__(self, o: I) -> I:
+        if self._points(o):
+            return I(self.v[0] - o.v[0])
         return I(rdn(self.v[0] - o.v[1]), rup(self.v[1] - o.v[0]))
 
     def __mul__(self, o: I) -> I:
         p = [x * y for x in self.v for y in o.v]
-        return I(rdn(min(p)), rup(max(p)))
+        return I(p[0]) if self._points(o) else I(rdn(min(p)), rup(max(p)))
 
     def __truediv__(self, o: I) -> I:
         if o.v[0] <= 0 <= o.v[1]:

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -60,7 +59,7 @@ class _Num(str):
 
 def num(v: Any, where: str) -> Fraction:
     """An exact rational from a JSON number literal or a string "1/3", "0.5", "5e-1"."""
-    if not isinstance(v, str) or len(v) > 400:
+    if not isinstance(v, str) or len(v) > 2100:  # plant numbers: up to 2000 characters
         raise Malformed(f"{where}: expected a number, got {str(v)[:40]!r}")
     m = _RAT.fullmatch(v)
     if m and int(m[2]) != 0:
@@ -174,10 +173,8 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     out.update(norm_A=nA, norm_B=nB, norm_K=nK, norm_Acl=nAcl, M_sigma=Ms)
     half = I(prm["Delta"] / 2)
     kind, mode = p.q.get("type"), p.q.get("mode")
-    root = math.isqrt(p.n)  # exact (sqrt n + 1) Delta / 2 when n is a square: no rounding
     put("Delta_P", lambda: I(prm["Delta"]) if kind == "abstract" else
-        half if mode != "state" else I((root + 1) * prm["Delta"] / 2) if root * root == p.n
-        else (sqrt(I(p.n)) + one) * half)
+        (sqrt(I(p.n)) + one) * half if mode == "state" else half)
     put("norm_initial", lambda: sqrt(I(sum((x * x for x in p.X0), Fraction(0))))
         + _u0_sup(p.u0, u0_hint, D))
     mx, ms, ope = bmax(one, D * nB), Ms / sig * nB, one + eps

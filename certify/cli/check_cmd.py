@@ -11,11 +11,11 @@ import json
 import sys
 from typing import Any
 
-from certify.check import DEFAULT_PREC_CAP, run_check
-from certify.spec.limits import validate_precision_bits
-from certify.spec.reader import read_plant
-
 __all__ = ["add_parser", "run"]
+
+#: certify.check.DEFAULT_PREC_CAP, repeated so that ``certify --help`` imports no numerics
+#: (tests/cli/test_startup.py pins the two equal)
+DEFAULT_PREC_CAP = 4096
 
 
 def add_parser(sub: Any) -> None:
@@ -30,6 +30,10 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from certify.check import run_check
+    from certify.spec.limits import validate_precision_bits
+    from certify.spec.reader import read_plant
+
     validate_precision_bits(args.max_prec)
     plant = read_plant(args.file)
     result = run_check(plant, prec_cap=args.max_prec)

@@ -10,22 +10,21 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.errors import CertifyError
-from certify.laws.registry import Law
-from certify.simulate.constants import SwitchingConstants, from_overrides, from_theorem
-from certify.simulate.discretize import float_plant
-from certify.simulate.from_plant import simulate_plant, switched_law_for
-from certify.simulate.output import figure_png, npz_bytes, summary_dict, summary_json
-from certify.simulate.run import Scheme, Trajectories, summarize
-from certify.spec.limits import MAX_SIMULATION_STEPS
-from certify.spec.plant import Plant
-from certify.spec.reader import read_plant
+
+if TYPE_CHECKING:  # the simulator (numba) is imported by run(), not by ``certify --help``
+    from certify.laws.registry import Law
+    from certify.simulate.constants import SwitchingConstants
+    from certify.simulate.run import Trajectories
+    from certify.spec.plant import Plant
 
 __all__ = ["add_parser", "run", "resolve_constants"]
 
 _LAWS = ("switched", "fixed", "nominal", "unquantized")
+#: the values of certify.simulate.run.Scheme (pinned by tests/cli/test_simulate_cmd.py)
+_SCHEMES = ("characteristics", "characteristics4", "lax-friedrichs")
 
 
 def add_parser(sub: Any) -> None:
@@ -40,8 +39,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--as-printed", action="store_true",
                    help="switching constants from simulation.overrides, not the theorem")
     p.add_argument("--tau", type=float, default=None, help="override design.tau")
-    p.add_argument("--scheme", choices=[s.value for s in Scheme],
-                   default=Scheme.CHARACTERISTICS.value,
+    p.add_argument("--scheme", choices=_SCHEMES, default=_SCHEMES[0],
                    help="characteristics (2nd order, default), characteristics4 (4th order, "
                         "--law unquantized only), lax-friedrichs (the paper's, 1st order)")
     p.add_argument("--N", type=int, default=None, help="space cells on [0, D]")
@@ -60,12 +58,18 @@ def _fail(msg: str) -> int:
 
 def resolve_constants(plant: Plant, as_printed: bool) -> SwitchingConstants:
     """Overrides when asked, else the theorem's constants (raises ConstantsUnavailableError)."""
+    from certify.simulate.constants import from_overrides, from_theorem
+    from certify.simulate.discretize import float_plant
+
     if as_printed:
         return from_overrides(plant, float_plant(plant))
     return from_theorem(plant)
 
 
 def _law(plant: Plant, name: str) -> Law:
+    from certify.laws.registry import Law
+    from certify.simulate.from_plant import switched_law_for
+
     if name == "switched":
         return switched_law_for(plant)
     if name in ("fixed", "nominal"):
@@ -97,6 +101,13 @@ def run(args: argparse.Namespace) -> int:
         return _fail(f"--tau = {args.tau}: must be a positive number")
     if args.plot and args.out is None:
         return _fail("--plot needs --out DIR")
+    from certify.laws.registry import LAWS, Law
+    from certify.simulate.from_plant import simulate_plant
+    from certify.simulate.output import figure_png, npz_bytes, summary_dict, summary_json
+    from certify.simulate.run import Scheme, summarize
+    from certify.spec.limits import MAX_SIMULATION_STEPS
+    from certify.spec.reader import read_plant
+
     plant = read_plant(args.file)
     law = _law(plant, args.law)
     mu: float | None = None
@@ -133,8 +144,7 @@ def run(args: argparse.Namespace) -> int:
                                           scheme=scheme, horizon=args.horizon, tau=args.tau)
     except ValueError as exc:
         return _fail(str(exc))
-    name = {Law.SWITCHED_STATE: "switched-state", Law.SWITCHED_INPUT: "switched-input",
-            Law.FIXED: "fixed", Law.UNQUANTIZED: "unquantized"}[law]
+    name = next(info.cli_name for info in LAWS if info.law is law)
     summ = summarize(tr, 0, name)
     d = summary_dict(summ, tr, {"plant": plant.name, "plant_sha256": plant.sha256,
                                 "tau": args.tau if args.tau is not None

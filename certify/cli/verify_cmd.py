@@ -10,9 +10,10 @@ import argparse
 import os
 import stat
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from certify.checker.verify import MAX_BYTES, Outcome, verify_bytes
+if TYPE_CHECKING:  # imported when run, so that ``certify --help`` stays light
+    from certify.checker.verify import Outcome
 
 __all__ = ["add_parser", "run"]
 
@@ -24,6 +25,8 @@ def add_parser(sub: Any) -> None:
 
 
 def _read(path: str) -> bytes | Outcome:
+    from certify.checker.verify import MAX_BYTES, Outcome
+
     if path == "-":
         return sys.stdin.buffer.read(MAX_BYTES + 1)
     try:
@@ -37,6 +40,8 @@ def _read(path: str) -> bytes | Outcome:
 
 
 def run(args: argparse.Namespace) -> int:
+    from certify.checker.verify import Outcome, verify_bytes
+
     data = _read(args.cert)
     out = data if isinstance(data, Outcome) else verify_bytes(data)
     if out.status == "accepted":

@@ -6,7 +6,6 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
-import scipy.linalg
 from flint import arb_mat, fmpq, fmpq_mat, fmpq_poly
 from numpy.typing import NDArray
 
@@ -14,6 +13,7 @@ from certify.constants._expb_float import _float
 from certify.constants._expb_spectrum import _columns, _ident, _nullspace, _poly_at, _q
 from certify.constants._expb_sweep import _dyadic, _mat_str, _prove_pd, _up
 from certify.numeric.balls import ball
+from certify.numeric.float_lyap import estimate_lyapunov
 
 FloatMat = NDArray[np.float64]
 
@@ -72,7 +72,7 @@ def _oscillatory_bound(F: fmpq_mat) -> tuple[Fraction, dict[str, object]] | None
         Pcc[i, j] = Pcc[j, i] = val
     blocks = [Pcc]
     if n > c:
-        Pf = scipy.linalg.solve_continuous_lyapunov(_float(Ass).T, -np.eye(n - c))
+        Pf = estimate_lyapunov(_float(Ass).T, -np.eye(n - c))
         Pss = fmpq_mat(n - c, n - c, [fmpq(*_dyadic(float(v), 40).as_integer_ratio())
                                       for v in ((Pf + Pf.T) / 2).ravel()])
         if not _prove_pd(arb_mat(-(Ass.transpose() * Pss + Pss * Ass))):

@@ -8,13 +8,13 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-import scipy.linalg
 from flint import arb, arb_mat, fmpq, fmpq_mat
 from numpy.typing import NDArray
 
 from certify.constants._expb_float import _float
 from certify.constants._expb_spectrum import _ident, _q
 from certify.numeric.balls import ball, decimal_down, decimal_up, le, lower_q, upper_q
+from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norms import enclose_norm2, frobenius_upper, holder_upper
 from certify.numeric.truth import Truth
 
@@ -114,7 +114,7 @@ def _prove_tail(F: fmpq_mat, Pi: fmpq_mat, infl: Fraction) -> _Tail | None:
     Fh = F - Pi
     Fhf = _float(Fh)
     try:
-        Pf = scipy.linalg.solve_continuous_lyapunov(Fhf.T, -np.eye(n))
+        Pf = estimate_lyapunov(Fhf.T, -np.eye(n))
     except (np.linalg.LinAlgError, ValueError):
         return None
     Pf = (Pf + Pf.T) / 2

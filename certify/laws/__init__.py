@@ -14,6 +14,6 @@ Everything here is an *estimate* (IEEE doubles): it simulates, it never proves.
 
 from __future__ import annotations
 
-from certify.laws.registry import LAWS, Law, law_by_name
+from certify.laws.registry import LAWS, Law, LawInfo
 
-__all__ = ["LAWS", "Law", "law_by_name"]
+__all__ = ["LAWS", "Law", "LawInfo"]

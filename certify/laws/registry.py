@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from certify.laws import fixed, switched_input, switched_state, unquantized
 
-__all__ = ["Law", "LawInfo", "LAWS", "law_by_name"]
+__all__ = ["Law", "LawInfo", "LAWS"]
 
 
 class Law(enum.IntEnum):
@@ -35,9 +35,3 @@ LAWS: tuple[LawInfo, ...] = (
     LawInfo(Law.SWITCHED_INPUT, "switched-input", switched_input.PAPER_REF, True, False),
 )
 
-
-def law_by_name(name: str) -> LawInfo:
-    for info in LAWS:
-        if info.cli_name == name:
-            return info
-    raise KeyError(name)

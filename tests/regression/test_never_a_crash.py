@@ -1,0 +1,166 @@
+"""Never a crash, never a crash read as a verdict.
+
+Each plant below once ended in a traceback with exit 1 (read as "not certified") or produced a
+certificate that ``certify verify`` called malformed.  Now ``certify check`` gives a verdict with
+no traceback, the certificate it writes is accepted by the independent checker, and an internal
+error of any kind exits 70 with one stderr line (docs/conventions.md, "Magnitudes"; README.md,
+"Exit codes").
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from certify.checker.verify import verify_bytes
+from certify.cli.main import EXIT_INTERNAL, main
+
+GOOD = Path(__file__).resolve().parents[2] / "examples" / "paper_theorem1_holds.json"
+
+
+def _good() -> dict[str, Any]:
+    doc: dict[str, Any] = json.loads(GOOD.read_text())
+    return doc
+
+
+def _scalar(A: str, K: str, D: str, tau: str) -> dict[str, Any]:
+    """n = 1, B = 1, A + BK = -1: every hypothesis holds for a fine enough quantizer."""
+    return {"format": "certify/plant@1", "name": "large |A|", "A": [[A]], "B": ["1"], "K": [K],
+            "D": D, "quantizer": {"mode": "state", "type": "uniform", "M": "2", "Delta": "1e-40"},
+            "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
+                       "nu": "auto", "mu0": "1", "tau": tau},
+            "initial": {"X0": ["1"], "u0": "1"}}
+
+
+def _check(tmp_path: Path, capsys: pytest.CaptureFixture[str], doc: dict[str, Any]
+           ) -> tuple[int, dict[str, Any], str]:
+    path = tmp_path / "plant.json"
+    path.write_text(json.dumps(doc))
+    rc = main(["check", str(path), "--format", "json"])
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err and rc != EXIT_INTERNAL, err
+    cert: dict[str, Any] = json.loads(out)
+    assert cert["verdict"] == {0: "certified", 1: "not-certified", 3: "inconclusive"}[rc]
+    outcome = verify_bytes(out.encode())
+    assert (outcome.status, outcome.item) == ("accepted", ""), outcome.message
+    return rc, cert, err
+
+
+@pytest.mark.parametrize("A, K, D, tau", [
+    ("1e6", "-1000001", "1e-6", "1e5"),  # Mbar2 ~ e^(2 |A| tau) = e^(2e11)
+    ("1e12", "-1000000000001", "1e-12", "1/2"),  # e^(1e12)
+])
+def test_constants_beyond_2_to_65536_are_reported_not_crashed(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], A: str, K: str, D: str,
+        tau: str) -> None:
+    rc, cert, _ = _check(tmp_path, capsys, _scalar(A, K, D, tau))
+    # every hypothesis holds, but gamma (~10^(10^10)) cannot be stated: never "certified"
+    assert rc == 3
+    assert all(c["verdict"] == "true" for c in cert["checks"])
+    for name in ("Mbar2", "gamma", "bound_coefficient"):
+        rec = cert["constants"][name]
+        assert rec["lower"] is None and "above 2^65536" in rec["reason"], rec
+    # the rest of the bound is still recorded exactly
+    assert cert["constants"]["Mbar3"]["lower"] is not None
+
+
+def test_an_entry_of_1e399(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["initial"]["X0"] = ["1e399", 0]
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 0
+    # |X0| + |u0| = 1e399 + 10 exactly; the checker re-derives it exactly, not rounded
+    assert Fraction(cert["constants"]["norm_initial"]["lower"]) <= 10**399 + 10
+
+
+def test_decimal_exponents_above_400_are_read_back(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["design"]["tau"] = 400  # Mbar2 ~ 1.7e564
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 0 and cert["constants"]["Mbar2"]["lower"].endswith("e564")
+
+
+def test_a_threshold_far_below_1e_400_and_a_long_rational(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["D"], doc["design"]["nu"], doc["design"]["lambda"] = "300", "1/100", "1e140"
+    doc["quantizer"]["Delta"] = "1/1" + "0" * 1000  # a 1003-character exact rational
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 0
+    assert cert["constants"]["threshold"]["upper"].endswith("e-917")
+
+
+@pytest.mark.parametrize("u0", ["x - x", 0])
+def test_zero_initial_condition(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                u0: object) -> None:
+    doc = _good()
+    doc["initial"] = {"X0": [0, 0], "u0": u0}
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 0
+    # a norm is >= 0: the enclosure of sup |u0| is clamped there (no NaN from N0^p)
+    assert Fraction(cert["constants"]["norm_initial"]["lower"]) == 0
+    bound = cert["constants"]["bound_paper_t0"]  # gamma N0^p = 0: finite and containing 0
+    assert Fraction(bound["lower"]) <= 0 <= Fraction(bound["upper"])
+
+
+@pytest.mark.parametrize("exc", [MemoryError(), OverflowError("integer too large"),
+                                 RuntimeError("a\nmulti-line\nmessage")])
+def test_an_internal_error_exits_70_with_one_line(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+        exc: Exception) -> None:
+    import certify.check
+
+    def boom(*args: object, **kwargs: object) -> None:
+        raise copy.copy(exc)
+
+    monkeypatch.setattr(certify.check, "run_check", boom)
+    rc = main(["check", str(GOOD)])
+    out, err = capsys.readouterr()
+    assert rc == EXIT_INTERNAL == 70
+    assert out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert type(exc).__name__ in err and "bug" in err
+
+
+def test_an_internal_error_in_verify_is_not_rejected(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """``verify`` exits 1 for "rejected": an internal error there must not look like one."""
+    import certify.checker.verify
+
+    def boom(data: bytes) -> None:
+        raise MemoryError
+
+    monkeypatch.setattr(certify.checker.verify, "verify_bytes", boom)  # looked up when run
+    cert = tmp_path / "c.json"
+    cert.write_text("{}")
+    rc = main(["verify", str(cert)])
+    assert rc == 70 and "internal error" in capsys.readouterr().err
+
+
+def test_an_entry_of_1e399_in_A_gives_no_traceback(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["A"] = [["-1", "1e399"], [0, 1]]
+    path = tmp_path / "plant.json"
+    path.write_text(json.dumps(doc))
+    rc = main(["check", str(path)])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and rc not in (0, 3)
+    assert rc in (1, EXIT_INTERNAL), rc
+
+
+@pytest.mark.xfail(strict=True, reason="the float estimate of sup |e^{Ft}| (exp_bound's "
+                   "steering) converts a 1e399 entry with float() and overflows: exit 70")
+def test_an_entry_of_1e399_in_A_is_a_verdict(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["A"] = [["-1", "1e399"], [0, 1]]
+    path = tmp_path / "plant.json"
+    path.write_text(json.dumps(doc))
+    assert main(["check", str(path)]) == 1
