@@ -5,9 +5,14 @@ For the paper example and random stabilized plants with n = 2, 8, 32:
 - the rigorous constants (``run_check`` in-process, including the certified M_sigma),
 - a float-only computation of the same constants (numpy/scipy, same formulas in the float
   context, float estimate of M_sigma), and the ratio rigorous / float.
-Targets (issue 2): paper example under 1 s whole process; n = 32 under 10 s.
+Targets: paper example under 1 s whole process; n = 32 under 10 s.
 
-Usage: .venv/bin/python bench/check.py [--repeat R]
+Start-up (first table): whole processes against ``python -c "import numpy, flint"`` timed in the
+same run (best of R): ``certify --help`` target <= 0.5x, ``certify check
+examples/paper_theorem1_holds.json --format json`` target <= 1.5x (and the text output beside
+it).  Every process runs this checkout's code (PYTHONPATH = the repository root).
+
+Usage: .venv/bin/python bench/check.py [--repeat R] [--startup-only]
 """
 
 from __future__ import annotations
@@ -79,19 +84,49 @@ def float_constants(plant) -> float:
     return time.perf_counter() - t
 
 
-def whole_process(path: str) -> float:
-    exe = os.path.join(ROOT, ".venv", "bin", "certify")
-    cmd = [exe] if os.path.exists(exe) else [sys.executable, "-m", "certify.cli.main"]
+#: what the ``certify`` console script runs, with this checkout first on the path
+CERTIFY = [sys.executable, "-c", "from certify.cli.main import entry; entry()"]
+
+
+def timed(cmd: list[str]) -> float:
+    """Wall time of one whole process (its output discarded)."""
+    env = {**os.environ, "PYTHONPATH": ROOT}
     t = time.perf_counter()
-    subprocess.run(cmd + ["check", path], cwd=ROOT, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL, check=False)
+    subprocess.run(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   check=False)
     return time.perf_counter() - t
+
+
+def whole_process(path: str) -> float:
+    return timed(CERTIFY + ["check", path])
+
+
+def startup(repeat: int) -> None:
+    """Start-up ratios against importing numpy and flint in a bare interpreter."""
+    paper = os.path.join(ROOT, "examples", "paper_theorem1_holds.json")
+    cases = [
+        ("certify --help", CERTIFY + ["--help"], 0.5),
+        ("certify check (text)", CERTIFY + ["check", paper], None),
+        ("certify check --format json", CERTIFY + ["check", paper, "--format", "json"], 1.5),
+    ]
+    base = min(timed([sys.executable, "-c", "import numpy, flint"]) for _ in range(repeat))
+    print(f"{'start-up':<28} {'process s':>10} {'ratio':>7}  target")
+    print(f"{'import numpy, flint':<28} {base:>10.3f} {1.0:>7.2f}  (baseline)")
+    for name, cmd, target in cases:
+        best = min(timed(cmd) for _ in range(repeat))
+        goal = f"<= {target}x" + ("" if best / base <= target else "  MISSED") if target else ""
+        print(f"{name:<28} {best:>10.3f} {best / base:>7.2f}  {goal}")
+    print()
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--startup-only", action="store_true")
     args = ap.parse_args()
+    startup(max(args.repeat, 3))
+    if args.startup_only:
+        return
     cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]
     tmp = tempfile.mkdtemp(prefix="certify-bench-")
     for n in (2, 8, 32):
