@@ -7,7 +7,7 @@ catch either.  A failed proof is never an exception: it is a verdict value
 
 from __future__ import annotations
 
-__all__ = ["CertifyError", "SpecError", "OutputError", "PrecisionError"]
+__all__ = ["CertifyError", "SpecError", "OutputError"]
 
 
 class CertifyError(Exception):
@@ -33,6 +33,3 @@ class SpecError(CertifyError, ValueError):
 class OutputError(CertifyError, OSError):
     """Writing a result failed (disk full, permission, ...); earlier outputs are intact."""
 
-
-class PrecisionError(CertifyError, ArithmeticError):
-    """A rigorous computation could not be carried out at any precision up to the cap."""

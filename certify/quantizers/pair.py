@@ -54,11 +54,6 @@ class PairConstants:
             return ball(self.scale) * (arb(self.root).sqrt() + 1)
         return ball(self.scale)
 
-    def Delta_P_text(self) -> str:
-        if self.root > 0:
-            return f"(sqrt({self.root}) + 1) * {self.scale}"
-        return str(self.scale)
-
 
 def pair_constants(q: Quantizer, n: int) -> PairConstants:
     if q.type is QuantType.ABSTRACT:

@@ -70,7 +70,6 @@ _INITIAL_KEYS: Final = ("X0", "u0")
 _SIM_KEYS: Final = ("horizon", "dt", "overrides")
 _OVERRIDE_KEYS: Final = ("Mbar", "Mbar1", "Omega", "T")
 _NUMBER_HINT: Final = "a number (JSON number or exact string such as \"1/3\")"
-_ptr = ptr
 
 
 class _Reader:
@@ -86,16 +85,16 @@ class _Reader:
             raise self.fail(p, v, "an object")
         if v.duplicates:
             k = v.duplicates[0]
-            raise self.fail(_ptr(p, k), v[k], "each key once (this key appears twice)")
+            raise self.fail(ptr(p, k), v[k], "each key once (this key appears twice)")
         for k in v:
             if k not in allowed:
                 hint = difflib.get_close_matches(k, allowed, n=1)
                 more = f"; did you mean {hint[0]!r}?" if hint else ""
-                raise self.fail(_ptr(p, k), v[k],
+                raise self.fail(ptr(p, k), v[k],
                                 f"a known key ({', '.join(allowed)}){more}")
         for k in required:
             if k not in v:
-                raise self.fail(_ptr(p, k), MISSING, "a required key")
+                raise self.fail(ptr(p, k), MISSING, "a required key")
         return v
 
     def number(self, v: Any, p: str) -> Fraction:
@@ -126,7 +125,7 @@ class _Reader:
             raise self.fail(p, v, f"{what}: a non-empty list")
         if n is not None and len(v) != n:
             raise self.fail(p, v, f"{what}: a list of {n} numbers (n = {n} from A)")
-        return tuple(self.number(x, _ptr(p, i)) for i, x in enumerate(v))
+        return tuple(self.number(x, ptr(p, i)) for i, x in enumerate(v))
 
     def square(self, v: Any, p: str) -> Matrix:
         if not isinstance(v, list) or len(v) == 0:
@@ -137,11 +136,11 @@ class _Reader:
         rows = []
         for i, row in enumerate(v):
             if not isinstance(row, list):
-                raise self.fail(_ptr(p, i), row, f"a row of {n} numbers (A must be n x n)")
+                raise self.fail(ptr(p, i), row, f"a row of {n} numbers (A must be n x n)")
             if len(row) != n:
-                raise self.fail(_ptr(p, i), row,
+                raise self.fail(ptr(p, i), row,
                                 f"a row of {n} numbers (A must be square, n = {n})")
-            rows.append(tuple(self.number(x, _ptr(_ptr(p, i), j)) for j, x in enumerate(row)))
+            rows.append(tuple(self.number(x, ptr(ptr(p, i), j)) for j, x in enumerate(row)))
         return tuple(rows)
 
     def column(self, v: Any, p: str, n: int) -> Vector:
@@ -152,17 +151,17 @@ class _Reader:
             out = []
             for i, r in enumerate(v):
                 if len(r) != 1:
-                    raise self.fail(_ptr(p, i), r,
+                    raise self.fail(ptr(p, i), r,
                                     "a row with exactly one entry (certify handles scalar "
                                     "input: B is n x 1)")
-                out.append(self.number(r[0], _ptr(_ptr(p, i), 0)))
+                out.append(self.number(r[0], ptr(ptr(p, i), 0)))
             return tuple(out)
         return self.vector(v, p, n, "B")
 
     def row(self, v: Any, p: str, n: int) -> Vector:
         """K: n numbers or a 1 x n nested list."""
         if isinstance(v, list) and len(v) == 1 and isinstance(v[0], list):
-            return self.vector(v[0], _ptr(p, 0), n, "K")
+            return self.vector(v[0], ptr(p, 0), n, "K")
         if isinstance(v, list) and v and all(isinstance(r, list) for r in v):
             raise self.fail(p, v, "a 1 x n matrix (certify handles scalar input: K is 1 x n)")
         return self.vector(v, p, n, "K")
@@ -175,37 +174,37 @@ class _Reader:
     # -- sections ----------------------------------------------------------------------------
     def quantizer(self, v: Any, p: str) -> Quantizer:
         q = self.obj(v, p, _QUANT_KEYS, ("mode", "type", "M", "Delta"))
-        mode = QuantMode(self.text(q["mode"], _ptr(p, "mode"), ("state", "input")))
-        qtype = QuantType(self.text(q["type"], _ptr(p, "type"), ("uniform", "abstract")))
-        M = self.positive(q["M"], _ptr(p, "M"), "the quantizer range M")
-        Delta = self.positive(q["Delta"], _ptr(p, "Delta"), "the quantizer error Delta")
+        mode = QuantMode(self.text(q["mode"], ptr(p, "mode"), ("state", "input")))
+        qtype = QuantType(self.text(q["type"], ptr(p, "type"), ("uniform", "abstract")))
+        M = self.positive(q["M"], ptr(p, "M"), "the quantizer range M")
+        Delta = self.positive(q["Delta"], ptr(p, "Delta"), "the quantizer error Delta")
         M_hat: Fraction | None = None
         if "M_hat" in q:
-            M_hat = self.positive(q["M_hat"], _ptr(p, "M_hat"), "M_hat")
+            M_hat = self.positive(q["M_hat"], ptr(p, "M_hat"), "M_hat")
             if M_hat >= M:
-                raise self.fail(_ptr(p, "M_hat"), q["M_hat"], "M_hat must be < M")
+                raise self.fail(ptr(p, "M_hat"), q["M_hat"], "M_hat must be < M")
         elif qtype is QuantType.ABSTRACT:
-            raise self.fail(_ptr(p, "M_hat"), MISSING,
+            raise self.fail(ptr(p, "M_hat"), MISSING,
                             "a required key for an abstract quantizer (P3's M_hat)")
-        floor = Floor(self.text(q.get("floor", "standard"), _ptr(p, "floor"),
+        floor = Floor(self.text(q.get("floor", "standard"), ptr(p, "floor"),
                                 ("standard", "paper")))
         layer: Fraction | None = None
         if "layer" in q:
             if qtype is not QuantType.UNIFORM:
-                raise self.fail(_ptr(p, "layer"), q["layer"],
+                raise self.fail(ptr(p, "layer"), q["layer"],
                                 "no layer: it applies to the uniform quantizer only")
-            layer = self.positive(q["layer"], _ptr(p, "layer"), "the layer width")
+            layer = self.positive(q["layer"], ptr(p, "layer"), "the layer width")
             if layer >= Delta:
-                raise self.fail(_ptr(p, "layer"), q["layer"],
+                raise self.fail(ptr(p, "layer"), q["layer"],
                                 "a layer narrower than the step Delta")
         return Quantizer(mode, qtype, M, Delta, M_hat, floor, layer)
 
     def design(self, v: Any, p: str) -> Design:
         d = self.obj(v, p, _DESIGN_KEYS, ())
         def prm(key: str, what: str) -> Param:
-            return self.param(d[key], _ptr(p, key), what) if key in d else AUTO
-        mu0 = self.positive(d.get("mu0", NumberText("1")), _ptr(p, "mu0"), "mu0")
-        tau = self.positive(d.get("tau", NumberText("1")), _ptr(p, "tau"), "tau")
+            return self.param(d[key], ptr(p, key), what) if key in d else AUTO
+        mu0 = self.positive(d.get("mu0", NumberText("1")), ptr(p, "mu0"), "mu0")
+        tau = self.positive(d.get("tau", NumberText("1")), ptr(p, "tau"), "tau")
         return Design(
             lam=prm("lambda", "lambda"),
             sigma=prm("sigma", "sigma"),
@@ -228,35 +227,35 @@ class _Reader:
             s = self.obj(v, p, ("x", "u"), ("x", "u"))
             xs, us = s["x"], s["u"]
             if isinstance(xs, list) and len(xs) > MAX_SAMPLES:
-                raise self.fail(_ptr(p, "x"), xs, f"at most {MAX_SAMPLES} samples")
-            x = self.vector(xs, _ptr(p, "x"), None, "u0 sample points")
-            u = self.vector(us, _ptr(p, "u"), len(x), "u0 sample values")
+                raise self.fail(ptr(p, "x"), xs, f"at most {MAX_SAMPLES} samples")
+            x = self.vector(xs, ptr(p, "x"), None, "u0 sample points")
+            u = self.vector(us, ptr(p, "u"), len(x), "u0 sample values")
             if len(x) < 2:
-                raise self.fail(_ptr(p, "x"), xs, "at least two sample points")
+                raise self.fail(ptr(p, "x"), xs, "at least two sample points")
             if x[0] != 0 or x[-1] != D:
-                raise self.fail(_ptr(p, "x"), xs, f"sample points from 0 to D = {D}")
+                raise self.fail(ptr(p, "x"), xs, f"sample points from 0 to D = {D}")
             for i in range(1, len(x)):
                 if x[i] <= x[i - 1]:
-                    raise self.fail(_ptr(_ptr(p, "x"), i), xs[i],
+                    raise self.fail(ptr(ptr(p, "x"), i), xs[i],
                                     "strictly increasing sample points")
             return U0Samples(x, u)
         raise self.fail(p, v, "a number, {\"x\": [...], \"u\": [...]} or an expression in x")
 
     def simulation(self, v: Any, p: str, D: Fraction) -> Simulation:
         s = self.obj(v, p, _SIM_KEYS, ())
-        horizon = self.positive(s.get("horizon", NumberText("20")), _ptr(p, "horizon"),
+        horizon = self.positive(s.get("horizon", NumberText("20")), ptr(p, "horizon"),
                                 "the horizon")
-        dt = self.positive(s["dt"], _ptr(p, "dt"), "dt") if "dt" in s else D / 100
+        dt = self.positive(s["dt"], ptr(p, "dt"), "dt") if "dt" in s else D / 100
         if horizon / dt > MAX_SIMULATION_STEPS:
             key = "dt" if "dt" in s else "horizon"
-            raise self.fail(_ptr(p, key), s.get(key, NumberText(str(horizon))),
+            raise self.fail(ptr(p, key), s.get(key, NumberText(str(horizon))),
                             f"at most {MAX_SIMULATION_STEPS} time steps (horizon / dt = "
                             f"{horizon // dt}{'' if 'dt' in s else ', dt = D/100'})")
         overrides: list[tuple[str, Fraction]] = []
         if "overrides" in s:
-            o = self.obj(s["overrides"], _ptr(p, "overrides"), _OVERRIDE_KEYS, ())
+            o = self.obj(s["overrides"], ptr(p, "overrides"), _OVERRIDE_KEYS, ())
             for k in sorted(o):
-                overrides.append((k, self.positive(o[k], _ptr(_ptr(p, "overrides"), k), k)))
+                overrides.append((k, self.positive(o[k], ptr(ptr(p, "overrides"), k), k)))
         return Simulation(horizon, dt, tuple(overrides))
 
 
