@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from fractions import Fraction
 
+import numpy as np
 from flint import arb, ctx
 
 from certify.certificate.writer import to_json
@@ -51,8 +52,11 @@ def test_E2_printed_M1_M2_Mbar_are_not_the_formulas() -> None:
     M1, M2 = r.constants["M1"], r.constants["M2"]
     assert M1.lower is not None and M1.lower > Fraction(16)  # printed: 4.5
     assert M2.upper is not None and M2.upper < Fraction(33, 1000)  # printed: 0.2
-    # Mbar = M2 / (M1 (1 + M0)) < M2 / M1 <= 0.2 / 4.5 even with the printed values; printed 0.6
-    assert Fraction(2, 10) / Fraction(45, 10) < Fraction(6, 10)
+    # Mbar = M2 / (M1 (1 + M0)) <= M2 / M1, so certify's enclosures put it far below the
+    # printed 0.6 (this bound holds for any M0 >= 0, i.e. whatever M_sigma is used)
+    mb = r.constants["Mbar"]
+    assert mb.upper is not None and M2.upper is not None and M1.lower is not None
+    assert mb.upper <= M2.upper / M1.lower < Fraction(6, 10) / 100
     doc = _doc(PAPER)
     doc["design"]["M_sigma"] = "auto"
     mbar = run_check(_plant(doc)).constants["Mbar"]
@@ -100,15 +104,21 @@ def test_E5_A_zero_is_not_covered() -> None:
 def test_E6_P1_with_the_step_fails_for_the_pair() -> None:
     """For eq. quantizer_simus with step Delta and n = 2, P1 with constant Delta fails:
     X = (-Delta/2, -Delta/2), u = -Delta/2 gives an error of (sqrt 2 + 1) Delta / 2."""
-    Delta = Fraction(1, 50)
-    # standard floor: q(s) = Delta floor(s/Delta + 1/2); q(-Delta/2) = Delta floor(0) = 0
-    err_x_sq = 2 * (Delta / 2) ** 2  # |q1(X) - X|^2
-    err_u = Delta / 2
-    # |q1(X)-X| + ||q2(u)-u|| > Delta  <=>  sqrt(err_x_sq) > Delta - err_u  (both sides >= 0)
-    assert err_x_sq > (Delta - err_u) ** 2
+    from certify.laws.quantizer import estimate_q
+
+    doc = _doc(PAPER)
+    M, Delta = float(Fraction(doc["quantizer"]["M"])), float(Fraction(doc["quantizer"]["Delta"]))
+    # certify's own quantizer (the simulator's eq. quantizer_simus, usual floor) at the case
+    x, u = np.array([-Delta / 2, -Delta / 2]), -Delta / 2
+    qx = np.array([estimate_q(float(h), M, Delta, False, 0.0) for h in x])
+    err = float(np.linalg.norm(qx - x)) + abs(estimate_q(u, M, Delta, False, 0.0) - u)
+    # the error is (sqrt 2 + 1) Delta / 2 = 1.207 Delta; the 0.2 Delta margin dwarfs rounding
+    assert err > 1.2 * Delta
     r = run_check(read_plant(PAPER))
     dp = r.constants["Delta_P"]
-    assert dp.lower is not None and dp.lower > Delta
+    # certify's P1 constant covers this worst case and is tight on it (rel. 1e-12: float error)
+    assert dp.lower is not None and dp.upper is not None
+    assert float(dp.lower) > Delta and abs(float(dp.upper) - err) <= 1e-12 * err
 
 
 def test_E7_printed_Omega_and_T_cannot_come_from_eq_Omega() -> None:
