@@ -1,4 +1,4 @@
-"""One shared, atomic output mechanism for every command (issue 5, item 4).
+"""One shared, atomic output mechanism for every command.
 
 Usage::
 

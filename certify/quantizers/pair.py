@@ -1,9 +1,9 @@
 """Constants (M, Delta_P, M_hat) of properties P1-P3 (state) or P-bar 1-3 (input).
 
 The theorems use the constants of P1-P3 *for the pair (X, u) in the norm |X| + ||u||_inf*
-(DESIGN.md), not the step of the uniform quantizer.  For eq. quantizer_simus (saturate at M,
-round to the step Delta, componentwise) with either floor convention, and for its "almost"
-version with a linear ramp of width L < Delta at each rounding threshold:
+(docs/conventions.md), not the step of the uniform quantizer.  For eq. quantizer_simus
+(saturate at M, round to the step Delta, componentwise) with either floor convention, and for
+its "almost" version with a linear ramp of width L < Delta at each rounding threshold:
 
 * P1: |X_i| <= M and |u(x)| <= M for every component, no saturation, each rounding error is at
   most Delta/2 (the ramp keeps the error at most (Delta - L)/2 on the ramp), so

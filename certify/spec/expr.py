@@ -1,6 +1,6 @@
-"""u0 expressions: certify's own small grammar, never ``eval`` / ``sympify`` (issue 5, item 3).
+"""u0 expressions: certify's own small grammar, never ``eval`` / ``sympify``.
 
-Grammar (DESIGN.md, "Plant file")::
+Grammar (docs/plant-format.md, "initial")::
 
     expr    := term (("+" | "-") term)*
     term    := unary (("*" | "/") unary)*

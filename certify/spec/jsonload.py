@@ -1,4 +1,4 @@
-"""Bytes to a JSON document, safely: the first half of reading a plant file (issue 5, item 2).
+"""Bytes to a JSON document, safely: the first half of reading a plant file.
 
 Refuses, with a :class:`SpecError` naming the JSON pointer: files over the size limit, a
 byte-order mark, invalid UTF-8, nesting deeper than the limit (on the raw text first, so the

@@ -1,4 +1,4 @@
-"""Input limits: every bound on what certify accepts, as one named constant each (issue 5).
+"""Input limits: every bound on what certify accepts, as one named constant each.
 
 Each limit is tested at the limit and one past it (tests/unit/test_spec_limits.py).  They keep
 hostile or mistaken inputs from costing unbounded time or memory; a legitimate plant file is far

@@ -1,8 +1,8 @@
-"""Rigorous evaluation of u0 and a rigorous bound of ||u0||_inf over [0, D] (issue 5, item 3).
+"""Rigorous evaluation of u0 and a rigorous bound of ||u0||_inf over [0, D].
 
 ``norm_initial`` of the certificate is |X0| + ||u0||_inf; the sup is taken over [0, D]
-(DESIGN.md, "Norms").  A grid maximum proves nothing (a narrow spike between grid points is
-missed), so the bound is computed by interval evaluation over a subdivision of [0, D]:
+(docs/conventions.md, "Norms").  A grid maximum proves nothing (a narrow spike between grid
+points is missed), so the bound is computed by interval evaluation over a subdivision of [0, D]:
 
 - Intervals are pairs (lo, hi) of *exact* Arb points; each operation rounds its endpoints
   outward (``.lower()`` / ``.upper()``).  Endpoint intervals keep signs that midpoint-radius
