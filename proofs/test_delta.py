@@ -1,4 +1,4 @@
-"""DESIGN.md's explicit delta: delta1 = sigma eps/(1+eps), delta2 = min(nu, 1)/(1+eps).
+"""The explicit delta of docs/conventions.md: delta1 = sigma eps/(1+eps), delta2 = min(nu, 1)/(1+eps).
 
 * delta1 (eqXw1 -> eqXw2): from the variation-of-constants form of eqXw1, multiplying by
   e^{delta (t - t0)} leaves the first term <= M_sigma |X(t0)| and turns the convolution into

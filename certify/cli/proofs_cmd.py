@@ -45,7 +45,7 @@ def load_steps(d: Path) -> list[tuple[str, str, str, str]]:
 
 
 def _run_pytest(d: Path, tests: list[str]) -> dict[str, str]:
-    """test id ("proofs/test_x.py::name") -> "passed" | "failed"."""
+    """test id ("proofs/test_<step>.py::name") -> "passed" | "failed"."""
     files = sorted({t.split("::")[0] for t in tests})
     with tempfile.TemporaryDirectory() as tmp:
         xml = os.path.join(tmp, "junit.xml")

@@ -1,6 +1,6 @@
 """Property tests for M_sigma (eq. expABK): random stable (and semisimple-zero) closed loops.
 
-Cases are built directly, never filtered (STYLE.md 11): eigenvalues drawn in the left half-plane
+Cases are built directly, never filtered: eigenvalues drawn in the left half-plane
 (real, or complex pairs as real 2x2 blocks; optionally one semisimple 0), and a well-conditioned
 rational similarity V = I + E with |E|_inf <= 1/2.  The reference is independent of flint and of
 the producer's algorithm: e^{Ft} = V e^{Dt} V^{-1} in closed form, a dense float grid to locate

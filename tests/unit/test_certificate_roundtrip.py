@@ -1,7 +1,7 @@
 """Generator vs checker: every certificate the writer produces is accepted; corruptions are not.
 
 Plants: every examples/*.json plus a few generated ones (n = 1, 2, 3; state and input mode;
-certified and not).  Corruptions (issue 4): every numeric field of the constants and margins
+certified and not).  Corruptions: every numeric field of the constants and margins
 nudged by one unit in its last written digit in the unsafe direction, parameters changed, a hint
 matrix that is not positive definite, a norm hint below the norm, a changed plant with the old
 hash, a dropped hypothesis, a wrong theorem number, a flipped verdict, a truncated file.

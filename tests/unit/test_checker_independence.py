@@ -12,7 +12,7 @@ from pathlib import Path
 CHECKER = Path(__file__).resolve().parents[2] / "certify" / "checker"
 ALLOWED = {"__future__", "fractions", "json", "hashlib", "math", "re", "dataclasses", "typing",
            "collections.abc", "functools"}
-#: issue 4 aims at ~600 lines; the checker is ~730 lines of code for the theorem (the exp_bound
+#: the aim was ~600 lines; the checker is ~730 lines of code for the theorem (the exp_bound
 #: evidence check is the bulk) plus ~215 that re-derive sup |u0| when u0 is an expression (its
 #: own parser and interval sin/cos/tan, u0expr.py), plus ~25 for values beyond 1e400, exp
 #: arguments it refuses and N0 = 0; these bounds keep it reviewable in a sitting

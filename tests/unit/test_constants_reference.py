@@ -1,6 +1,6 @@
 """Every constant's ball contains the independent 200-digit mpmath value, and is narrow.
 
-Acceptance of issue 2: relative width below 1e-30 at 128 bits, for the examples and for
+Acceptance: relative width below 1e-30 at 128 bits, for the examples and for
 hypothesis-generated plants with n = 1..6.
 """
 
@@ -23,7 +23,7 @@ from certify.spec.reader import read_plant
 from tests.reference.mp_constants import DPS, mpq, reference
 
 #: 128-bit balls have relative radius ~2^-120 after a few dozen operations; the acceptance
-#: criterion of issue 2 is 1e-30 (about 2^-100), which leaves 20 bits for error growth.
+#: criterion is 1e-30 (about 2^-100), which leaves 20 bits for error growth.
 REL_WIDTH = mp.mpf("1e-30")
 
 

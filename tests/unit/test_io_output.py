@@ -1,4 +1,4 @@
-"""certify.io.output: atomic, contained, fault-tolerant outputs (issue 5, item 4)."""
+"""certify.io.output: atomic, contained, fault-tolerant outputs."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""AST guard over the decision code: no unsound operation on Arb balls (issue 5, item 5).
+"""AST guard over the decision code: no unsound operation on Arb balls.
 
 Scanned: every module of certify/numeric, certify/constants, certify/hypotheses,
 certify/quantizers, certify/tuning, certify/checker (those that exist) and certify/check.py.
@@ -16,7 +16,7 @@ Rules (each finding names file:line and the rule):
   negation of an uncertain comparison.  An else branch with a conservative fallback (``arb(0)``
   as a lower bound) is sound and not flagged.
 - ``implicit-bool``: a ball used directly as a condition (``if b:``, ``b and c``).
-- ``mpmath-iv``: any use of ``mpmath.iv`` (not sound: DESIGN.md "Numbers and soundness").
+- ``mpmath-iv``: any use of ``mpmath.iv`` (not sound: exp can miss the true value).
 - ``eval``: ``eval``, ``exec``, ``compile``, ``__import__``, ``sympify``, ``parse_expr`` (calls
   or imports).
 
@@ -33,7 +33,7 @@ Heuristics, chosen for few false positives:
 - Display and estimates are exempt: ``float(b.mid())`` (an explicit midpoint is a deliberate
   estimate; ``float(b)`` hides that choice), a ``float`` inside an f-string or passed as
   ``mid=`` (the display field of an enclosure), and anything inside a function whose name
-  starts with ``estimate`` / ``_estimate`` (STYLE.md habit 4: such names decide nothing).
+  starts with ``estimate`` / ``_estimate`` (by convention such names decide nothing).
   Deciding from a midpoint is not detectable syntactically; review catches it.
 - ``ball`` / ``bmax`` / ``bmin`` count as ball helpers only when imported from
   ``certify.numeric.balls`` (the checker's exact intervals have functions of the same names).
