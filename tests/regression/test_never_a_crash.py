@@ -164,3 +164,47 @@ def test_an_entry_of_1e399_in_A_is_a_verdict(
     path = tmp_path / "plant.json"
     path.write_text(json.dumps(doc))
     assert main(["check", str(path)]) == 1
+
+
+@pytest.mark.parametrize("path, value", [
+    (("D",), "710"),  # e^D overflows a float
+    (("design", "sigma"), "1e-399"),  # below the smallest float
+    (("design", "M_sigma"), "1e399"),  # above the largest float
+    (("quantizer", "M"), "1e-400"),
+])
+def test_float_overflow_in_the_advice_is_never_a_verdict(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], path: tuple[str, ...],
+        value: str) -> None:
+    """Whatever the advice (float estimates) does with such values: a verdict the checker
+    accepts, or exit 70 with one line; never a traceback, never 0/1/3 from a crash."""
+    doc = _good()
+    node = doc
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    plant = tmp_path / "plant.json"
+    plant.write_text(json.dumps(doc))
+    rc = main(["check", str(plant), "--format", "json"])
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err
+    if rc == EXIT_INTERNAL:
+        assert out == "" and err.count("\n") == 1 and "internal error" in err
+    else:
+        assert rc in (0, 1, 3)
+        assert verify_bytes(out.encode()).status == "accepted"
+
+
+def test_an_internal_error_leaves_no_output_directory(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    import certify.render.markdown
+
+    def boom(*args: object, **kwargs: object) -> str:
+        raise RecursionError("deep")
+
+    monkeypatch.setattr(certify.render.markdown, "render_markdown", boom)  # looked up when run
+    out_dir = tmp_path / "results"
+    rc = main(["check", str(GOOD), "--out", str(out_dir)])
+    captured = capsys.readouterr()
+    assert rc == 70 and "RecursionError" in captured.err and captured.out == ""
+    assert not out_dir.exists()
