@@ -208,3 +208,21 @@ def test_an_internal_error_leaves_no_output_directory(
     captured = capsys.readouterr()
     assert rc == 70 and "RecursionError" in captured.err and captured.out == ""
     assert not out_dir.exists()
+
+
+@pytest.mark.xfail(strict=True, reason="the certificate writer rounds an endpoint to a 34-digit "
+                   "decimal (1e-400) that lies closer to the value than the checker's 2^-330 "
+                   "rounding, so verify rejects constants/delta; the writer should widen by more "
+                   "than the checker's resolution")
+def test_a_tiny_epsilon_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["design"]["epsilon"] = "1e-400"  # delta1 = eps / (1 + eps), 1e-800 relative below 1e-400
+    _check(tmp_path, capsys, doc)
+
+
+@pytest.mark.xfail(strict=True, reason="phi = e^(D (nu + 1)) with nu = 1e400: the checker "
+                   "refuses exp beyond 2^20, so it cannot refute phi < 1 (rejected, not a crash)")
+def test_a_huge_nu_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    doc = _good()
+    doc["design"]["nu"] = "1e400"
+    _check(tmp_path, capsys, doc)
