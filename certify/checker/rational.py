@@ -161,8 +161,8 @@ class I:  # noqa: E742 - the interval type reads best as a single letter in the 
         self.v: Iv = (Fraction(lo), Fraction(lo if hi is None else hi))
 
     def _points(self, o: I) -> bool:
-        """Exact operands stay exact under + - * (what certify records exactly, e.g. |X0| +
-        |u0| = 1e399 + 10, is then re-derived exactly, not rounded to BITS)."""
+        """Exact operands stay exact under + - * / (what certify records exactly, e.g. |X0| +
+        |u0| = 1e399 + 10 or delta = sigma eps / (1 + eps), is re-derived exactly, not rounded)."""
         return self.v[0] == self.v[1] and o.v[0] == o.v[1]
 
     def __add__(self, o: I) -> I:
@@ -182,6 +182,8 @@ class I:  # noqa: E742 - the interval type reads best as a single letter in the 
     def __truediv__(self, o: I) -> I:
         if o.v[0] <= 0 <= o.v[1]:
             raise ZeroDivisionError("interval division by an interval containing 0")
+        if self._points(o):
+            return I(self.v[0] / o.v[0])
         return self * I(rdn(1 / o.v[1]), rup(1 / o.v[0]))
 
     def __neg__(self) -> I:

@@ -210,14 +210,17 @@ def test_an_internal_error_leaves_no_output_directory(
     assert not out_dir.exists()
 
 
-@pytest.mark.xfail(strict=True, reason="the certificate writer rounds an endpoint to a 34-digit "
-                   "decimal (1e-400) that lies closer to the value than the checker's 2^-330 "
-                   "rounding, so verify rejects constants/delta; the writer should widen by more "
-                   "than the checker's resolution")
-def test_a_tiny_epsilon_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+@pytest.mark.parametrize("eps", ["1e-400", "1e400"])
+def test_an_extreme_epsilon_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                     eps: str) -> None:
+    """delta = sigma eps / (1 + eps) (or min(nu, 1) / (1 + eps)) is recorded from its exact
+    value, 1e-800 relative below the decimal 1e-400: the checker re-derives it exactly too
+    (with 330-bit rounding its upper end would exceed the recorded one)."""
     doc = _good()
-    doc["design"]["epsilon"] = "1e-400"  # delta1 = eps / (1 + eps), 1e-800 relative below 1e-400
-    _check(tmp_path, capsys, doc)
+    doc["design"]["epsilon"] = eps
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert cert["constants"]["delta"]["upper"] == "1e-400"
+    assert rc == (0 if eps == "1e-400" else 1)
 
 
 @pytest.mark.xfail(strict=True, reason="phi = e^(D (nu + 1)) with nu = 1e400: the checker "
