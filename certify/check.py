@@ -270,7 +270,7 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
             # every hypothesis holds, yet a constant of the conclusion (gamma, T, ...) has no
             # finite enclosure: never certify a theorem whose numbers we cannot state
             verdict = Verdict.INCONCLUSIVE
-            reason = ("every hypothesis holds but these constants have no finite enclosure: "
+            reason = ("every hypothesis holds but these constants have no recorded enclosure: "
                       + ", ".join(missing))
         else:
             verdict = Verdict.CERTIFIED
