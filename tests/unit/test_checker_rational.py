@@ -84,3 +84,28 @@ def test_operations_enclose() -> None:
         R.I(1) / R.I(-1, 1)
     with pytest.raises(ValueError):
         R.log(R.I(0, 1))
+
+
+def test_exact_points_stay_exact_however_long() -> None:
+    """What certify records exactly (e.g. 1e399 + 10, or eps / (1 + eps) for eps = 1e-400) is
+    re-derived exactly: + - * / of two points is never rounded to BITS."""
+    big, tiny = R.I(Fraction(10) ** 399), R.I(Fraction(1, 10**400))
+    assert (big + R.I(10)).v == (10**399 + 10,) * 2
+    assert (big - R.I(10)).v == (10**399 - 10,) * 2
+    assert (big * tiny).v == (Fraction(1, 10),) * 2
+    q = tiny / (R.I(1) + tiny)
+    assert q.v == (Fraction(1, 10**400 + 1),) * 2
+    wide = R.I(Fraction(1, 3), Fraction(1, 2))  # a non-point operand is still rounded outward
+    r = wide * big
+    assert r.v[0] <= Fraction(10**399, 3) and r.v[1] >= Fraction(10**399, 2)
+    assert r.v[1].denominator.bit_length() + r.v[1].numerator.bit_length() < 2 * 1330 + R.BITS
+
+
+def test_exp_refuses_arguments_beyond_its_limit() -> None:
+    """e^(2^20) is still computed (~2^1.5e6, kept to BITS significant bits); beyond, exp raises
+    ValueError (the checker then "cannot re-derive"), instead of building 2^(10^11)-bit ints."""
+    lo, hi = R.exp_pt(R.MAX_EXP_ARG)
+    assert lo <= hi and hi.numerator.bit_length() > 1_500_000
+    for x in (R.MAX_EXP_ARG + 1, -(R.MAX_EXP_ARG + 1), Fraction(10) ** 11):
+        with pytest.raises(ValueError, match="beyond"):
+            R.exp_pt(x)
