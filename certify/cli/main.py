@@ -71,7 +71,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write("certify: interrupted; no partial output was written\n")
         return EXIT_INTERRUPTED
     except Exception as exc:  # noqa: BLE001 - any bug becomes exit 70 and one line, by design
-        what = " ".join(str(exc).split())[:200]
+        what = "".join(c if c.isprintable() else repr(c)[1:-1] for c in " ".join(
+            str(exc).split())[:200])  # one printable line, whatever the message holds
         sys.stderr.write(f"certify: internal error ({type(exc).__name__}: {what}); this is a "
                          "bug, please report it with the command and input file\n")
         return EXIT_INTERNAL

@@ -110,7 +110,8 @@ def test_zero_initial_condition(tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 
 @pytest.mark.parametrize("exc", [MemoryError(), OverflowError("integer too large"),
-                                 RuntimeError("a\nmulti-line\nmessage")])
+                                 RuntimeError("a\nmulti-line\nmessage"),
+                                 ValueError("\x1b[31mred\x00 \u2028 " + "x" * 10_000)])
 def test_an_internal_error_exits_70_with_one_line(
         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
         exc: Exception) -> None:
@@ -125,6 +126,7 @@ def test_an_internal_error_exits_70_with_one_line(
     assert rc == EXIT_INTERNAL == 70
     assert out == "" and err.count("\n") == 1 and "Traceback" not in err
     assert type(exc).__name__ in err and "bug" in err
+    assert err[:-1].isprintable() and len(err) < 500  # escaped and bounded
 
 
 def test_an_internal_error_in_verify_is_not_rejected(
