@@ -33,22 +33,11 @@ import numpy as np
 from flint import arb, arb_mat, ctx
 from numpy.typing import NDArray
 
-from certify.constants._expb_float import _estimate, _float
-from certify.constants._expb_oscillatory import _oscillatory_bound
-from certify.constants._expb_spectrum import _classify, _ident, _shifted
-from certify.constants._expb_sweep import (
-    _dyadic,
-    _frob_up,
-    _Lower,
-    _lower_at,
-    _lower_of,
-    _Outcome,
-    _prove_tail,
-    _psd_exact,
-    _run_sweep,
-    _Sweep,
-    _up,
-)
+from certify.constants.expb_estimate import estimate_sup
+from certify.constants.expb_lyapunov import dissipative, oscillatory_bound, prove_tail
+from certify.constants.expb_numbers import dyadic, float_matrix, frob_up, identity, short_up
+from certify.constants.expb_spectrum import classify, shifted
+from certify.constants.expb_sweep import Lower, Outcome, Sweep, lower_at, lower_of, run_sweep
 from certify.numeric.balls import ball, decimal_up
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
@@ -108,14 +97,14 @@ class ExpBoundCheck:
 
 def estimate_exp_sup(Acl: Matrix, sigma: Fraction) -> float:
     """Float estimate of sup_{t>=0} |e^{(A+BK+sigma I)t}| (eq. expABK); proves nothing."""
-    return _estimate(_float(_shifted(Acl, sigma)))[0]
+    return estimate_sup(float_matrix(shifted(Acl, sigma)))[0]
 
 
 # ---------------------------------------------------------------- ball helpers
 
 
-def _evidence(kind: ExpSupKind, sigma: Fraction, sw: _Sweep | None, out: _Outcome | None,
-              best: _Lower, reason: str) -> dict[str, object]:
+def _evidence(kind: ExpSupKind, sigma: Fraction, sw: Sweep | None, out: Outcome | None,
+              best: Lower, reason: str) -> dict[str, object]:
     ev: dict[str, object] = {"format": EVIDENCE_FORMAT, "kind": kind.value,
                              "sigma": str(sigma), "reason": reason, "lower": best.evidence(),
                              "witness_t": None if best.t is None else str(best.t)}
@@ -129,17 +118,17 @@ def _evidence(kind: ExpSupKind, sigma: Fraction, sw: _Sweep | None, out: _Outcom
             "g_norm": [s.how for s in out.samples],
             "d": [str(s.d) for s in out.samples],
             "tail": dict(sw.tail.evidence, t=str(out.samples[-1].t),
-                         e=str(_up(_frob_up(out.samples[-1].Gm - sw.tail.Pi)
+                         e=str(short_up(frob_up(out.samples[-1].Gm - sw.tail.Pi)
                                    + out.samples[-1].eps, Fraction(1, 1000)))),
         })
     return ev
 
 
-def _unbounded_witness(Fa: arb_mat, target: Fraction) -> _Lower | None:
+def _unbounded_witness(Fa: arb_mat, target: Fraction) -> Lower | None:
     """A rational t with |e^{Ft}| > target (doubling t; S = inf was decided exactly)."""
     t = Fraction(1)
     for _ in range(64):
-        low = _lower_at(Fa, t)
+        low = lower_at(Fa, t)
         if low.value > target:
             return low
         t *= 2
@@ -159,30 +148,30 @@ def enclose_exp_sup(Acl: Matrix, sigma: Fraction, *, rel_tol: Fraction = Fractio
 def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
              fixed: Fraction | None) -> ExpSup:
     """enclose_exp_sup; with ``fixed`` = M, sweep against the bound M instead (no raising)."""
-    F = _shifted(Acl, sigma)
+    F = shifted(Acl, sigma)
     n = F.nrows()
-    spec = _classify(F)
+    spec = classify(F)
     with ctx.workprec(prec):
         Fa = arb_mat(F)
-        one = _Lower(Fraction(1), Fraction(0), (Fraction(1),) + (Fraction(0),) * (n - 1))
+        one = Lower(Fraction(1), Fraction(0), (Fraction(1),) + (Fraction(0),) * (n - 1))
         if not spec.bounded:
             low = _unbounded_witness(Fa, Fraction(10**6)) or one
             return ExpSup(low.value, None, ExpSupKind.UNBOUNDED, spec.reason, low.t,
                           _evidence(ExpSupKind.UNBOUNDED, sigma, None, None, low, spec.reason))
-        if _psd_exact(-(F + F.transpose())):
+        if dissipative(F):
             # log-norm <= 0: d/dt |e^{Ft} x|^2 = x^T (F + F^T) x <= 0, so S = 1 exactly (t = 0)
             why = "F + F^T is negative semidefinite (exactly): |e^{Ft}| <= 1, S = 1 at t = 0"
             ev = _evidence(ExpSupKind.ATTAINED, sigma, None, None, one, why)
             ev["dissipative"] = True
             return ExpSup(Fraction(1), Fraction(1), ExpSupKind.ATTAINED, why, Fraction(0), ev)
-        S_est, t_est = _estimate(_float(F))
+        S_est, t_est = estimate_sup(float_matrix(F))
         lowers = [one]
         if math.isfinite(t_est) and t_est > 0:
-            lowers.append(_lower_at(Fa, _dyadic(t_est, 30)))
-        tail = None if spec.projector is None else _prove_tail(F, spec.projector, rel_tol / 64)
+            lowers.append(lower_at(Fa, dyadic(t_est, 30)))
+        tail = None if spec.projector is None else prove_tail(F, spec.projector, rel_tol / 64)
         if tail is None:
             best = max(lowers, key=lambda low: low.value)
-            osc = _oscillatory_bound(F) if spec.oscillatory else None
+            osc = oscillatory_bound(F) if spec.oscillatory else None
             if osc is not None:
                 kind = ExpSupKind.UNRESOLVED
                 why = (f"not within {float(rel_tol):.0e} because {spec.reason}; the upper bound "
@@ -197,17 +186,17 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
             return ExpSup(best.value, None, ExpSupKind.UNRESOLVED, why, best.t,
                           _evidence(ExpSupKind.UNRESOLVED, sigma, None, None, best, why))
         if tail.pi_up > 0:
-            lowers.append(_lower_of(tail.Pi, None))
+            lowers.append(lower_of(tail.Pi, None))
         F2a = Fa * Fa
-        nu = _up(enclose_norm2(Fa))
-        sw = _Sweep(Fa, F2a, _frob_up(F2a), nu, tail, rel_tol / 64, prec, {},
+        nu = short_up(enclose_norm2(Fa))
+        sw = Sweep(Fa, F2a, frob_up(F2a), nu, tail, rel_tol / 64, prec, {},
                     tight=rel_tol < Fraction(1, 10**11),
                     anchor=arb(2) ** (-(prec // 2)) * ball(rel_tol), K=Fraction(0))
         n_ip = (Fraction(1) if tail.pi_up == 0
-                else _up(enclose_norm2(arb_mat(_ident(n) - tail.Pi_q), tight=False)))
-        sw.K = _up(ball(tail.pi_up) + tail.kappa * ball(n_ip))
+                else short_up(enclose_norm2(arb_mat(identity(n) - tail.Pi_q), tight=False)))
+        sw.K = short_up(ball(tail.pi_up) + tail.kappa * ball(n_ip))
         B0 = max(low.value for low in lowers) * (1 + rel_tol / 2)
-        out = _run_sweep(sw, B0 if fixed is None else fixed, rel_tol, fixed is None, lowers)
+        out = run_sweep(sw, B0 if fixed is None else fixed, rel_tol, fixed is None, lowers)
         best = max(out.lowers, key=lambda low: (low.value, low.t is not None))
         upper = max(out.bound, out.tail_value)
         if out.tail_ok and upper <= best.value * (1 + rel_tol):
@@ -235,7 +224,7 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
         n = len(Acl)
         ev: dict[str, object] = {"format": EVIDENCE_FORMAT, "kind": "witness", "sigma": str(sigma),
                                  "witness_t": "0",
-              "lower": _Lower(Fraction(1), Fraction(0),
+              "lower": Lower(Fraction(1), Fraction(0),
                               (Fraction(1),) + (Fraction(0),) * (n - 1)).evidence()}
         return ExpBoundCheck(Truth.FALSE, None, M_sigma - 1, Fraction(0),
                              f"M_sigma = {M_sigma} < 1 = |e^{{(A+BK)0}}|: eq. expABK fails at "
@@ -249,7 +238,7 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
             sup = enclose_exp_sup(Acl, sigma, rel_tol=rel_tol, prec=prec)
         if sup.kind is ExpSupKind.UNBOUNDED:
             with ctx.workprec(prec):
-                low = _unbounded_witness(arb_mat(_shifted(Acl, sigma)), M_sigma)
+                low = _unbounded_witness(arb_mat(shifted(Acl, sigma)), M_sigma)
             if low is None:
                 return ExpBoundCheck(Truth.UNKNOWN, None, None, None,
                                      "S = inf (" + sup.reason + ") but no witness time found",

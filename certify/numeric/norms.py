@@ -25,10 +25,22 @@ from flint import arb, arb_mat, ctx
 
 from certify.numeric.exact import qmat
 
-__all__ = ["enclose_norm2", "upper_norm2", "frobenius_upper", "holder_upper", "arb_mat_q"]
+__all__ = ["enclose_norm2", "upper_norm2", "frobenius_upper", "holder_upper", "arb_mat_q",
+           "refine_steps", "enclose_with_vector"]
 
 _EXTRA_BITS = 64
-_REFINE_STEPS = 3
+
+
+def refine_steps(prec: int) -> int:
+    """Ogita-Aishima steps for eigenvectors accurate to ``prec`` bits from a float start.
+
+    Each step squares the error (from ~2^-50): k steps reach 50 * 2^k bits, so the count grows
+    with the precision and the enclosure keeps tightening (3 steps would stop near 2^-400).
+    """
+    k = 1
+    while 50 * (1 << k) < prec + _EXTRA_BITS:
+        k += 1
+    return k + 1
 
 
 def arb_mat_q(M: tuple[tuple[Fraction, ...], ...]) -> arb_mat:
@@ -118,7 +130,7 @@ def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
     return (X + X * E).mid()
 
 
-def _approx_eigvecs(G: arb_mat, N: arb_mat, refine: bool) -> arb_mat | None:
+def _approx_eigvecs(G: arb_mat, N: arb_mat, refine: bool, prec: int) -> arb_mat | None:
     """Approximately orthonormal eigenvectors of G = N^T N, or None when floats fail.
 
     The float start is the right singular vectors of N (an SVD: more accurate than eigh of G,
@@ -138,12 +150,12 @@ def _approx_eigvecs(G: arb_mat, N: arb_mat, refine: bool) -> arb_mat | None:
     X = _from_numpy(V)
     if not refine:
         return X
-    for _ in range(_REFINE_STEPS):
+    for _ in range(refine_steps(prec)):
         X = _ogita_aishima(G, X)
     # Newton-Schulz re-orthonormalisation: keeps e = |X^T X - I| tiny even when tight clusters
     # of eigenvalues (rank-deficient G) slow the eigenvector refinement down
     ident = arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
-    for _ in range(2):
+    for _ in range(max(2, refine_steps(prec) - 1)):
         X = (X * (3 * ident - X.transpose() * X) / 2).mid()
     return X
 
@@ -152,10 +164,16 @@ def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
     """A rigorous two-sided enclosure of |M|_2 (largest singular value) at ``ctx.prec``.
 
     Valid for every matrix in the ball ``M``; for exact (rational or dyadic) input the relative
-    width is about 2^-prec (tested: < 1e-30 at 128 bits up to 32x32).  ``tight=False`` skips the
-    eigenvector refinement (float eigenvectors only): still rigorous, relative width about
+    width is about 2^-prec at every precision (tested up to 4096 bits).  ``tight=False`` skips
+    the eigenvector refinement (float eigenvectors only): still rigorous, relative width about
     n 1e-15, several times faster (for sweeps that need ~1e-9).
     """
+    return enclose_with_vector(M, tight)[0]
+
+
+def enclose_with_vector(M: arb_mat, tight: bool = True) -> tuple[arb, list[arb] | None]:
+    """enclose_norm2, and the exact dyadic vector q behind the lower end |N q| / |q| (N = M,
+    or M^T when M has fewer rows than columns); None when floats failed (upper bound only)."""
     r, c = M.nrows(), M.ncols()
     if r == 0 or c == 0:
         raise ValueError(f"enclose_norm2: empty matrix {r}x{c}")
@@ -165,9 +183,9 @@ def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
     cheap = upper_norm2(N) if tight else None  # a safety net; skipped on the fast path
     with ctx.workprec(prec + (_EXTRA_BITS if tight else 0)):
         Gmid = (N.mid().transpose() * N.mid()).mid()
-        Q = _approx_eigvecs(Gmid, N, tight)
+        Q = _approx_eigvecs(Gmid, N, tight, prec)
         if Q is None:
-            return upper_norm2(N)
+            return upper_norm2(N), None
         ident = arb_mat(k, k, [1 if i == j else 0 for i in range(k) for j in range(k)])
         e = frobenius_upper(Q.transpose() * Q - ident)
         one_minus_e = 1 - arb(e.upper())
@@ -201,4 +219,5 @@ def enclose_norm2(M: arb_mat, *, tight: bool = True) -> arb:
         else:
             up = arb(upper_norm2(N).upper())
         lo = lower.lower().max(arb(0))
-    return _interval(lo, up)
+        q = [Q[i, top] for i in range(k)]
+    return _interval(lo, up), q

@@ -1,26 +1,21 @@
-"""Exact spectral analysis of F = A + BK + sigma I for eq. expABK (fmpq arithmetic):
-boundedness of e^{Ft}, the spectral projector, null spaces.  Part of certify.constants.exp_bound."""
+"""Exact spectral analysis of F = A + BK + sigma I for eq. (expABK) (fmpq arithmetic):
+boundedness of e^{Ft}, the spectral projector, null spaces, Jordan chains."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
 
-import numpy as np
 from flint import fmpq, fmpq_mat, fmpq_poly
-from numpy.typing import NDArray
 
+from certify.constants.expb_numbers import frac, identity
 from certify.numeric.exact import qmat
 from certify.spec.plant import Matrix
 
-FloatMat = NDArray[np.float64]
+__all__ = ["Spectrum", "shifted", "classify", "poly_at", "nullspace", "pivot_columns"]
 
 
-def _q(x: fmpq) -> Fraction:
-    return Fraction(int(x.p), int(x.q))
-
-
-def _shifted(Acl: Matrix, sigma: Fraction) -> fmpq_mat:
+def shifted(Acl: Matrix, sigma: Fraction) -> fmpq_mat:
     n = len(Acl)
     if n == 0 or any(len(r) != n for r in Acl):
         raise ValueError(f"A+BK must be a non-empty square matrix, got {len(Acl)} rows")
@@ -30,7 +25,7 @@ def _shifted(Acl: Matrix, sigma: Fraction) -> fmpq_mat:
 
 def _coeffs(p: fmpq_poly) -> list[Fraction]:
     """Coefficients, highest degree first."""
-    return [_q(c) for c in reversed(p.coeffs())]
+    return [frac(c) for c in reversed(p.coeffs())]
 
 
 def _is_hurwitz(p: fmpq_poly) -> bool:
@@ -67,37 +62,37 @@ def _sturm_negative_roots(H: fmpq_poly) -> int:
         return sum(1 for a, b in zip(s, s[1:], strict=False) if a != b)
 
     at_minf = [(1 if (_coeffs(p)[0] > 0) == (p.degree() % 2 == 0) else -1) for p in seq]
-    at_zero = [(lambda v: (v > 0) - (v < 0))(_q(p(0))) for p in seq]
+    at_zero = [(lambda v: (v > 0) - (v < 0))(frac(p(0))) for p in seq]
     return changes(at_minf) - changes(at_zero)
 
 
 @dataclass(frozen=True)
-class _Spectrum:
+class Spectrum:
     bounded: bool
     oscillatory: bool  # nonzero eigenvalues on the imaginary axis (bounded, not convergent)
     projector: fmpq_mat | None  # Pi when the only boundary eigenvalue is a semisimple 0
     reason: str
 
 
-def _classify(F: fmpq_mat) -> _Spectrum:
+def classify(F: fmpq_mat) -> Spectrum:
     """Decide boundedness of e^{Ft} exactly from the minimal polynomial m of F."""
     n = F.nrows()
     m = F.minpoly()
     k = 0
-    while _q(m.coeffs()[k]) == 0:
+    while frac(m.coeffs()[k]) == 0:
         k += 1
     x = fmpq_poly([0, 1])
     m1 = m
     for _ in range(k):
         m1 = m1 // x
     if k >= 2:
-        return _Spectrum(False, False, None, f"the eigenvalue 0 is not semisimple (x^{k} divides "
+        return Spectrum(False, False, None, f"the eigenvalue 0 is not semisimple (x^{k} divides "
                          "the minimal polynomial): |e^{Ft}| grows polynomially")
     mneg = fmpq_poly([c * (-1) ** i for i, c in enumerate(m1.coeffs())])
     h = m1.gcd(mneg)
     rest = m1 // h
     if not _is_hurwitz(rest):
-        return _Spectrum(False, False, None,
+        return Spectrum(False, False, None,
                          "an eigenvalue of A+BK+sigma I has positive real part")
     if h.degree() > 0:
         # h(x) = H(x^2); its roots are all imaginary iff H has only real negative roots
@@ -105,8 +100,8 @@ def _classify(F: fmpq_mat) -> _Spectrum:
         if h.gcd(h.derivative()).degree() > 0 or _sturm_negative_roots(H) != H.degree():
             why = ("an eigenvalue has positive real part" if _sturm_negative_roots(H) !=
                    H.degree() else "an imaginary-axis eigenvalue is not semisimple")
-            return _Spectrum(False, False, None, why)
-        return _Spectrum(True, True, None, "nonzero eigenvalues on the imaginary axis: "
+            return Spectrum(False, False, None, why)
+        return Spectrum(True, True, None, "nonzero eigenvalues on the imaginary axis: "
                          "e^{Ft} oscillates without converging")
     if k == 1:
         # Pi = q(F)/q(0), q = m/x: identity on ker F, zero on the other generalised eigenspaces
@@ -117,23 +112,20 @@ def _classify(F: fmpq_mat) -> _Spectrum:
         Pi = Q * (1 / m1.coeffs()[0])
         if not ((F * Pi).entries() == [0] * (n * n) and Pi * Pi == Pi):  # exact sanity
             raise ArithmeticError("spectral projector failed its exact identities")
-        return _Spectrum(True, False, Pi, "0 is a semisimple eigenvalue, the rest is Hurwitz: "
+        return Spectrum(True, False, Pi, "0 is a semisimple eigenvalue, the rest is Hurwitz: "
                          "e^{Ft} -> Pi")
-    return _Spectrum(True, False, fmpq_mat(n, n), "F is Hurwitz")
+    return Spectrum(True, False, fmpq_mat(n, n), "F is Hurwitz")
 
 
-# ---------------------------------------------------------------- float estimation
-
-
-def _poly_at(p: fmpq_poly, F: fmpq_mat) -> fmpq_mat:
+def poly_at(p: fmpq_poly, F: fmpq_mat) -> fmpq_mat:
     n = F.nrows()
     Q = fmpq_mat(n, n)
     for c in reversed(p.coeffs()):
-        Q = Q * F + _ident(n) * c
+        Q = Q * F + identity(n) * c
     return Q
 
 
-def _nullspace(M: fmpq_mat) -> list[list[fmpq]]:
+def nullspace(M: fmpq_mat) -> list[list[fmpq]]:
     """An exact basis of {x : M x = 0} from the reduced row echelon form."""
     R, rank = M.rref()
     cols = M.ncols()
@@ -150,9 +142,6 @@ def _nullspace(M: fmpq_mat) -> list[list[fmpq]]:
     return basis
 
 
-def _columns(X: fmpq_mat) -> list[int]:
+def pivot_columns(X: fmpq_mat) -> list[int]:
     R, rank = X.rref()
     return [next(j for j in range(X.ncols()) if R[i, j] != 0) for i in range(rank)]
-
-def _ident(n: int) -> fmpq_mat:
-    return fmpq_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])

@@ -1,26 +1,18 @@
-"""Float estimates for eq. expABK (steering only, never deciding).  Part of
-certify.constants.exp_bound."""
+"""Float estimates for eq. (expABK) (steering only, never deciding)."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from flint import fmpq_mat
-from numpy.typing import NDArray
 
-from certify.constants._expb_spectrum import _q
+from certify.constants.expb_numbers import FloatMat
 from certify.numeric.float_expm import estimate_expm
 
-FloatMat = NDArray[np.float64]
+__all__ = ["estimate_sup"]
 
 
-def _float(F: fmpq_mat) -> FloatMat:
-    n = F.nrows()
-    return np.array([[float(_q(F[i, j])) for j in range(n)] for i in range(n)])
-
-
-def _estimate(Ff: FloatMat) -> tuple[float, float]:
+def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     """(estimated S, estimated argmax t; inf when the limit dominates) by stepping + refinement."""
     n = Ff.shape[0]
     ev = np.linalg.eigvals(Ff)

@@ -1,0 +1,63 @@
+"""Small exact helpers shared by the eq. (expABK) modules: rationals from flint, dyadic
+rounding, short upper bounds, norm bounds of ball matrices, matrices as text."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+from flint import arb, arb_mat, fmpq, fmpq_mat
+from numpy.typing import NDArray
+
+from certify.numeric.balls import decimal_up, upper_q
+from certify.numeric.norms import frobenius_upper, holder_upper
+
+__all__ = ["FloatMat", "frac", "float_matrix", "identity", "dyadic", "short_up", "mat_str",
+           "frob_up", "holder_up", "split_ball"]
+
+FloatMat = NDArray[np.float64]
+
+
+def frac(x: fmpq) -> Fraction:
+    return Fraction(int(x.p), int(x.q))
+
+
+def float_matrix(F: fmpq_mat) -> FloatMat:
+    n = F.nrows()
+    return np.array([[float(frac(F[i, j])) for j in range(n)] for i in range(n)])
+
+
+def identity(n: int) -> fmpq_mat:
+    return fmpq_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+
+
+def dyadic(x: float, bits: int) -> Fraction:
+    return Fraction(round(x * 2.0**bits), 2**bits)
+
+
+def short_up(x: arb, rel: Fraction = Fraction(0)) -> Fraction:
+    """A short rational >= upper(x) * (1 + rel) (20 significant digits)."""
+    return Fraction(decimal_up(upper_q(x) * (1 + rel), 20))
+
+
+def mat_str(M: fmpq_mat) -> list[list[str]]:
+    return [[str(frac(M[i, j])) for j in range(M.ncols())] for i in range(M.nrows())]
+
+
+def frob_up(X: arb_mat) -> arb:
+    """An exact point >= |X|_F >= |X|_2 for every matrix in the ball X."""
+    return arb(frobenius_upper(X).upper())
+
+
+def holder_up(X: arb_mat) -> arb:
+    """An exact point >= sqrt(|X|_1 |X|_inf) >= |X|_2."""
+    return arb(holder_upper(X).upper())
+
+
+def split_ball(X: arb_mat) -> tuple[arb_mat, arb]:
+    """X as (exact midpoint, eps) with |Y - mid|_2 <= eps for every Y in the ball X."""
+    s = arb(0)
+    for x in X.entries():
+        r = arb(x.rad())
+        s += r * r
+    return X.mid(), arb(s.sqrt().upper())
