@@ -5,6 +5,11 @@ the "auto" design choices (a float search proposes exact rationals), the exponen
 (M_sigma, proved for all t >= 0), then every constant and hypothesis in ball arithmetic at
 adaptive precision (64 bits, doubling up to the cap while a decision is UNKNOWN).  Constants are
 finally re-enclosed at no less than 128 bits for the report and certificate.
+
+Each step that decides a claim also produces the evidence the independent checker reads
+(:class:`certify.evidence.CheckEvidence`): the norm bounds, the exp_bound proof or refutation,
+the pieces behind sup |u0|.  A claim whose evidence the checker's own test rejects stays
+undecided, so the certificate (a formatting of the result) never disagrees with the verdict.
 """
 
 from __future__ import annotations
@@ -19,21 +24,25 @@ from flint import arb
 from certify.advice import suggestions_for
 from certify.constants import exp_bound as eb
 from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose_norm_initial
-from certify.hypotheses.conditions import (
-    BallDecisions,
-    decide_ball_conditions,
-    meaningless_reasons,
-)
+from certify.constants.exact_values import exact_values
+from certify.constants.exp_bound_proof import decide_exp_bound
+from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
+from certify.evidence import CheckEvidence, ExpBoundEvidence, NormEvidence, U0SupEvidence
+from certify.hypotheses.conditions import BallDecisions, decide_ball_conditions
 from certify.hypotheses.structural import decide_hurwitz, decide_stabilizable
 from certify.numeric.balls import decimal_down, decimal_up, is_finite, lower_q, upper_q, workprec
 from certify.numeric.exact import closed_loop
+from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
 from certify.result import Basis, CheckItem, CheckResult, Enclosure, Verdict
-from certify.spec.plant import AUTO, Plant
+from certify.spec.exprtree import Expr
+from certify.spec.plant import AUTO, Plant, U0Expression
+from certify.spec.u0eval import sup_evidence
 from certify.tuning.search import SearchResult, SearchSpace, estimate_best_parameters
 
-__all__ = ["run_check", "DEFAULT_PREC_CAP", "START_PREC", "REPORT_PREC", "CHECK_ORDER"]
+__all__ = ["run_check", "DEFAULT_PREC_CAP", "START_PREC", "REPORT_PREC", "CHECK_ORDER",
+           "library_versions"]
 
 DEFAULT_PREC_CAP = 4096
 START_PREC = 64
@@ -44,26 +53,6 @@ CHECK_ORDER = (
     "phi_lt_1", "varphi1_lt_1", "small_gain2", "quantizer_P1", "quantizer_P2", "quantizer_P3",
     "M_gt_Delta", "delta_over_M", "Omega_lt_1",
 )
-
-#: reported constants: name -> paper reference
-CONSTANT_REFS = {
-    "norm_A": "|A| (induced 2-norm)", "norm_B": "|B|", "norm_K": "|K|",
-    "norm_Acl": "|A+BK|", "M1": "eq. (M1)", "M2": "eq. (M2)", "M3": "eq. (M3)",
-    "Mbar": "eq. (M)", "Mbar1": "eq. (Mbar)", "M_sigma": "eq. (expABK)",
-    "small_gain_lhs": "eq. (small_gain), left side", "phi": "eq. (phi and psy)",
-    "varphi1": "eq. (phi and psy)", "small_gain2_lhs": "eq. (small_gain2), left side",
-    "C0": "proof of Lemma 2", "C1": "proof of Lemma 2", "M0": "eq. (M0)", "Omega": "eq. (Omega)",
-    "delta1": "DESIGN.md delta rule (eqXw2)", "delta2": "DESIGN.md delta rule (eqWd)",
-    "delta": "Lemma 2: delta = min(delta1, delta2)", "T": "eq. (T)",
-    "rate": "ln(Omega)/T (exponent of the bound)", "p": "2 - ln(Omega)/(T|A|)",
-    "threshold": "right side of eq. (conditionMDelta) / (conditionMDeltainput)",
-    "Mbar2": "proof of Theorem 1", "Mbar3": "proof of Theorem 1",
-    "gamma": "Theorem 1 gamma / Theorem 2 gamma-bar", "t0_bound": "Lemma 1 eq. (t0) / Lemma 3",
-    "Delta_P": "P1-P3 constant of the pair (X, u) (DESIGN.md)",
-    "norm_initial": "|X0| + ||u0||_inf", "bound_paper_t0": "gamma N0^p (the printed bound at t=0)",
-    "bound_coefficient": "corrected bound coefficient for this N0 (proofs/errata.md E4)",
-}
-
 
 @dataclass(frozen=True)
 class _Exact:
@@ -178,35 +167,82 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
                      sources, res, sup)
 
 
-def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth, known: eb.ExpSup | None,
-                    evidence: dict[str, object]) -> CheckItem:
+def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth,
+                    known: eb.ExpSup | None) -> tuple[CheckItem, ExpBoundEvidence]:
     Acl = closed_loop(plant.A, plant.B, plant.K)
-    r = eb.prove_exp_bound(Acl, design.sigma, design.M_sigma, prec=REPORT_PREC, known=known)
-    evidence["exp_bound"] = r.evidence
+    r = decide_exp_bound(Acl, design.sigma, design.M_sigma, prec=REPORT_PREC, known=known)
     detail = r.detail
-    if r.truth is not Truth.TRUE and hurwitz is Truth.TRUE:
+    if r.truth is not Truth.TRUE and hurwitz is Truth.TRUE and r.proof.lower is None:
         # say what would pass: the certified supremum, i.e. the smallest valid M_sigma (the
         # decision's own enclosure when it took one; M_sigma < 1 is refuted before any sweep)
         sup = r.sup if r.sup is not None else eb.enclose_exp_sup(Acl, design.sigma)
-        if sup.upper is not None:
-            wt = sup.witness_t
-            where = "as t -> inf" if wt is None else f"near t = {float(wt):.4g}"
-            detail += (f"; the smallest valid M_sigma for sigma = {design.sigma} is "
-                       f"sup_t |e^{{(A+BK+sigma I)t}}| in [{decimal_down(sup.lower, 10)}, "
-                       f"{decimal_up(sup.upper, 10)}] (reached {where})")
-        else:
-            detail += f"; no finite M_sigma for sigma = {design.sigma}: {sup.reason}"
-    return CheckItem("exp_bound", "eq. (expABK): |e^{(A+BK)t}| <= M_sigma e^{-sigma t}, t >= 0",
+        detail += _smallest_valid(sup, design.sigma)
+    elif r.truth is Truth.FALSE and hurwitz is Truth.TRUE and r.sup is not None:
+        detail += _smallest_valid(r.sup, design.sigma)
+    item = CheckItem("exp_bound", "eq. (expABK): |e^{(A+BK)t}| <= M_sigma e^{-sigma t}, t >= 0",
                      r.truth, Basis.BALL, detail, r.margin_lower, r.margin_upper)
+    return item, r.proof
 
 
-def _enclosure(name: str, value: arb, reason: str) -> Enclosure:
-    ref = CONSTANT_REFS.get(name, "")
+def _smallest_valid(sup: eb.ExpSup, sigma: Fraction) -> str:
+    if sup.upper is not None:
+        wt = sup.witness_t
+        where = "as t -> inf" if wt is None else f"near t = {float(wt):.4g}"
+        return (f"; the smallest valid M_sigma for sigma = {sigma} is "
+                f"sup_t |e^{{(A+BK+sigma I)t}}| in [{decimal_down(sup.lower, 10)}, "
+                f"{decimal_up(sup.upper, 10)}] (reached {where})")
+    if sup.kind is eb.ExpSupKind.UNBOUNDED:
+        return f"; no finite M_sigma for sigma = {sigma}: {sup.reason}"
+    return (f"; sup_t |e^{{(A+BK+sigma I)t}}| >= {decimal_down(sup.lower, 10)}, but no upper "
+            f"bound was proved for sigma = {sigma} ({sup.reason})")
+
+
+def _enclosure(name: str, value: arb, reason: str, exact: Fraction | None,
+               hull: tuple[Fraction, Fraction] | None) -> Enclosure:
+    """The reported constant; ``hull``: the interval its checker evidence proves (included, so
+    that the checker's own enclosure lies inside the recorded one)."""
+    ref = BY_NAME[name].paper_ref
     if reason:
         return Enclosure(name, ref, None, None, None, reason)
     if not is_finite(value):
         return Enclosure(name, ref, None, None, None, "not finite at this precision")
-    return Enclosure(name, ref, lower_q(value), upper_q(value), float(value.mid()))
+    lo, hi = lower_q(value), upper_q(value)
+    if exact is not None and not lo <= exact <= hi:
+        raise ArithmeticError(f"{name}: exact value {exact} outside its ball")  # a bug
+    if hull is not None:
+        lo, hi = min(lo, hull[0]), max(hi, hull[1])
+    return Enclosure(name, ref, lo, hi, float(value.mid()), exact=exact)
+
+
+def library_versions() -> tuple[tuple[str, str], ...]:
+    """Versions of Python and the numerics libraries (recorded in the certificate)."""
+    import platform
+    from importlib import metadata
+
+    out = [("python", platform.python_version())]
+    for lib in ("python-flint", "mpmath", "numpy", "scipy", "sympy"):
+        try:
+            out.append((lib, metadata.version(lib)))
+        except metadata.PackageNotFoundError:
+            out.append((lib, "absent"))
+    return tuple(out)
+
+
+_VERSIONS: list[tuple[tuple[str, str], ...]] = []
+
+
+def _versions() -> tuple[tuple[str, str], ...]:
+    if not _VERSIONS:
+        _VERSIONS.append(library_versions())
+    return _VERSIONS[0]
+
+
+def _u0_evidence(plant: Plant, prec: int) -> U0SupEvidence | None:
+    u0 = plant.initial.u0
+    if not isinstance(u0, U0Expression) or not isinstance(u0.tree, Expr):
+        return None
+    ev = sup_evidence(u0.tree, plant.D, prec)
+    return U0SupEvidence(tuple(ev.breaks), ev.at)
 
 
 def _evaluate(plant: Plant, design: ExactDesign, pair: PairConstants, prec: int,
@@ -217,6 +253,47 @@ def _evaluate(plant: Plant, design: ExactDesign, pair: PairConstants, prec: int,
     return values, decisions
 
 
+def _verdict(plant: Plant, checks: tuple[CheckItem, ...], constants: dict[str, Enclosure],
+             decided_prec: int, prec_cap: int) -> tuple[Verdict, str]:
+    if any(c.verdict is Truth.FALSE for c in checks):
+        failed = [c.id for c in checks if c.verdict is Truth.FALSE]
+        return Verdict.NOT_CERTIFIED, "hypotheses that fail: " + ", ".join(failed)
+    if all(c.verdict is Truth.TRUE for c in checks):
+        missing = [c.name for c in CONSTANTS
+                   if not (c.name in constants and constants[c.name].meaningful)]
+        if missing:
+            # every hypothesis holds, yet a constant of the conclusion (gamma, T, ...) has no
+            # finite enclosure: never certify a theorem whose numbers we cannot state
+            return Verdict.INCONCLUSIVE, ("every hypothesis holds but these constants have no "
+                                          "finite enclosure: " + ", ".join(missing))
+        return Verdict.CERTIFIED, f"every hypothesis of Theorem {plant.theorem} holds"
+    und = [c.id for c in checks if c.verdict is Truth.UNKNOWN]
+    return Verdict.INCONCLUSIVE, f"undecided at {decided_prec} bits (cap {prec_cap}): " + \
+        ", ".join(und)
+
+
+def _report_constants(values: dict[str, arb], truths: dict[str, Truth],
+                      exact: dict[str, Fraction],
+                      norms: dict[str, tuple[Fraction, NormEvidence]]) -> dict[str, Enclosure]:
+    out: dict[str, Enclosure] = {}
+    for c in CONSTANTS:
+        if c.name in values:
+            ne = norms.get(c.name)
+            out[c.name] = _enclosure(c.name, values[c.name], needs_reason(c.name, truths),
+                                     exact.get(c.name), None if ne is None else
+                                     (ne[0], ne[1].upper))
+    return out
+
+
+def _exact_margins(items: dict[str, CheckItem], exact: dict[str, Fraction],
+                   M: Fraction) -> None:
+    """M > Delta_P: the exact margin M - Delta_P when Delta_P is an exact rational."""
+    m = items["M_gt_Delta"]
+    if "Delta_P" in exact and m.margin_lower is not None:
+        d = M - exact["Delta_P"]
+        items["M_gt_Delta"] = dataclasses.replace(m, margin_lower=d, margin_upper=d)
+
+
 def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int = START_PREC,
               perturb: Perturb | None = None) -> CheckResult:
     """Decide the hypotheses of Theorem 1 (state mode) or 2 (input mode) for ``plant``."""
@@ -225,8 +302,7 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     pair = pair_constants(plant.quantizer, plant.n)
     resolved = _resolve_design(plant, pair, exact.hurwitz.verdict, notes)
     design, sources, search = resolved.design, resolved.sources, resolved.search
-    evidence: dict[str, object] = {}
-    exp_item = _exp_bound_item(plant, design, exact.hurwitz.verdict, resolved.sup, evidence)
+    exp_item, exp_proof = _exp_bound_item(plant, design, exact.hurwitz.verdict, resolved.sup)
 
     prec = start_prec
     values, decisions = _evaluate(plant, design, pair, prec, perturb)
@@ -237,6 +313,9 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     if prec < REPORT_PREC:
         values, _ = _evaluate(plant, design, pair, REPORT_PREC, perturb)
         prec = REPORT_PREC
+    norms = {"norm_A": prove_norm2(plant.A),
+             "norm_Acl": prove_norm2(closed_loop(plant.A, plant.B, plant.K))}
+    exact_q = exact_values(plant, design)
 
     items = dict(decisions.items)
     items["stabilizable"] = exact.stabilizable
@@ -244,33 +323,12 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     items["norm_A_positive"] = exact.norm_A_positive
     items["norm_K_positive"] = exact.norm_K_positive
     items["exp_bound"] = exp_item
+    _exact_margins(items, exact_q, pair.M)
     checks = tuple(items[k] for k in CHECK_ORDER)
     truths = {k: v.verdict for k, v in items.items()}
     truths["mmbar"] = decisions.mmbar_gt_2delta
-    constants: dict[str, Enclosure] = {}
-    for name in CONSTANT_REFS:
-        if name in values:
-            constants[name] = _enclosure(name, values[name], meaningless_reasons(name, truths))
-
-    if any(c.verdict is Truth.FALSE for c in checks):
-        verdict = Verdict.NOT_CERTIFIED
-        failed = [c.id for c in checks if c.verdict is Truth.FALSE]
-        reason = "hypotheses that fail: " + ", ".join(failed)
-    elif all(c.verdict is Truth.TRUE for c in checks):
-        missing = [n for n in CONSTANT_REFS if not (n in constants and constants[n].meaningful)]
-        if missing:
-            # every hypothesis holds, yet a constant of the conclusion (gamma, T, ...) has no
-            # finite enclosure: never certify a theorem whose numbers we cannot state
-            verdict = Verdict.INCONCLUSIVE
-            reason = ("every hypothesis holds but these constants have no finite enclosure: "
-                      + ", ".join(missing))
-        else:
-            verdict = Verdict.CERTIFIED
-            reason = f"every hypothesis of Theorem {plant.theorem} holds"
-    else:
-        verdict = Verdict.INCONCLUSIVE
-        und = [c.id for c in checks if c.verdict is Truth.UNKNOWN]
-        reason = (f"undecided at {decided_prec} bits (cap {prec_cap}): " + ", ".join(und))
+    constants = _report_constants(values, truths, exact_q, norms)
+    verdict, reason = _verdict(plant, checks, constants, decided_prec, prec_cap)
     if exp_item.verdict is Truth.FALSE:
         notes.append("M_sigma does not satisfy eq. (expABK): constants that use it are computed "
                      "from the stated value and do not instantiate the theorem")
@@ -281,9 +339,12 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     }
     sources.update({"M": "user", "Delta": "user", "D": "user",
                     "M_hat": "user" if plant.quantizer.M_hat is not None else "derived"})
+    evidence = CheckEvidence(norms["norm_A"][1], norms["norm_Acl"][1], exp_proof,
+                             _u0_evidence(plant, decided_prec))
     result = CheckResult(
         plant=plant, theorem=plant.theorem, params=params, param_sources=sources,
         constants=constants, checks=checks, verdict=verdict, reason=reason,
         precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
+        libraries=_versions(),
     )
     return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)))

@@ -2,14 +2,18 @@
 
 This is what the certificate writer (:mod:`certify.certificate`), the reports and the simulator
 read.  Everything rigorous is stored exactly (Fractions); ``mid`` floats are for display only.
+The evidence for the independent checker (:mod:`certify.evidence`) is here too, produced by the
+steps that decided each claim: the writer only formats a CheckResult, so the exit code, the
+reports and the certificate always say the same thing.
 """
 
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 
+from certify.evidence import CheckEvidence
 from certify.numeric.truth import Truth
 from certify.spec.plant import Plant
 
@@ -45,6 +49,7 @@ class Enclosure:
     upper: Fraction | None
     mid: float | None
     reason: str = ""  # non-empty iff not meaningful (then lower = upper = mid = None)
+    exact: Fraction | None = None  # the exact value, when it is a rational of the exact inputs
 
     @property
     def meaningful(self) -> bool:
@@ -80,9 +85,11 @@ class CheckResult:
     verdict: Verdict
     reason: str
     precision_bits: int
-    evidence: dict[str, object] = field(default_factory=dict)
+    evidence: CheckEvidence
     suggestions: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    #: library name -> version, recorded by the check (the certificate's "libraries")
+    libraries: tuple[tuple[str, str], ...] = ()
 
     def check(self, check_id: str) -> CheckItem:
         for c in self.checks:

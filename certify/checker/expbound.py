@@ -27,7 +27,7 @@ IMat = list[list[int]]
 Enc = tuple[IMat, int]
 
 
-def _norm(m: Mat) -> Fraction:
+def norm_bound(m: Mat) -> Fraction:
     """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf))."""
     r = max(sum(abs(x) for x in row) for row in m)
     c = max(sum(abs(x) for x in col) for col in zip(*m, strict=True))
@@ -59,7 +59,7 @@ def step(G: Mat, h: Fraction) -> Enc:
     g^(d+1)/(d+1)! / (1 - g/(d+2)) is below 2^-K (g an upper bound of |Gh|)."""
     n = len(G)
     gh = [[x * h for x in r] for r in G]
-    g = _norm(gh)
+    g = norm_bound(gh)
     if g > 1:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
     term, total = eye(n), eye(n)
@@ -78,7 +78,7 @@ def expm(G: Mat, t: Fraction) -> Enc:
     """Enclosure of e^{Gt}, t >= 0, by scaling and squaring."""
     n = len(G)
     j = 0
-    while _norm(G) * t / (1 << j) > Fraction(1, 2):
+    while norm_bound(G) * t / (1 << j) > Fraction(1, 2):
         j += 1
     e = step(G, t / (1 << j)) if t else ([[ONE * int(i == k) for k in range(n)]
                                           for i in range(n)], 0)
@@ -140,6 +140,18 @@ def _scaled(m: Mat) -> tuple[list[list[int]], int]:
     return [[int(x * d) for x in r] for r in m], d
 
 
+def jordan(G: Mat, c: Fraction | None, v: list[Fraction]) -> bool:
+    """N^2 v = 0 != N v for N = G (c None) or N = G^2 + c I (c > 0): v's minimal polynomial is
+    x^2 or (x^2 + c)^2, a double root on the imaginary axis, so |e^{Gt} v| is unbounded (S = inf,
+    proofs/exp-bound-evidence.md) and eq. (expABK) fails for every M_sigma."""
+    n = len(G)
+    if len(v) != n or (c is not None and c <= 0):
+        return False
+    N = G if c is None else lin(matmul(G, G), eye(n, c))
+    u = matmul(N, [[x] for x in v])
+    return any(r[0] for r in u) and not any(r[0] for r in matmul(N, u))
+
+
 def dissipative(G: Mat) -> bool:
     """-(G + G^T) >= 0 exactly: d/dt |e^{Gt} x|^2 = x^T (G + G^T) x <= 0 along solutions, so
     |e^{Gt}| <= 1 = |e^{G 0}| for all t >= 0 (proofs/exp-bound-evidence.md, dissipative case)."""
@@ -188,7 +200,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     Ps, dP = _scaled(Pi)
     Pis = [[x * one for x in r] for r in Ps]
     GGt = [[Gi[i][j] + Gi[j][i] for j in range(n)] for i in range(n)]
-    g = _up64(_norm(G))
+    g = _up64(norm_bound(G))
     Em, rad = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
     tk = Fraction(0)
     for h, count in segments:

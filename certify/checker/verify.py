@@ -312,6 +312,10 @@ def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any, margin: I | None) -
     def refute(bound: Fraction, strict: bool = True) -> bool:
         if lo is None:
             return False
+        if isinstance(lo, dict) and "jordan" in lo:  # S = inf exactly: false for every bound
+            jc = _get(lo, "jordan", dict, "/hints/exp_bound/lower")
+            c = None if jc.get("c") is None else num(jc["c"], "c")
+            return expbound.jordan(G, c, [num(x, "v") for x in _get(jc, "v", list, "jordan")])
         t = num(_get(lo, "t", str, "/hints/exp_bound/lower"), "t")
         v = [num(x, "v") for x in _get(lo, "v", list, "/hints/exp_bound/lower")]
         return t >= 0 and len(v) == n and expbound.refuted(G, bound, t, v, strict)

@@ -34,16 +34,18 @@ from flint import arb, arb_mat, ctx
 from numpy.typing import NDArray
 
 from certify.constants.expb_estimate import estimate_sup
-from certify.constants.expb_lyapunov import dissipative, oscillatory_bound, prove_tail
+from certify.constants.expb_lyapunov import Tail, dissipative, oscillatory_bound, prove_tail
 from certify.constants.expb_numbers import dyadic, float_matrix, frob_up, identity, short_up
 from certify.constants.expb_spectrum import classify, shifted
 from certify.constants.expb_sweep import Lower, Outcome, Sweep, lower_at, lower_of, run_sweep
+from certify.evidence import ExpBoundEvidence
 from certify.numeric.balls import ball, decimal_up
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
 from certify.spec.plant import Matrix
 
 __all__ = [
+    "EVIDENCE_FORMAT",
     "ExpSupKind",
     "ExpSup",
     "ExpBoundCheck",
@@ -51,6 +53,7 @@ __all__ = [
     "enclose_exp_sup",
     "prove_exp_bound",
     "auto_M_sigma",
+    "witness_above",
 ]
 
 FloatMat = NDArray[np.float64]
@@ -75,6 +78,11 @@ class ExpSup:
     reason: str
     witness_t: Fraction | None
     evidence: dict[str, object]
+    #: the largest proved lower bound (value, t, vector); t None: the limit Pi
+    best: Lower | None = None
+    #: the sweep's tail certificate and the time where its test passed (finite-time sweeps)
+    tail: Tail | None = None
+    horizon: Fraction | None = None
 
 
 @dataclass(frozen=True)
@@ -89,6 +97,8 @@ class ExpBoundCheck:
     evidence: dict[str, object]
     #: the enclosure of S the decision was taken from (None when none was needed)
     sup: ExpSup | None = None
+    #: the evidence in the independent checker's form (filled by exp_bound_proof)
+    proof: ExpBoundEvidence = ExpBoundEvidence()
 
 
 # ---------------------------------------------------------------- exact algebra (fmpq)
@@ -124,7 +134,7 @@ def _evidence(kind: ExpSupKind, sigma: Fraction, sw: Sweep | None, out: Outcome 
     return ev
 
 
-def _unbounded_witness(Fa: arb_mat, target: Fraction) -> Lower | None:
+def witness_above(Fa: arb_mat, target: Fraction) -> Lower | None:
     """A rational t with |e^{Ft}| > target (doubling t; S = inf was decided exactly)."""
     t = Fraction(1)
     for _ in range(64):
@@ -155,7 +165,7 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
         Fa = arb_mat(F)
         one = Lower(Fraction(1), Fraction(0), (Fraction(1),) + (Fraction(0),) * (n - 1))
         if not spec.bounded:
-            low = _unbounded_witness(Fa, Fraction(10**6)) or one
+            low = witness_above(Fa, Fraction(10**6)) or one
             return ExpSup(low.value, None, ExpSupKind.UNBOUNDED, spec.reason, low.t,
                           _evidence(ExpSupKind.UNBOUNDED, sigma, None, None, low, spec.reason))
         if dissipative(F):
@@ -180,11 +190,11 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
                     kind, why = ExpSupKind.ATTAINED, f"{spec.reason}; the Lyapunov bound is tight"
                 ev = _evidence(kind, sigma, None, None, best, why)
                 ev["oscillatory"] = osc[1]
-                return ExpSup(best.value, max(osc[0], best.value), kind, why, best.t, ev)
+                return ExpSup(best.value, max(osc[0], best.value), kind, why, best.t, ev, best)
             why = (f"not within {float(rel_tol):.0e} because " + (spec.reason if spec.oscillatory
                    else "no Lyapunov certificate for the tail was found") + "; no upper bound")
             return ExpSup(best.value, None, ExpSupKind.UNRESOLVED, why, best.t,
-                          _evidence(ExpSupKind.UNRESOLVED, sigma, None, None, best, why))
+                          _evidence(ExpSupKind.UNRESOLVED, sigma, None, None, best, why), best)
         if tail.pi_up > 0:
             lowers.append(lower_of(tail.Pi, None))
         F2a = Fa * Fa
@@ -208,7 +218,7 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
             why = (f"not within {float(rel_tol):.0e} because the sweep stopped at "
                    f"t = {float(out.samples[-1].t):.6g} after {len(out.samples)} pieces")
         return ExpSup(best.value, upper, kind, why, best.t,
-                      _evidence(kind, sigma, sw, out, best, why))
+                      _evidence(kind, sigma, sw, out, best, why), best, tail, out.samples[-1].t)
 
 
 def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
@@ -238,7 +248,7 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
             sup = enclose_exp_sup(Acl, sigma, rel_tol=rel_tol, prec=prec)
         if sup.kind is ExpSupKind.UNBOUNDED:
             with ctx.workprec(prec):
-                low = _unbounded_witness(arb_mat(shifted(Acl, sigma)), M_sigma)
+                low = witness_above(arb_mat(shifted(Acl, sigma)), M_sigma)
             if low is None:
                 return ExpBoundCheck(Truth.UNKNOWN, None, None, None,
                                      "S = inf (" + sup.reason + ") but no witness time found",

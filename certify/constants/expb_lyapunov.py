@@ -31,6 +31,9 @@ class Tail:
     pi_up: Fraction  # >= |Pi|_2
     kappa: arb  # exact point >= sqrt(c_hi / c_lo)
     evidence: dict[str, object]
+    P_q: fmpq_mat  # -(Fh^T P + P Fh) > 0, c_lo I < P < c_hi I (Fh = F - Pi)
+    c_lo: Fraction
+    c_hi: Fraction
 
 
 def prove_tail(F: fmpq_mat, Pi: fmpq_mat, infl: Fraction) -> Tail | None:
@@ -65,7 +68,7 @@ def prove_tail(F: fmpq_mat, Pi: fmpq_mat, infl: Fraction) -> Tail | None:
                 "projector_norm": str(pi_up),
                 "P": mat_str(Pq), "c_lo": str(c_lo), "c_hi": str(c_hi),
             }
-            return Tail(Pi_a, Pi, pi_up, kappa, ev_tail)
+            return Tail(Pi_a, Pi, pi_up, kappa, ev_tail, Pq, c_lo, c_hi)
     return None
 
 

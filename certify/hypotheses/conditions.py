@@ -1,4 +1,5 @@
-"""The ball-arithmetic hypotheses of Theorems 1 and 2, and which constants they make meaningful.
+"""The ball-arithmetic hypotheses of Theorems 1 and 2 (which constants they make meaningful is
+recorded with each constant in :mod:`certify.constants.registry`).
 
 Each hypothesis ``left < right`` is decided as upper(left) < lower(right) (TRUE), or
 lower(left) >= upper(right) (FALSE), else UNKNOWN; the margin recorded is an enclosure of
@@ -19,7 +20,7 @@ from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants
 from certify.result import Basis, CheckItem
 
-__all__ = ["BallDecisions", "decide_ball_conditions", "meaningless_reasons", "margin_of"]
+__all__ = ["BallDecisions", "decide_ball_conditions", "margin_of"]
 
 _ONE = arb(1)
 
@@ -91,44 +92,3 @@ def decide_ball_conditions(v: Mapping[str, arb], pair: PairConstants,
         items["delta_over_M"] = _skipped("delta_over_M", ref_dm, why)
         items["Omega_lt_1"] = _skipped("Omega_lt_1", "eq. (Omega)", why)
     return BallDecisions(items, mmbar)
-
-
-#: constant -> hypotheses (check ids, or the internal "mmbar") its definition needs
-_NEEDS: dict[str, tuple[str, ...]] = {
-    "varphi1": ("phi_lt_1",),
-    "C0": ("phi_lt_1", "varphi1_lt_1"),
-    "C1": ("phi_lt_1", "varphi1_lt_1"),
-    "M0": ("phi_lt_1", "varphi1_lt_1"),
-    "Mbar": ("phi_lt_1", "varphi1_lt_1"),
-    "Omega": ("phi_lt_1", "varphi1_lt_1"),
-    "threshold": ("phi_lt_1", "varphi1_lt_1"),
-    "T": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_K_positive"),
-    "rate": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_K_positive"),
-    "p": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "norm_K_positive"),
-    "Mbar2": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_K_positive"),
-    "Mbar3": ("phi_lt_1", "varphi1_lt_1", "mmbar"),
-    "gamma": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
-              "norm_K_positive"),
-    "t0_bound": ("phi_lt_1", "varphi1_lt_1", "norm_A_positive", "mmbar", "norm_K_positive"),
-    "bound_paper_t0": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
-                       "norm_K_positive"),
-    "bound_coefficient": ("phi_lt_1", "varphi1_lt_1", "Omega_lt_1", "norm_A_positive", "mmbar",
-                          "norm_K_positive"),
-}
-
-_WHY = {
-    "phi_lt_1": "phi < 1 is not proved",
-    "varphi1_lt_1": "varphi1 < 1 is not proved",
-    "Omega_lt_1": "Omega < 1 is not proved (no zoom-in contraction)",
-    "norm_A_positive": "|A| = 0 (Lemma 1's t0 bound divides by |A|)",
-    "norm_K_positive": "K = 0 (M3 = 0, Omega = 0: T is infinite)",
-    "mmbar": "M Mbar - 2 Delta_P > 0 is not proved",
-}
-
-
-def meaningless_reasons(name: str, truths: Mapping[str, Truth]) -> str:
-    """Empty when ``name`` is meaningful given the decided hypotheses, else the reason."""
-    for need in _NEEDS.get(name, ()):
-        if truths.get(need, Truth.UNKNOWN) is not Truth.TRUE:
-            return _WHY[need]
-    return ""

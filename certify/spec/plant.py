@@ -147,6 +147,7 @@ class Plant:
     source: str  # file name as given (for messages)
     sha256: str  # of the file's bytes
     document: object = field(compare=False, repr=False)  # the parsed JSON, for the certificate
+    text: str = field(default="", compare=False, repr=False)  # the file's text (read once)
 
     @property
     def n(self) -> int:

@@ -290,6 +290,7 @@ def parse_plant_bytes(data: bytes, source: str) -> Plant:
         name=name, A=A, B=B, K=K, D=D, quantizer=quant, design=design,
         initial=Initial(X0, u0), simulation=sim, source=source,
         sha256=hashlib.sha256(data).hexdigest(), document=doc,
+        text=data.decode("utf-8", errors="replace"),
     )
 
 

@@ -1,0 +1,191 @@
+"""Eq. (expABK) evidence in the independent checker's form, produced by the deciding step.
+
+:func:`certify.constants.exp_bound.prove_exp_bound` decides with its own sweep
+(proofs/exp-bound-evidence.md); this module turns that decision into what
+:mod:`certify.checker.expbound` re-checks, and runs the checker's own test on it before the
+decision may stand.  Nothing here can make a claim true: a proposal that the checker's test
+rejects is dropped, and the caller then leaves the hypothesis undecided.
+
+* S <= bound: a partition of [0, T] for the checker's second-order Taylor test plus the sweep's
+  Lyapunov tail (sized in floats, then proved by ``expbound.proved``), one Lyapunov matrix for
+  all t (imaginary-axis spectra), or the exact dissipative test.
+* S >= value: a rational time t and vector v (``expbound.refuted``).
+* S = inf exactly: a Jordan chain p(G)^2 v = 0 != p(G) v at a simple imaginary-axis root pair.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+from flint import fmpq, fmpq_mat, fmpq_poly
+
+from certify.checker import expbound
+from certify.checker.exact import Mat
+from certify.constants.expb_lyapunov import Tail
+from certify.constants.expb_numbers import frac
+from certify.constants.expb_spectrum import nullspace
+from certify.evidence import JordanChain, LyapunovProof, PartitionProof, Witness
+from certify.numeric.float_expm import estimate_expm
+
+__all__ = ["MAX_PIECES", "rational_matrix", "jordan_chain", "witness", "partition_proof",
+           "lyapunov_proof"]
+
+#: most pieces of a partition the generator sizes (the checker accepts up to 10^6 per segment)
+MAX_PIECES = 60000
+
+
+def rational_matrix(F: fmpq_mat) -> Mat:
+    return [[frac(F[i, j]) for j in range(F.ncols())] for i in range(F.nrows())]
+
+
+def _tuple(m: Mat) -> tuple[tuple[Fraction, ...], ...]:
+    return tuple(tuple(r) for r in m)
+
+
+def _chain(N: fmpq_mat) -> tuple[Fraction, ...] | None:
+    """An integer v with N^2 v = 0 and N v != 0, or None."""
+    n = N.nrows()
+    for b in nullspace(N * N):
+        col = fmpq_mat(n, 1, b)
+        if (N * col).entries() != [0] * n:
+            den = 1
+            for x in b:
+                den = den * int(x.q) // math.gcd(den, int(x.q))
+            return tuple(Fraction(int(x.p) * den // int(x.q)) for x in b)
+    return None
+
+
+def jordan_chain(F: fmpq_mat) -> JordanChain | None:
+    """A Jordan chain of length 2 at 0 or at a root pair +-i sqrt(c), c > 0 rational."""
+    m = F.minpoly()
+    n = F.nrows()
+    ident = fmpq_mat(n, n, [int(i == j) for i in range(n) for j in range(n)])
+    for f, e in m.factor()[1]:
+        p = fmpq_poly(f)
+        c = [frac(x) for x in p.coeffs()]  # lowest degree first
+        if e < 2:
+            continue
+        if len(c) == 2 and c[0] == 0:
+            v = _chain(F)
+            if v is not None:
+                return JordanChain(None, v)
+        if len(c) == 3 and c[1] == 0 and c[0] * c[2] > 0:
+            q = c[0] / c[2]
+            v = _chain(F * F + ident * fmpq(q.numerator, q.denominator))
+            if v is not None:
+                return JordanChain(q, v)
+    return None
+
+
+def witness(G: Mat, t: Fraction, v: tuple[Fraction, ...], value: Fraction) -> Witness | None:
+    """|e^{Gt} v| >= w |v| for the largest w in value (1 - 10^-k) the checker's test proves."""
+    if not any(v) or value <= 0:
+        return None
+    for rel in (Fraction(0), Fraction(1, 10**15), Fraction(1, 10**12), Fraction(1, 10**9),
+                Fraction(1, 10**6), Fraction(1, 10**3)):
+        w = value * (1 - rel)
+        if expbound.refuted(G, w, t, list(v), strict=False):
+            return Witness(t, v, w)
+    return None
+
+
+def _fnorm(m: np.ndarray) -> float:
+    """Float value of the checker's 2-norm bound min(Frobenius, sqrt(|m|_1 |m|_inf))."""
+    hold = math.sqrt(np.abs(m).sum(axis=1).max() * np.abs(m).sum(axis=0).max())
+    return min(float(np.linalg.norm(m)), hold)
+
+
+def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
+            budget: int) -> list[int] | None:
+    """Float sizing of the checker's test (expbound.proved): the step exponents j (h = 2^-j)
+    up to the first tail test that passes, or None when ``budget`` pieces do not reach it."""
+    n = len(G)
+    Gf = np.array([[float(x) for x in r] for r in G])
+    Pif = np.array([[float(x) for x in r] for r in proof.Pi])
+    Mf = float(M)
+    g = float(expbound.norm_bound(G)) * (1 + 1e-12)
+    kappa = math.sqrt(float(proof.c_hi / proof.c_lo)) * (1 + 1e-12)
+    pin, GG, E = float(proof.pi_norm), Gf + Gf.T, np.eye(n)
+    jmin = max(0, math.ceil(math.log2(g * 1.001))) if g > 0 else 0
+    j, hs = jmin, list[int]()
+    cache: dict[int, np.ndarray] = {}
+    for _ in range(budget):
+        if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf:
+            return hs
+        j = max(j - 1, jmin)
+        while True:
+            h = 2.0**-j
+            r = h * h / 2 * g * g * math.exp(g * h) * _fnorm(E) * (1 + 1e-9)
+            s0 = (Mf - r) ** 2 - h * h * np.linalg.norm(Gf @ E) ** 2
+            ete = E.T @ E
+            lam = max(np.linalg.eigvalsh(ete)[-1], np.linalg.eigvalsh(ete + h * E.T @ GG @ E)[-1])
+            if s0 - lam > safety * Mf * Mf:
+                break
+            j += 1
+            if j >= 40:
+                return None
+        if j not in cache:
+            cache[j] = estimate_expm(Gf * 2.0**-j)
+        E = E @ cache[j]
+        hs.append(j)
+    return None
+
+
+def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
+    segs: list[list[int]] = []
+    for j in hs:
+        if segs and segs[-1][0] == j:
+            segs[-1][1] += 1
+        else:
+            segs.append([j, 1])
+    return tuple((Fraction(1, 1 << j), c) for j, c in segs)
+
+
+def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> float:
+    """Float estimate of the pieces the checker's test needs: h ~ sqrt(2 (M - S) / (g^2 M))."""
+    gap = float(M - S_upper)
+    if gap <= 0:
+        return math.inf
+    g = float(expbound.norm_bound(G))
+    if g == 0:
+        return 1.0
+    return horizon / math.sqrt(2 * gap / (g * g * math.e * float(M)))
+
+
+def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_upper: Fraction,
+                    horizon: float) -> PartitionProof | None:
+    """A partition proof of S <= M accepted by the checker's test, or None.
+
+    ``S_upper`` is the sweep's proved bound of S and ``horizon`` where its tail test passed:
+    they estimate the cost first, so that a hopeless M (within ~1e-9 of S) fails fast.
+    """
+    G = rational_matrix(F)
+    if _pieces_needed(G, M, S_upper, max(horizon, 1.0)) > MAX_PIECES:
+        return None
+    base = PartitionProof(_tuple(rational_matrix(tail.Pi_q)), tail.pi_up,
+                          _tuple(rational_matrix(tail.P_q)), tail.c_lo, tail.c_hi, ())
+    for safety in (1e-9, 1e-6):
+        hs = _sizing(G, M, base, safety, MAX_PIECES)
+        if hs is None:
+            continue
+        proof = PartitionProof(base.Pi, base.pi_norm, base.P, base.c_lo, base.c_hi,
+                               _segments(hs))
+        if expbound.proved(G, M, _as_checker(proof)):
+            return proof
+    return None
+
+
+def _as_checker(p: PartitionProof) -> dict[str, object]:
+    return {"Pi": [list(r) for r in p.Pi], "P": [list(r) for r in p.P], "pi_norm": p.pi_norm,
+            "c_lo": p.c_lo, "c_hi": p.c_hi, "segments": list(p.segments)}
+
+
+def lyapunov_proof(F: fmpq_mat, osc: dict[str, object]) -> tuple[LyapunovProof, Fraction] | None:
+    """The sweep's one-P bound for all t (imaginary-axis spectra) as the checker's evidence."""
+    P = tuple(tuple(Fraction(str(x)) for x in r) for r in osc["P"])  # type: ignore[attr-defined]
+    c_lo, c_hi, bound = (Fraction(str(osc[k])) for k in ("c_lo", "c_hi", "bound"))
+    if not expbound.lyapunov(rational_matrix(F), [list(r) for r in P], c_lo, c_hi, bound):
+        return None
+    return LyapunovProof(P, c_lo, c_hi), bound
