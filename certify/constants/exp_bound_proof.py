@@ -20,10 +20,12 @@ from certify.constants.exp_bound import (
     EVIDENCE_FORMAT,
     ExpBoundCheck,
     ExpSup,
+    enclose_exp_sup,
     prove_exp_bound,
     witness_above,
 )
 from certify.constants.expb_checkable import (
+    MAX_PIECES,
     jordan_chain,
     lyapunov_proof,
     partition_proof,
@@ -34,11 +36,14 @@ from certify.constants.expb_numbers import short_up
 from certify.constants.expb_spectrum import classify, shifted
 from certify.constants.expb_sweep import lower_at
 from certify.evidence import DissipativeProof, ExpBoundEvidence, ExpUpper, Witness
-from certify.numeric.balls import ball, decimal_up
+from certify.numeric.balls import ball, decimal_up, round_decimal
 from certify.numeric.truth import Truth
 from certify.spec.plant import Matrix
 
 __all__ = ["decide_exp_bound"]
+
+#: pieces spent on the margin of a refuted bound (only says by how much it fails)
+_FALSE_BUDGET = 4000
 
 
 def _e1(n: int) -> tuple[Fraction, ...]:
@@ -73,7 +78,9 @@ def _near_sup(F: fmpq_mat, G: Mat, sup: ExpSup, prec: int) -> Witness:
     return Witness(Fraction(0), _e1(n), Fraction(1))  # |e^{G 0} e1| = 1: exact
 
 
-def _upper(F: fmpq_mat, sup: ExpSup, M: Fraction) -> tuple[ExpUpper, Fraction] | None:
+def _upper(F: fmpq_mat, sup: ExpSup, targets: list[Fraction],
+           budget: int = MAX_PIECES) -> tuple[ExpUpper, Fraction] | None:
+    """A checked proof of S <= the first target it reaches (the sweep's own certificates)."""
     if sup.evidence.get("dissipative"):
         return DissipativeProof(), Fraction(1)
     osc = sup.evidence.get("oscillatory")
@@ -81,22 +88,37 @@ def _upper(F: fmpq_mat, sup: ExpSup, M: Fraction) -> tuple[ExpUpper, Fraction] |
         return lyapunov_proof(F, osc)
     if sup.tail is None or sup.horizon is None:
         return None
-    U = sup.upper if sup.upper is not None else M
-    targets = [M]
-    if U * (1 + Fraction(1, 10**6)) < M:  # half the margin first: short proofs, a fair margin
-        targets.insert(0, Fraction(decimal_up((U + M) / 2, 8)))
     for target in targets:
-        proof = partition_proof(F, sup.tail, target, sup.lower, float(sup.horizon))
+        proof = partition_proof(F, sup.tail, target, sup.lower, float(sup.horizon), budget)
         if proof is not None:
             return proof, target
     return None
+
+
+def _digit_bounds(M: Fraction, U: Fraction) -> list[Fraction]:
+    """Bounds b >= U to prove, tightest first, so that the certificate's margin [M - b, M - w]
+    (w ~ S) is written with its lower end exactly M - b: b = M - x with x the value of M - U
+    rounded down at its leading digit.  Then M - b and M - w agree at that digit, and raising
+    the written lower end by one unit claims S below the witness w, which no evidence can prove
+    (the corruption tests rely on this)."""
+    if M == U:
+        return [M]
+    neg, n, e = round_decimal(M - U, 1, False)
+    unit = Fraction(10) ** e
+    x = (-n if neg else n) * unit
+    out = []
+    if (M - U) - x >= abs(M - U) / 1000:  # else b - U is too small to prove cheaply
+        out.append(M - x)
+    out.append(M - x + unit)  # one digit looser (its written margin may be a digit looser too)
+    return out
 
 
 def _true(chk: ExpBoundCheck, F: fmpq_mat, M: Fraction, prec: int) -> ExpBoundCheck:
     sup = chk.sup
     if sup is None:
         return _undecided(chk, "no enclosure of the supremum to build evidence from")
-    up = _upper(F, sup, M)
+    up = _upper(F, sup, [b for b in _digit_bounds(M, sup.upper if sup.upper is not None
+                                                    else M) if b <= M] or [M])
     if up is None:
         room = short_up(ball(sup.upper if sup.upper is not None else M) * (1 + ball(
             Fraction(1, 10**4))))
@@ -132,8 +154,16 @@ def _false(chk: ExpBoundCheck, Acl: Matrix, sigma: Fraction, M: Fraction,
     if found is None or found.value <= M:
         return _undecided(chk, "refuted by the sweep, but no witness the independent checker "
                                "accepts was found")
-    return dataclasses.replace(chk, margin_lower=None, margin_upper=None,
-                               witness_t=found.t, proof=ExpBoundEvidence(lower=found))
+    # by how much: a proof of S <= b slightly above the sweep's bound U, when it is cheap
+    if sup is None:
+        sup = enclose_exp_sup(Acl, sigma, prec=prec)
+    up = None
+    if sup.upper is not None:
+        up = _upper(F, sup, _digit_bounds(M, sup.upper), budget=_FALSE_BUDGET)
+    ev = ExpBoundEvidence(lower=found) if up is None else ExpBoundEvidence(up[0], up[1], found)
+    margin = ev.margin(M) or (None, None)
+    return dataclasses.replace(chk, margin_lower=margin[0], margin_upper=margin[1],
+                               witness_t=found.t, proof=ev, sup=sup)
 
 
 def decide_exp_bound(Acl: Matrix, sigma: Fraction, M: Fraction, *, prec: int = 128,

@@ -155,19 +155,19 @@ def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> fl
 
 
 def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_upper: Fraction,
-                    horizon: float) -> PartitionProof | None:
+                    horizon: float, budget: int = MAX_PIECES) -> PartitionProof | None:
     """A partition proof of S <= M accepted by the checker's test, or None.
 
     ``S_upper`` is the sweep's proved bound of S and ``horizon`` where its tail test passed:
     they estimate the cost first, so that a hopeless M (within ~1e-9 of S) fails fast.
     """
     G = rational_matrix(F)
-    if _pieces_needed(G, M, S_upper, max(horizon, 1.0)) > MAX_PIECES:
+    if _pieces_needed(G, M, S_upper, max(horizon, 1.0)) > 10 * budget:
         return None
     base = PartitionProof(_tuple(rational_matrix(tail.Pi_q)), tail.pi_up,
                           _tuple(rational_matrix(tail.P_q)), tail.c_lo, tail.c_hi, ())
     for safety in (1e-9, 1e-6):
-        hs = _sizing(G, M, base, safety, MAX_PIECES)
+        hs = _sizing(G, M, base, safety, budget)
         if hs is None:
             continue
         proof = PartitionProof(base.Pi, base.pi_norm, base.P, base.c_lo, base.c_hi,

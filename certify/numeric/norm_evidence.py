@@ -13,8 +13,9 @@ from fractions import Fraction
 
 from flint import arb, arb_mat, ctx, fmpq_mat
 
+from certify.checker.rational import isqrt_iv, iv
 from certify.evidence import NormEvidence
-from certify.numeric.balls import ball, lower_q, upper_q
+from certify.numeric.balls import lower_q, upper_q
 from certify.numeric.exact import qmat
 from certify.numeric.norms import enclose_with_vector
 from certify.numeric.psd import prove_pd, psd_exact
@@ -88,12 +89,9 @@ def prove_norm2(A: Matrix) -> tuple[Fraction, NormEvidence]:
     while not _upper_proved(Mq, c):  # hi is an upper bound of |A|; rounding can only be the cause
         c += c / (1 << 200)
     v = _vector(q, Mq, c) if q is not None else (Fraction(1),) + (Fraction(0),) * (n - 1)
-    with ctx.workprec(2 * EVIDENCE_PREC):
-        mv = arb_mat(Mq) * arb_mat(len(v), 1, [ball(x) for x in v])
-        num = arb(0)
-        for i in range(mv.nrows()):
-            num += mv[i, 0] * mv[i, 0]
-        low = (num / ball(sum((x * x for x in v), Fraction(0)))).nonnegative_part().sqrt()
-        # the checker rounds its square root down to ~330 bits: stay below that
-        lower = lower_q(low) * (1 - Fraction(1, 1 << 300))
+    mv = Mq * qmat(tuple((x,) for x in v))
+    f2 = sum((Fraction(int(mv[i, 0].p), int(mv[i, 0].q)) ** 2 for i in range(mv.nrows())),
+             Fraction(0))
+    # the lower end exactly as the checker derives it from v (its own square root, rounded down)
+    lower = isqrt_iv(iv(f2 / sum((x * x for x in v), Fraction(0))))[0]
     return min(lower, c), NormEvidence(c, v)

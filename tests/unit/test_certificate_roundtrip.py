@@ -259,24 +259,19 @@ def test_lyapunov_evidence() -> None:
         assert _mutate("n2_oscillatory", f) == ("rejected", "checks/exp_bound/margin"), f
 
 
-def test_a_proof_the_evidence_cannot_carry_is_claimed_as_unknown(
+def test_a_proof_the_evidence_cannot_carry_is_undecided_everywhere(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    # check proves exp_bound with its own sweep; when the certificate's evidence cannot reach
-    # M_sigma (a hint search that finds no partition), the certificate claims less, and verifies
-    from certify.certificate import writer
+    # the sweep proves exp_bound; when no evidence the checker accepts reaches M_sigma (here: no
+    # partition is found), the check itself leaves it undecided: one verdict, and it verifies
+    from certify.constants import exp_bound_proof
 
-    real = writer.exp_bound_hint
-
-    def no_upper(*args: Any, **kw: Any) -> Any:
-        ev, _ = real(*args, **kw)
-        return {**ev, "upper": None}, None
-
-    monkeypatch.setattr(writer, "exp_bound_hint", no_upper)
+    monkeypatch.setattr(exp_bound_proof, "partition_proof", lambda *a, **k: None)
     result = run_check(parse_plant_bytes(GENERATED["n3_state"], "<n3_state>"))
-    assert result.verdict.value == "certified"
+    exp = result.check("exp_bound")
+    assert exp.verdict.value == "unknown" and "independent checker" in exp.detail
+    assert result.verdict.value == "inconclusive" and result.verdict.exit_code == 3
     cert = json.loads(to_json(result))
-    exp = next(c for c in cert["checks"] if c["id"] == "exp_bound")
-    assert exp["verdict"] == "unknown" and "cannot carry" in exp["detail"]
+    assert next(c for c in cert["checks"] if c["id"] == "exp_bound")["verdict"] == "unknown"
     assert cert["verdict"] == "inconclusive"
     assert _status(json.dumps(cert)) == ("accepted", "")
 

@@ -76,13 +76,20 @@ def test_long_partition_of_a_non_normal_slow_loop() -> None:
     # G = A + BK + sigma I of the n2_slow_mode plant: eigenvalues -1/40 and -21/40, |e^{Gh}| > 1
     # on every step, so 500 multiplied step enclosures grew the radius past M (the re-anchoring
     # on e^{G t_k} keeps it near 2^-64); the partition is the generator's, here for M = 27/10
-    from certify.certificate import hints
+    from certify.constants.exp_bound import enclose_exp_sup
+    from certify.constants.expb_checkable import partition_proof
+    from certify.constants.expb_spectrum import shifted
 
     G = [[F(19, 40), F(1)], [F(-1, 2), F(-41, 40)]]
-    parts = hints._tail_parts(G, hints._projector(G))
-    assert parts is not None
-    segs, reached = hints._partition(G, F(27, 10), parts, 1e-9)
-    assert reached
+    Gm = tuple(tuple(r) for r in G)
+    sup = enclose_exp_sup(Gm, F(0))
+    assert sup.tail is not None and sup.horizon is not None
+    proof = partition_proof(shifted(Gm, F(0)), sup.tail, F(27, 10), sup.lower,
+                            float(sup.horizon))
+    assert proof is not None
+    segs = list(proof.segments)
     assert sum(float(h) * c for h, c in segs) > 100  # the slow mode needs t > 100
+    parts = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
+             "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi}
     assert proved(G, F(27, 10), {**parts, "segments": segs})
     assert not proved(G, F(26, 10), {**parts, "segments": segs})  # S = 2.6008...
