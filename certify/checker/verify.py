@@ -150,7 +150,7 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
                theorem: int, u0_hint: Any = None) -> dict[str, I | None]:
     """Every constant of the theorem, eqs. (M1)-(T), (M0), (phi and psy), gamma, t0, ..."""
     out: dict[str, I | None] = {}
-    one, two, zero = I(1), I(2), I(0)
+    one, two = I(1), I(2)
 
     def put(name: str, f: Callable[[], I]) -> None:
         try:
@@ -213,12 +213,22 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
             g("M2") * M / (g("Omega") * g("M3")) * e2 * mu0, g("M1")))
         put("Mbar3", lambda: g("M3") / (mu0 * M * g("Mbar")))
     put("gamma", lambda: g("Mbar2") * bmax(g("Mbar3"), one) * exp(g("expo") * log(g("Mbar3"))))
-    put("t0_bound", lambda: bmax(zero, log(g("Mbar3") * g("norm_initial")) / nA))
-    put("bound_paper_t0", lambda: g("gamma") * exp(g("p") * log(g("norm_initial"))))
+    # t0 = max(0, ln(Mbar3 N0)/|A|) = ln(E)/|A| with E = max(1, Mbar3 N0): finite at N0 = 0
     put("E", lambda: bmax(one, g("Mbar3") * g("norm_initial")))
+    put("t0_bound", lambda: log(g("E")) / nA)
+    put("bound_paper_t0", lambda: g("gamma") * _pow(g("norm_initial"), g("p")))
     put("bound_coefficient", lambda: g("Mbar2") * bmax(g("E"), g("norm_initial"))
         * exp(g("expo") * log(g("E"))))
     return out
+
+
+def _pow(x: I, p: I) -> I:
+    """x^p for x >= 0 and p > 0 (0^p = 0, so N0 = 0 gives the bound 0)."""
+    if x.v[0] > 0:
+        return exp(p * log(x))
+    if p.v[0] <= 0 or x.v[0] < 0:
+        raise ValueError("x^p needs x >= 0 and p > 0")
+    return I(0) if x.v[1] == 0 else I(0, exp(p * log(I(x.v[1]))).v[1])
 
 
 def _u0_sup(u0: Any, hint: Any, D: I) -> I:

@@ -9,14 +9,24 @@ import numpy as np
 from certify.constants.expb_numbers import FloatMat
 from certify.numeric.float_expm import estimate_expm
 
-__all__ = ["estimate_sup"]
+__all__ = ["estimate_sup", "estimate_norm2"]
+
+
+def estimate_norm2(G: FloatMat) -> float:
+    """Float 2-norm (largest singular value); closed form for 2 x 2 (steering only)."""
+    if G.shape == (2, 2):
+        f2 = float(np.sum(G * G))
+        det = float(G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])
+        disc = max(f2 * f2 - 4 * det * det, 0.0)
+        return math.sqrt(max((f2 + math.sqrt(disc)) / 2, 0.0))
+    return estimate_norm2(G)
 
 
 def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     """(estimated S, estimated argmax t; inf when the limit dominates) by stepping + refinement."""
     n = Ff.shape[0]
     ev = np.linalg.eigvals(Ff)
-    nu = max(float(np.linalg.norm(Ff, 2)), 1e-300)
+    nu = max(estimate_norm2(Ff), 1e-300)
     if float(np.max(ev.real)) > 1e-9 * max(1.0, nu):
         return math.inf, math.inf
     if float(np.max(np.linalg.eigvalsh((Ff + Ff.T) / 2))) <= 0.0:
@@ -31,7 +41,7 @@ def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     prev = G
     for k in range(1, 2001):
         G = E @ G
-        v = float(np.linalg.norm(G, 2))
+        v = estimate_norm2(G)
         if not math.isfinite(v) or v > 1e12:
             return math.inf, math.inf
         if v > best:
@@ -42,11 +52,11 @@ def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
             break
         prev = G
     if tbest >= (k - 1) * h:  # still increasing at the end: the limit dominates
-        return max(best, float(np.linalg.norm(G, 2))), math.inf
+        return max(best, estimate_norm2(G)), math.inf
     lo, hi = max(0.0, tbest - h), tbest + h
 
     def f(t: float) -> float:
-        return float(np.linalg.norm(estimate_expm(Ff * t), 2))
+        return estimate_norm2(estimate_expm(Ff * t))
 
     g = (math.sqrt(5) - 1) / 2
     a, b = hi - g * (hi - lo), lo + g * (hi - lo)
