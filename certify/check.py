@@ -268,8 +268,9 @@ def _verdict(plant: Plant, checks: tuple[CheckItem, ...], constants: dict[str, E
                                           "finite enclosure: " + ", ".join(missing))
         return Verdict.CERTIFIED, f"every hypothesis of Theorem {plant.theorem} holds"
     und = [c.id for c in checks if c.verdict is Truth.UNKNOWN]
-    return Verdict.INCONCLUSIVE, f"undecided at {decided_prec} bits (cap {prec_cap}): " + \
-        ", ".join(und)
+    why = "; exp_bound: see its detail" if "exp_bound" in und else ""
+    return Verdict.INCONCLUSIVE, (f"undecided at {decided_prec} bits (cap {prec_cap}): "
+                                  + ", ".join(und) + why)
 
 
 def _report_constants(values: dict[str, arb], truths: dict[str, Truth],
