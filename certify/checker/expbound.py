@@ -89,6 +89,8 @@ def expm(G: Mat, t: Fraction) -> Enc:
 
 def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = True) -> bool:
     """True when |e^{Gt} v| > M |v| (strict) or >= M |v| is proved."""
+    if M <= 0:  # e^{Gt} is invertible: |e^{Gt} v| > 0 >= M |v| for every v != 0
+        return any(v)
     Em, rad = expm(G, t)
     ev = fro2(matmul([[Fraction(x) for x in r] for r in Em], [[x] for x in v])) / (ONE * ONE)
     nv2 = sum((x * x for x in v), Fraction(0))

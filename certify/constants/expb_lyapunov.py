@@ -3,6 +3,7 @@ one-P bound for semisimple imaginary-axis spectra, and the dissipative case."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -42,7 +43,9 @@ def prove_tail(F: fmpq_mat, Pi: fmpq_mat, infl: Fraction) -> Tail | None:
     Fh = F - Pi
     Fhf = float_matrix(Fh)
     try:
-        Pf = scipy.linalg.solve_continuous_lyapunov(Fhf.T, -np.eye(n))
+        with warnings.catch_warnings():  # a float guess only: the ball Cholesky below decides
+            warnings.simplefilter("ignore", RuntimeWarning)
+            Pf = scipy.linalg.solve_continuous_lyapunov(Fhf.T, -np.eye(n))
     except (np.linalg.LinAlgError, ValueError):
         return None
     Pf = (Pf + Pf.T) / 2

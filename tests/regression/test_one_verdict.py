@@ -165,3 +165,14 @@ def test_cli_out_directory_agrees_with_stdout(fmt: str, tmp_path: Path,
     for name in ("report.txt", "report.md"):
         found = _VERDICT.findall((tmp_path / "d" / name).read_text())
         assert [x.lower() for x in found] == ["inconclusive"]
+
+
+def test_sigma_just_below_the_decay_rate_is_not_called_unbounded() -> None:
+    # A + BK has eigenvalues -1, -2; sigma = 1 - 1e-30 leaves A + BK + sigma I Hurwitz with
+    # S <= sqrt(2) (its sup is approached as t -> oo): whatever the sweep proves, the detail must
+    # not claim that no finite M_sigma exists
+    result = _check(_plant(design__sigma="0.999999999999999999999999999999"))
+    exp = result.check("exp_bound")
+    assert "no finite M_sigma" not in exp.detail
+    assert exp.verdict.value in ("true", "unknown")
+    assert_one_verdict(result)

@@ -15,9 +15,9 @@ ALLOWED = {"__future__", "fractions", "json", "hashlib", "math", "re", "dataclas
 #: issue 4 aims at ~600 lines; the checker is ~730 lines of code for the theorem (the exp_bound
 #: evidence check is the bulk) plus ~215 that re-derive sup |u0| when u0 is an expression (its
 #: own parser and interval sin/cos/tan, u0expr.py); these bounds keep it reviewable in a sitting
-#: (+15 for the exact refutation by a Jordan chain, expbound.jordan)
-MAX_CODE_LINES = 975
-MAX_LINES = 1300
+#: (+20: the exact refutation by a Jordan chain, expbound.jordan; x^p at x = 0 for N0 = 0)
+MAX_CODE_LINES = 980
+MAX_LINES = 1320  # +20 with the code lines above
 
 
 def _code_lines(path: Path) -> int:

@@ -136,3 +136,53 @@ def _rational_matrices(draw: st.DrawFn) -> Matrix:
 @given(_rational_matrices())
 def test_random_rational_matrices(M: Matrix) -> None:
     assert_tight_enclosure(M)
+
+
+# ------------------------------------------------------------------ tightening with precision
+
+
+def _mp_norm(M: Matrix, dps: int) -> mpmath.mpf:
+    with mpmath.workdps(dps):
+        mm = mpmath.matrix([[mpmath.mpf(x.numerator) / x.denominator for x in row] for row in M])
+        s = mpmath.svd_r(mm, compute_uv=False)
+        return max(s[i] for i in range(len(s)))
+
+
+@pytest.mark.parametrize("prec", [512, 1024, 4096])
+def test_enclosure_tightens_with_precision(prec: int) -> None:
+    # Ogita-Aishima refinement squares the error per step: the step count grows with the
+    # precision, so the relative width stays ~2^-prec (it once stopped near 1e-130 from 512 bits)
+    rnd = random.Random(7)
+    M = tuple(tuple(Fraction(rnd.randint(-9, 9), rnd.randint(1, 7)) for _ in range(5))
+              for _ in range(5))
+    with ctx.workprec(prec):
+        b = enclose_norm2(arb_mat_q(M))
+        lo, hi = lower_q(b), upper_q(b)
+    assert 0 < lo <= hi
+    # 16 bits of slack for the Gershgorin radius and the outward rounding
+    assert (hi - lo) / hi < Fraction(1, 2 ** (prec - 16))
+    dps = prec * 3 // 10 + 40  # > prec bits of reference
+    with mpmath.workdps(dps):
+        ref = _mp_norm(M, dps)
+        # the reference is good to ~dps digits: compare with 10^-(dps - 10) relative slack
+        slack = ref * mpmath.mpf(10) ** (-(dps - 10))
+        lo_mp = mpmath.mpf(lo.numerator) / lo.denominator
+        hi_mp = mpmath.mpf(hi.numerator) / hi.denominator
+        assert lo_mp <= ref + slack and ref - slack <= hi_mp
+
+
+def test_margin_of_1e_200_is_decided_at_4096_bits() -> None:
+    from certify.numeric.balls import lt
+    from certify.numeric.truth import Truth
+
+    M = ((Fraction(-1), Fraction(1)), (Fraction(0), Fraction(1)))  # |M| = golden ratio
+    with mpmath.workdps(400):
+        phi = (1 + mpmath.sqrt(5)) / 2
+        above = Fraction(mpmath.nstr(phi + mpmath.mpf(10) ** -200, 390, min_fixed=-mpmath.inf,
+                                     max_fixed=mpmath.inf))
+    with ctx.workprec(4096):
+        b = enclose_norm2(arb_mat_q(M))
+        assert lt(b, arb(above.numerator) / above.denominator) is Truth.TRUE
+    with ctx.workprec(512):  # 2^-512 ~ 1e-154 relative cannot resolve 1e-200: undecided
+        b = enclose_norm2(arb_mat_q(M))
+        assert lt(b, arb(above.numerator) / above.denominator) is Truth.UNKNOWN
