@@ -5,7 +5,11 @@ For the paper example and random stabilized plants with n = 2, 8, 32:
 - the rigorous constants (``run_check`` in-process, including the certified M_sigma),
 - a float-only computation of the same constants (numpy/scipy, same formulas in the float
   context, float estimate of M_sigma), and the ratio rigorous / float.
-Targets (issue 2): paper example under 1 s whole process; n = 32 under 10 s.
+Targets: paper example under 1 s whole process; n = 32 under 10 s (under 2 s on an idle
+machine since the evidence is produced by the check); in-process ``run_check`` + certificate on
+examples/paper_theorem1_holds.json under 50 ms; whole processes as ratios against
+``python -c "import numpy, flint"`` timed in the same run (``certify --help`` <= 0.5x,
+``certify check ... --format json`` <= 1.5x).
 
 Usage: .venv/bin/python bench/check.py [--repeat R]
 """
@@ -79,13 +83,51 @@ def float_constants(plant) -> float:
     return time.perf_counter() - t
 
 
-def whole_process(path: str) -> float:
-    exe = os.path.join(ROOT, ".venv", "bin", "certify")
-    cmd = [exe] if os.path.exists(exe) else [sys.executable, "-m", "certify.cli.main"]
+def _timed(cmd: list[str]) -> float:
     t = time.perf_counter()
-    subprocess.run(cmd + ["check", path], cwd=ROOT, stdout=subprocess.DEVNULL,
-                   stderr=subprocess.DEVNULL, check=False)
+    subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   check=False)
     return time.perf_counter() - t
+
+
+def _certify() -> list[str]:
+    exe = os.path.join(ROOT, ".venv", "bin", "certify")
+    return [exe] if os.path.exists(exe) else [sys.executable, "-m", "certify.cli.main"]
+
+
+def whole_process(path: str, *extra: str) -> float:
+    return _timed(_certify() + ["check", path, *extra])
+
+
+def start_up(repeat: int) -> None:
+    """Whole-process ratios against importing numpy and flint, timed in this run."""
+    base = min(_timed([sys.executable, "-c", "import numpy, flint"]) for _ in range(repeat))
+    paper = os.path.join(ROOT, "examples", "paper_theorem1_holds.json")
+    rows = [("certify --help", [*_certify(), "--help"]),
+            ("check (text)", [*_certify(), "check", paper]),
+            ("check --format json", [*_certify(), "check", paper, "--format", "json"])]
+    print(f"baseline python -c 'import numpy, flint': {base:.3f} s")
+    for name, cmd in rows:
+        t = min(_timed(cmd) for _ in range(repeat))
+        print(f"  {name:<22} {t:>7.3f} s  {t / base:>5.2f}x baseline")
+
+
+def in_process(repeat: int) -> None:
+    """run_check + the certificate, in process (the check produces every piece of evidence)."""
+    from certify.certificate.writer import to_json
+
+    plant = read_plant(os.path.join(ROOT, "examples", "paper_theorem1_holds.json"))
+    run_check(plant)  # warm caches (library versions, imports)
+    best_check = best_cert = float("inf")
+    for _ in range(max(repeat, 3)):
+        t = time.perf_counter()
+        r = run_check(plant)
+        t1 = time.perf_counter()
+        to_json(r)
+        t2 = time.perf_counter()
+        best_check, best_cert = min(best_check, t1 - t), min(best_cert, t2 - t1)
+    print(f"paper_theorem1_holds in process: run_check {best_check * 1e3:.1f} ms + certificate "
+          f"{best_cert * 1e3:.1f} ms = {(best_check + best_cert) * 1e3:.1f} ms (target 50 ms)")
 
 
 def main() -> None:
@@ -99,6 +141,8 @@ def main() -> None:
         with open(path, "w") as fh:
             json.dump(random_plant(n, seed=n), fh)
         cases.append((f"random n={n}", path))
+    start_up(args.repeat)
+    in_process(args.repeat)
     print(f"{'case':<16} {'process s':>10} {'rigorous s':>11} {'float s':>9} {'ratio':>8}  verdict")
     for name, path in cases:
         plant = read_plant(path)

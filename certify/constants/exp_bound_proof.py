@@ -117,8 +117,8 @@ def _true(chk: ExpBoundCheck, F: fmpq_mat, M: Fraction, prec: int) -> ExpBoundCh
     sup = chk.sup
     if sup is None:
         return _undecided(chk, "no enclosure of the supremum to build evidence from")
-    up = _upper(F, sup, [b for b in _digit_bounds(M, sup.upper if sup.upper is not None
-                                                    else M) if b <= M] or [M])
+    targets = [b for b in _digit_bounds(M, sup.upper if sup.upper is not None else M) if b < M]
+    up = _upper(F, sup, [*targets, M])
     if up is None:
         room = short_up(ball(sup.upper if sup.upper is not None else M) * (1 + ball(
             Fraction(1, 10**4))))

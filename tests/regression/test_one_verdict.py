@@ -18,6 +18,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
+import jsonschema
 import pytest
 
 from certify.certificate.writer import to_json
@@ -32,6 +33,7 @@ from certify.spec.reader import parse_plant_bytes
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = json.loads((ROOT / "examples" / "paper_theorem1_holds.json").read_text())
 _VERDICT = re.compile(r"Verdict:\**\s*([A-Za-z-]+)")
+SCHEMA = json.loads((ROOT / "proofs" / "certificate.schema.json").read_text())
 
 
 def _plant(**changes: Any) -> bytes:
@@ -58,6 +60,7 @@ def assert_one_verdict(result: CheckResult) -> dict[str, Any]:
     """The three renderings and the exit code say the same; verify accepts; the certificate."""
     cert_text = to_json(result)
     cert = json.loads(cert_text)
+    jsonschema.validate(cert, SCHEMA)
     v = result.verdict.value
     assert cert["verdict"] == v
     assert {"certified": 0, "not-certified": 1, "inconclusive": 3}[v] == result.verdict.exit_code
