@@ -66,7 +66,8 @@ def _vector(q: list[arb], M: fmpq_mat, c: Fraction) -> tuple[Fraction, ...]:
             mv = M * qmat(tuple((x,) for x in vc))
             f2 = sum((Fraction(int(mv[i, 0].p), int(mv[i, 0].q)) ** 2 for i in range(mv.nrows())),
                      Fraction(0))
-            if f2 == c * c * sum((x * x for x in vc), Fraction(0)):
+            v2 = sum((x * x for x in vc), Fraction(0))  # soundness-guard: ok (exact Fractions)
+            if f2 == c * c * v2:
                 return tuple(vc)
     return tuple(best)
 

@@ -565,17 +565,17 @@ KINDS = ("nan", "+inf", "-inf", "inf-radius")
 def certified_plant():  # noqa: ANN201 - yields (plant, run_check)
     from functools import lru_cache
 
+    from certify import check
     from certify.check import run_check
-    from certify.constants import exp_bound
     from certify.spec.reader import read_plant
 
     plant = read_plant(str(CERTIFIED_EXAMPLE))
-    # The exponential-bound proof takes no constant through the hook; it is proved once and
-    # reused so that the 128 injections stay fast (it dominates run_check's time).
-    real = exp_bound.prove_exp_bound
+    # The exponential-bound decision (with its evidence) takes no constant through the hook; it
+    # is decided once and reused so that the 128 injections stay fast (it dominates run_check).
+    real = check.decide_exp_bound
     cached = lru_cache(maxsize=None)(real)
     mp = pytest.MonkeyPatch()
-    mp.setattr(exp_bound, "prove_exp_bound", lambda *a, **k: cached(*a, **k))
+    mp.setattr(check, "decide_exp_bound", lambda *a, **k: cached(*a, **k))
     yield plant, run_check
     mp.undo()
 
