@@ -184,6 +184,25 @@ def _exp_bound_item(plant: Plant, design: ExactDesign, hurwitz: Truth,
     return item, r.proof
 
 
+def _auto_headroom(plant: Plant, resolved: _Resolved, item: CheckItem, proof: ExpBoundEvidence,
+                   notes: list[str]) -> tuple[ExactDesign, CheckItem, ExpBoundEvidence]:
+    """An auto M_sigma the checker's evidence cannot reach (too close to the supremum for its
+    partition): raise the headroom to 1e-4, 1e-3, 1e-2 until the evidence passes."""
+    sup = resolved.sup
+    design = resolved.design
+    if sup is None or sup.upper is None:
+        return design, item, proof
+    for k in (4, 3, 2):
+        M = Fraction(decimal_up(sup.upper * (1 + Fraction(1, 10**k)), 12))
+        trial = dataclasses.replace(design, M_sigma=M)
+        it, pr = _exp_bound_item(plant, trial, Truth.TRUE, sup)
+        if it.verdict is not Truth.UNKNOWN:
+            notes.append(f"M_sigma = auto: raised to {M} (1e-{k} above the certified supremum) "
+                         "so that the independent checker's evidence reaches it")
+            return trial, it, pr
+    return design, item, proof
+
+
 def _smallest_valid(sup: eb.ExpSup, sigma: Fraction) -> str:
     if sup.upper is not None:
         wt = sup.witness_t
@@ -304,6 +323,8 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
     resolved = _resolve_design(plant, pair, exact.hurwitz.verdict, notes)
     design, sources, search = resolved.design, resolved.sources, resolved.search
     exp_item, exp_proof = _exp_bound_item(plant, design, exact.hurwitz.verdict, resolved.sup)
+    if exp_item.verdict is Truth.UNKNOWN and sources["M_sigma"] == "auto":
+        design, exp_item, exp_proof = _auto_headroom(plant, resolved, exp_item, exp_proof, notes)
 
     prec = start_prec
     values, decisions = _evaluate(plant, design, pair, prec, perturb)

@@ -16,9 +16,11 @@ rejects is dropped, and the caller then leaves the hypothesis undecided.
 from __future__ import annotations
 
 import math
+import warnings
 from fractions import Fraction
 
 import numpy as np
+import scipy.linalg
 from flint import fmpq, fmpq_mat, fmpq_poly
 
 from certify.checker import expbound
@@ -28,12 +30,13 @@ from certify.constants.expb_numbers import frac
 from certify.constants.expb_spectrum import nullspace
 from certify.evidence import JordanChain, LyapunovProof, PartitionProof, Witness
 from certify.numeric.float_expm import estimate_expm
+from certify.numeric.norm_evidence import prove_norm2
 
 __all__ = ["MAX_PIECES", "rational_matrix", "jordan_chain", "witness", "partition_proof",
            "lyapunov_proof"]
 
 #: most pieces of a partition the generator sizes (the checker accepts up to 10^6 per segment)
-MAX_PIECES = 60000
+MAX_PIECES = 20000
 
 
 def rational_matrix(F: fmpq_mat) -> Mat:
@@ -154,18 +157,22 @@ def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> fl
     return horizon / math.sqrt(2 * gap / (g * g * math.e * float(M)))
 
 
-def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_upper: Fraction,
-                    horizon: float, budget: int = MAX_PIECES) -> PartitionProof | None:
+def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
+                    horizon: float, budget: int = MAX_PIECES,
+                    asymptotic: bool = False) -> PartitionProof | None:
     """A partition proof of S <= M accepted by the checker's test, or None.
 
-    ``S_upper`` is the sweep's proved bound of S and ``horizon`` where its tail test passed:
-    they estimate the cost first, so that a hopeless M (within ~1e-9 of S) fails fast.
+    When S is only approached as t -> oo (``asymptotic``), the slack M - |e^{Ft}| is about
+    M - S on the whole late part of [0, T], and the pieces needed are estimated first from
+    ``S_lower`` and the sweep's ``horizon`` so that a hopeless M (within ~1e-8 of S) fails
+    fast; an S attained at a finite t leaves the slack small only near that t.
     """
     G = rational_matrix(F)
-    if _pieces_needed(G, M, S_upper, max(horizon, 1.0)) > 10 * budget:
+    if asymptotic and _pieces_needed(G, M, S_lower, max(horizon, 1.0)) > 4 * budget:
         return None
-    base = PartitionProof(_tuple(rational_matrix(tail.Pi_q)), tail.pi_up,
-                          _tuple(rational_matrix(tail.P_q)), tail.c_lo, tail.c_hi, ())
+    base = _checker_tail(F, tail.Pi_q)
+    if base is None:
+        return None
     for safety in (1e-9, 1e-6):
         hs = _sizing(G, M, base, safety, budget)
         if hs is None:
@@ -175,6 +182,36 @@ def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_upper: Fraction,
         if expbound.proved(G, M, _as_checker(proof)):
             return proof
     return None
+
+
+def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
+    """The tail part of a partition proof, tight for the checker: a Lyapunov P of F - Pi scaled
+    to c_hi ~ 1 with c_lo within 1e-9 of its smallest eigenvalue (the sweep's own P has 2^-10
+    of slack, too much for the checker's tail test near the supremum), and |Pi| <= pi_norm from
+    the norm evidence.  Only a proposal: the checker's test (run by the caller) decides."""
+    n = F.nrows()
+    Piq = _tuple(rational_matrix(Pi))
+    Gh = np.array([[float(x) for x in r] for r in rational_matrix(F - Pi)])
+    try:
+        with warnings.catch_warnings():  # a float guess only
+            warnings.simplefilter("ignore", RuntimeWarning)
+            Pf = scipy.linalg.solve_continuous_lyapunov(Gh.T, -np.eye(n))
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    Pf = (Pf + Pf.T) / 2
+    w = np.linalg.eigvalsh(Pf)
+    if not (np.all(np.isfinite(w)) and w[0] > 0):
+        return None
+    Pf = Pf / w[-1]
+    P = tuple(tuple(_dyadic(float(Pf[min(i, j), max(i, j)]), 60) for j in range(n))
+              for i in range(n))
+    pn = Fraction(0) if not any(x for r in Piq for x in r) else prove_norm2(Piq)[1].upper
+    return PartitionProof(Piq, pn, P, _dyadic(float(w[0] / w[-1]) * (1 - 1e-9), 80),
+                          _dyadic(1 + 1e-9, 40), ())
+
+
+def _dyadic(x: float, bits: int) -> Fraction:
+    return Fraction(round(Fraction(x) * (1 << bits)), 1 << bits)
 
 
 def _as_checker(p: PartitionProof) -> dict[str, object]:

@@ -19,7 +19,7 @@ def estimate_norm2(G: FloatMat) -> float:
         det = float(G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])
         disc = max(f2 * f2 - 4 * det * det, 0.0)
         return math.sqrt(max((f2 + math.sqrt(disc)) / 2, 0.0))
-    return estimate_norm2(G)
+    return float(np.linalg.norm(G, 2))
 
 
 def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
