@@ -60,11 +60,16 @@ def _endpoint(lo: Fraction, hi: Fraction, up: bool) -> str:
     edge = hi if up else lo
     if edge == 0 or lo == hi:
         return decimal_text(edge, up)
-    for d in range(DIGITS, 0, -1):
-        a, b = decimal_text(lo, up, d), decimal_text(hi, up, d)
-        if a == b:
-            return a
-    return decimal_text(edge, up, 1)
+    # agreement at d digits implies agreement at fewer (the d-digit cell lies in the coarser
+    # one), so the largest such d is found by bisection
+    good, bad = 0, DIGITS + 1
+    while bad - good > 1:
+        d = (good + bad) // 2
+        if decimal_text(lo, up, d) == decimal_text(hi, up, d):
+            good = d
+        else:
+            bad = d
+    return decimal_text(edge, up, max(good, 1))
 
 
 def _interval(lo: Fraction | None, hi: Fraction | None) -> dict[str, str] | None:

@@ -132,7 +132,7 @@ def theorem_constants(c: Ctx, x: Inputs,
     Mbar = put("Mbar", M2 / (M1 * (one + M0)))  # eq. (M)
     Omega = put("Omega", (one + x.lam) * (one + M0) * (one + M0) * x.Delta_P * M3
                 / (M2 * x.M))  # eq. (Omega)
-    # delta: DESIGN.md's explicit rule (eqXw1 -> eqXw2 and wmu1d -> eqWd); proofs/delta.md
+    # delta: the project's explicit rule (eqXw1 -> eqXw2 and wmu1d -> eqWd); proofs/delta.md
     d1 = put("delta1", x.sigma * x.epsilon / opeps)
     d2 = put("delta2", c.min(x.nu, one) / opeps)
     delta = put("delta", c.min(d1, d2))

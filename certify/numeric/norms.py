@@ -1,7 +1,7 @@
 """Rigorous induced 2-norms (largest singular values) of exact and ball matrices.
 
-DESIGN.md fixes |A| as the induced 2-norm for every matrix of the paper (A, B, K, A+BK, e^{Ft} in
-eq. expABK, ...).  A rigorous |M| needs both bounds:
+The convention (docs/conventions.md) fixes |A| as the induced 2-norm for every matrix of
+the paper (A, B, K, A+BK, e^{Ft} in eq. expABK, ...).  A rigorous |M| needs both bounds:
 
 * **lower**: ``|M q| / |q|`` for any nonzero vector ``q`` (Arb ball arithmetic, so the lower
   endpoint is below the norm of every matrix in the ball);
