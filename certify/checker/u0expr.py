@@ -1,12 +1,13 @@
 """sup |u0| over [0, D] for a u0 expression, re-derived by the checker (standard library only).
 
 The grammar is the plant format's (docs/plant-format.md: numbers, x, pi, e, + - * /, ^ or **
-with an integer exponent, parentheses, sin cos tan exp log sqrt abs min max), parsed here
-again: the checker never uses the generator's parser.  The certificate's ``hints.u0_sup`` proposes the pieces 0 = x_0 < ... < x_m
-= D and a point ``at``; the checker evaluates the expression in interval arithmetic on every
-piece (upper bound: the largest |u0| bound) and at ``at`` (lower bound).  Any operation it
-cannot bound (division by an interval containing 0, log or sqrt reaching below their domain, a
-possible pole of tan, a value beyond 2^65536) makes the whole re-derivation fail.
+with an integer exponent, parentheses, sin cos tan exp log sqrt abs min max), parsed here again:
+the checker never uses the generator's parser.  The certificate's ``hints.u0_sup`` proposes the
+pieces 0 = x_0 < ... < x_m = D and a point ``at``; the checker evaluates the expression in
+interval arithmetic on every piece (upper bound: the largest |u0| bound) and at ``at`` (lower
+bound).  Any operation it cannot bound (division by an interval containing 0, log or sqrt
+reaching below their domain, a possible pole of tan, a value beyond 2^65536) makes the whole
+re-derivation fail.
 
 sin and cos: k = round(q / (pi/2)), r = q - k pi/2 with pi from Machin's formula, then Taylor
 series at |r| <= 0.8 in fixed point (floored terms: each < 3 ulps low, tail < the last term);

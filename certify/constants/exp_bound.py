@@ -1,8 +1,9 @@
 """M_sigma of eq. expABK: the supremum S = sup_{t>=0} |e^{Ft}|_2 with F = A + BK + sigma I.
 
-The convention (docs/conventions.md): M_sigma is the smallest M with
-|e^{(A+BK)t}| <= M e^{-sigma t} for all t >= 0, i.e. M_sigma = S (>= 1, from t = 0).  A
-sampled grid proves nothing; the enclosure here is a proof (proofs/exp-bound-evidence.md gives it in full, with the meaning of every evidence field):
+The convention (docs/conventions.md): M_sigma is the smallest M with |e^{(A+BK)t}| <= M
+e^{-sigma t} for all t >= 0, i.e. M_sigma = S (>= 1, from t = 0).  A sampled grid proves nothing;
+the enclosure here is a proof (proofs/exp-bound-evidence.md gives it in full, with the meaning
+of every evidence field):
 
 * **Spectrum, exactly**, from the minimal polynomial m of F (fmpq arithmetic): S is finite iff
   every eigenvalue has Re <= 0 and those on the imaginary axis are simple roots of m.  When the
