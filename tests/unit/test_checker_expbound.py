@@ -93,3 +93,27 @@ def test_long_partition_of_a_non_normal_slow_loop() -> None:
              "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi}
     assert proved(G, F(27, 10), {**parts, "segments": segs})
     assert not proved(G, F(26, 10), {**parts, "segments": segs})  # S = 2.6008...
+
+
+def test_jordan_chain_is_checked_exactly() -> None:
+    from certify.checker.expbound import jordan
+
+    J = [[F(0), F(1)], [F(0), F(0)]]  # a Jordan block at 0: e^{Jt} e2 = (t, 1)
+    assert jordan(J, None, [F(0), F(1)])
+    assert not jordan(J, None, [F(1), F(0)])  # an eigenvector: no growth
+    assert not jordan(J, None, [F(0), F(1), F(0)])  # wrong length
+    assert not jordan([[F(0), F(1)], [F(-1), F(0)]], None, [F(0), F(1)])  # a rotation
+    # companion of (x^2 + 1)^2: the double pair +-i
+    C = [[F(0), F(1), F(0), F(0)], [F(0), F(0), F(1), F(0)], [F(0), F(0), F(0), F(1)],
+         [F(-1), F(0), F(-2), F(0)]]
+    assert jordan(C, F(1), [F(0), F(0), F(0), F(1)])
+    assert not jordan(C, F(2), [F(0), F(0), F(0), F(1)])  # x^2 + 2 is not a factor
+    assert not jordan(C, F(-1), [F(0), F(0), F(0), F(1)])  # c <= 0 is refused
+
+
+def test_a_witness_for_a_non_positive_bound_needs_only_a_nonzero_vector() -> None:
+    G = [[F(-1), F(0)], [F(0), F(-2)]]
+    assert refuted(G, F(0), F(5), [F(1), F(0)])  # e^{Gt} invertible: |e^{Gt} v| > 0
+    assert refuted(G, F(-3), F(5), [F(0), F(1)], strict=False)
+    assert not refuted(G, F(-3), F(5), [F(0), F(0)])
+    assert not refuted(G, F(1), F(5), [F(1), F(0)])  # |e^{-5}| < 1
