@@ -186,3 +186,29 @@ def test_margin_of_1e_200_is_decided_at_4096_bits() -> None:
     with ctx.workprec(512):  # 2^-512 ~ 1e-154 relative cannot resolve 1e-200: undecided
         b = enclose_norm2(arb_mat_q(M))
         assert lt(b, arb(above.numerator) / above.denominator) is Truth.UNKNOWN
+
+
+# ------------------------------------------------------------------ the checker's norm evidence
+
+
+@pytest.mark.parametrize("M", [
+    ((Fraction(-1), Fraction(1)), (Fraction(0), Fraction(1))),  # golden ratio
+    ((Fraction(2), Fraction(0)), (Fraction(0), Fraction(1))),  # exactly 2, e1 exact
+    ((Fraction(0), Fraction(0)), (Fraction(0), Fraction(0))),
+    tuple(tuple(Fraction((3 * i + 5 * j) % 7 - 3, 1 + (i + j) % 3) for j in range(5))
+          for i in range(5)),
+])
+def test_norm_evidence_is_what_the_checker_accepts(M: Matrix) -> None:
+    from certify.checker.verify import _norm2  # the checker's own test of the hint
+    from certify.numeric.norm_evidence import prove_norm2
+
+    lower, ev = prove_norm2(M)
+    hint = {"upper": str(ev.upper), "vector": [str(x) for x in ev.vector]}
+    iv = _norm2([list(r) for r in M], hint, "norm")
+    assert iv.v == (lower, ev.upper)  # the recorded lower end is exactly the checker's
+    ref = _ref_norm(M)
+    slack = abs(ref) * Fraction(1, 10**180)  # 190 correct reference digits
+    assert lower <= ref + slack and ref - slack <= ev.upper
+    assert ev.upper - lower <= abs(ref) * Fraction(1, 10**60) + slack  # tight to ~256 bits
+    if M[0][0] == 2:
+        assert ev.upper == 2 and ev.vector == (Fraction(1), Fraction(0))
