@@ -5,12 +5,12 @@ For the paper example and random stabilized plants with n = 2, 8, 32:
 - the rigorous constants (``run_check`` in-process, including the certified M_sigma),
 - a float-only computation of the same constants (numpy/scipy, same formulas in the float
   context, float estimate of M_sigma), and the ratio rigorous / float.
-Targets: paper example under 1 s whole process; n = 32 under 10 s.
-
-Start-up (first table): whole processes against ``python -c "import numpy, flint"`` timed in the
-same run (best of R): ``certify --help`` target <= 0.5x, ``certify check
-examples/paper_theorem1_holds.json --format json`` target <= 1.5x (and the text output beside
-it).  Every process runs this checkout's code (PYTHONPATH = the repository root).
+Targets: paper example under 1 s whole process; n = 32 under 10 s (under 2 s on an idle
+machine since the evidence is produced by the check); in-process ``run_check`` + certificate on
+examples/paper_theorem1_holds.json under 50 ms; whole processes as ratios against
+``python -c "import numpy, flint"`` timed in the same run (``certify --help`` <= 0.5x,
+``certify check ... --format json`` <= 1.5x; first table, best of max(R, 3), the text output
+beside them).  Every process runs this checkout's code (PYTHONPATH = the repository root).
 
 Usage: .venv/bin/python bench/check.py [--repeat R] [--startup-only]
 """
@@ -119,12 +119,31 @@ def startup(repeat: int) -> None:
     print()
 
 
+def in_process(repeat: int) -> None:
+    """run_check + the certificate, in process (the check produces every piece of evidence)."""
+    from certify.certificate.writer import to_json
+
+    plant = read_plant(os.path.join(ROOT, "examples", "paper_theorem1_holds.json"))
+    run_check(plant)  # warm caches (library versions, imports)
+    best_check = best_cert = float("inf")
+    for _ in range(max(repeat, 3)):
+        t = time.perf_counter()
+        r = run_check(plant)
+        t1 = time.perf_counter()
+        to_json(r)
+        t2 = time.perf_counter()
+        best_check, best_cert = min(best_check, t1 - t), min(best_cert, t2 - t1)
+    print(f"paper_theorem1_holds in process: run_check {best_check * 1e3:.1f} ms + certificate "
+          f"{best_cert * 1e3:.1f} ms = {(best_check + best_cert) * 1e3:.1f} ms (target 50 ms)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--startup-only", action="store_true")
     args = ap.parse_args()
     startup(max(args.repeat, 3))
+    in_process(args.repeat)
     if args.startup_only:
         return
     cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]

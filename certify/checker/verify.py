@@ -216,22 +216,22 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
             g("M2") * M / (g("Omega") * g("M3")) * g("_e2") * mu0, g("M1")))
         put("Mbar3", lambda: g("M3") / (mu0 * M * g("Mbar")))
     put("gamma", lambda: g("Mbar2") * bmax(g("Mbar3"), one) * exp(g("expo") * log(g("Mbar3"))))
+    # t0 = max(0, ln(Mbar3 N0)/|A|) = ln(E)/|A| with E = max(1, Mbar3 N0): finite at N0 = 0
     put("E", lambda: bmax(one, g("Mbar3") * g("norm_initial")))
-    put("t0_bound", lambda: log(g("E")) / nA)  # = max(0, ln(Mbar3 N0) / |A|), finite at N0 = 0
+    put("t0_bound", lambda: log(g("E")) / nA)
     put("bound_paper_t0", lambda: g("gamma") * _pow(g("norm_initial"), g("p")))
     put("bound_coefficient", lambda: g("Mbar2") * bmax(g("E"), g("norm_initial"))
         * exp(g("expo") * log(g("E"))))
     return out
 
 
-def _pow(a: I, p: I) -> I:
-    """a^p for a >= 0 and p > 0 (so 0^p = 0: N0 = 0 is allowed)."""
-    lo, hi = a.v
-    if lo < 0 or p.v[0] <= 0:
-        raise ValueError("a power needs a >= 0 and p > 0")
-    if lo > 0 or hi == 0:
-        return exp(p * log(a)) if lo > 0 else I(0)
-    return I(0, exp(I(p.v[hi >= 1]) * log(I(hi))).v[1])  # x^p is largest at x = hi
+def _pow(x: I, p: I) -> I:
+    """x^p for x >= 0 and p > 0 (0^p = 0, so N0 = 0 gives the bound 0)."""
+    if x.v[0] > 0:
+        return exp(p * log(x))
+    if p.v[0] <= 0 or x.v[0] < 0:
+        raise ValueError("x^p needs x >= 0 and p > 0")
+    return I(0) if x.v[1] == 0 else I(0, exp(p * log(I(x.v[1]))).v[1])
 
 
 def _u0_sup(u0: Any, hint: Any, D: I) -> I:
@@ -330,6 +330,10 @@ def _exp_bound(p: _Plant, prm: dict[str, Fraction], ev: Any, margin: I | None) -
     def refute(bound: Fraction, strict: bool = True) -> bool:
         if lo is None:
             return False
+        if isinstance(lo, dict) and "jordan" in lo:  # S = inf exactly: false for every bound
+            jc = _get(lo, "jordan", dict, "/hints/exp_bound/lower")
+            c = None if jc.get("c") is None else num(jc["c"], "c")
+            return expbound.jordan(G, c, [num(x, "v") for x in _get(jc, "v", list, "jordan")])
         t = num(_get(lo, "t", str, "/hints/exp_bound/lower"), "t")
         v = [num(x, "v") for x in _get(lo, "v", list, "/hints/exp_bound/lower")]
         return t >= 0 and len(v) == n and expbound.refuted(G, bound, t, v, strict)
