@@ -1,0 +1,68 @@
+"""One claim of the paper evaluated along a trajectory: its status, tightness and evidence."""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Any, Final
+
+__all__ = ["ClaimStatus", "ClaimResult", "CLAIM_IDS", "not_applicable"]
+
+#: Every claim, in report order.
+CLAIM_IDS: Final = ("thm_bound_printed", "thm_bound_corrected", "lemma1_t0", "lemma1_at_t0",
+                    "lemma2_interval", "bound_i2", "no_saturation", "equivalence")
+
+
+class ClaimStatus(enum.Enum):
+    HOLDS = "holds"
+    VIOLATED = "violated"
+    NOT_APPLICABLE = "not-applicable"
+
+
+def _num(v: float | None) -> float | None:
+    """JSON-safe float with fixed digits (deterministic output); None for NaN / missing."""
+    if v is None or math.isnan(v):
+        return None
+    if math.isinf(v):
+        return v  # the JSON writer refuses inf: callers never produce it for lhs / rhs
+    return float(f"{v:.12g}")
+
+
+@dataclass(frozen=True)
+class ClaimResult:
+    """One claim: ``max_ratio`` = max over the recorded times of lhs / rhs, reached at
+    ``worst_t`` where the two sides are ``lhs`` and ``rhs``.  ``error_estimate`` bounds the
+    simulation's error on lhs - rhs there (``error_source`` says how it was obtained).
+
+    ``status`` is ``violated`` only when lhs - rhs > error_estimate at some recorded time;
+    ``not-applicable`` (with ``reason``) when the theorem does not cover the plant or the
+    claim's premise fails; the ratios are then still reported, for information, when they
+    could be evaluated.
+    """
+
+    id: str
+    paper_ref: str
+    status: ClaimStatus
+    max_ratio: float | None
+    worst_t: float | None
+    lhs: float | None
+    rhs: float | None
+    error_estimate: float | None
+    error_source: str
+    reason: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "id": self.id, "paper_ref": self.paper_ref, "status": self.status.value,
+            "max_ratio": _num(self.max_ratio), "worst_t": _num(self.worst_t),
+            "lhs": _num(self.lhs), "rhs": _num(self.rhs),
+            "error_estimate": _num(self.error_estimate), "error_source": self.error_source,
+            "reason": self.reason,
+        }
+
+
+def not_applicable(claim_id: str, paper_ref: str, reason: str) -> ClaimResult:
+    """A claim that could not even be evaluated (no ratio)."""
+    return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, None, None, None, None,
+                       None, "", reason)

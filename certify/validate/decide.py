@@ -1,0 +1,158 @@
+"""The decision rule of every claim: tightness, worst time, error estimate, status.
+
+A claim is a set of *pieces* (one inequality lhs(t) <= rhs(t) on a set of recorded times, e.g.
+one zoom-in interval).  The same pieces are built from the run at the step dt and, when the
+error estimate is on, from a second run at dt/2; the error estimate at time t is
+
+    err(t) = 2 |gap_dt(t) - gap_dt/2(t)| + 1e-12 (|lhs| + |rhs|) + extra,   gap = lhs - rhs,
+
+the factor 2 because the scheme is first order at the quantizer's jumps (the Richardson
+estimate of the coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller
+for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
+for t0).  Where the half-step run has no value (outside its piece) err is infinite: nothing is
+called violated there.  ``violated`` iff some time has gap > err.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from certify.validate.claims import ClaimResult, ClaimStatus
+
+__all__ = ["Piece", "ClaimSides", "decide", "REL_ROUNDING"]
+
+F64 = npt.NDArray[np.float64]
+REL_ROUNDING = 1e-12
+
+
+@dataclass(frozen=True)
+class Piece:
+    """lhs(t) <= rhs(t) at the times t (premise: the claim's hypothesis holds there)."""
+
+    t: F64
+    lhs: F64
+    rhs: F64
+    premise: npt.NDArray[np.bool_] | None = None  # None: everywhere
+
+    @staticmethod
+    def point(t: float, lhs: float, rhs: float) -> Piece:
+        return Piece(np.array([t]), np.array([lhs]), np.array([rhs]))
+
+
+@dataclass(frozen=True)
+class ClaimSides:
+    """A claim's pieces from one run; ``reason`` says why there are none / why the premise
+    failed somewhere."""
+
+    pieces: tuple[Piece, ...]
+    extra_error: float = 0.0
+    extra_source: str = ""
+    premise_reason: str = ""
+    notes: tuple[str, ...] = field(default=())
+
+
+def _ratio(lhs: F64, rhs: F64) -> F64:
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r: F64 = np.where(rhs > 0, lhs / rhs, np.where(lhs > 0, np.inf, np.nan))
+    return r
+
+
+def _half_gap(p: Piece, h: Piece | None) -> F64:
+    if h is None or h.t.size == 0:
+        return np.full(p.t.shape, np.nan)
+    gap_h = h.lhs - h.rhs
+    if h.premise is not None:
+        gap_h = np.where(h.premise, gap_h, np.nan)
+    if h.t.size == 1:
+        out: F64 = np.full(p.t.shape, float(gap_h[0]))
+        return out
+    lo, hi = float(h.t[0]), float(h.t[-1])
+    g: F64 = np.interp(p.t, h.t, gap_h)
+    tol = 1e-9 * max(1.0, abs(hi))
+    g[(p.t < lo - tol) | (p.t > hi + tol)] = np.nan
+    return g
+
+
+@dataclass(frozen=True)
+class _Flat:
+    t: F64
+    lhs: F64
+    rhs: F64
+    ok: npt.NDArray[np.bool_]
+    err: F64
+
+
+def _flatten(sides: ClaimSides, half: ClaimSides | None) -> _Flat:
+    ts, ls, rs, oks, errs = [], [], [], [], []
+    for j, p in enumerate(sides.pieces):
+        ok = np.ones(p.t.shape, dtype=bool) if p.premise is None else p.premise.copy()
+        ok &= np.isfinite(p.lhs) & np.isfinite(p.rhs)
+        gap = p.lhs - p.rhs
+        if half is not None:
+            h = half.pieces[j] if j < len(half.pieces) else None
+            diff = np.abs(gap - _half_gap(p, h))
+            err = 2.0 * np.where(np.isnan(diff), np.inf, diff)
+            err += max(sides.extra_error, half.extra_error)
+        else:
+            err = np.full(p.t.shape, sides.extra_error)
+        err += REL_ROUNDING * (np.abs(p.lhs) + np.abs(p.rhs))
+        ts.append(p.t)
+        ls.append(p.lhs)
+        rs.append(p.rhs)
+        oks.append(ok)
+        errs.append(err)
+    if not ts:
+        e = np.empty(0)
+        return _Flat(e, e, e, np.empty(0, dtype=bool), e)
+    return _Flat(np.concatenate(ts), np.concatenate(ls), np.concatenate(rs),
+                 np.concatenate(oks), np.concatenate(errs))
+
+
+def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | None,
+           covered: str = "") -> ClaimResult:
+    """The claim's result.  ``covered`` non-empty: the theorem does not cover the plant (the
+    reason), so the status is not-applicable whatever the ratios say."""
+    f = _flatten(sides, half)
+    source = "half-step rerun" if half is not None else "none (no rerun)"
+    if sides.extra_source:
+        source += " + " + sides.extra_source
+    if not np.any(f.ok):
+        why = covered or sides.premise_reason or "no recorded time where the claim applies"
+        return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, None, None, None,
+                           None, None, source, why)
+    idx = np.flatnonzero(f.ok)
+    ratio = _ratio(f.lhs[idx], f.rhs[idx])
+    bad = (f.lhs[idx] - f.rhs[idx]) > f.err[idx]
+    pick = idx[bad] if np.any(bad) else idx
+    r_pick = _ratio(f.lhs[pick], f.rhs[pick])
+    if np.all(np.isnan(r_pick)):
+        k = int(pick[0])
+        max_ratio: float | None = None
+    else:
+        k = int(pick[int(np.nanargmax(r_pick))])
+        max_ratio = float(np.nanmax(ratio)) if not np.any(bad) else float(np.nanmax(r_pick))
+    if max_ratio is not None and math.isinf(max_ratio):
+        max_ratio = None  # rhs = 0 < lhs: no finite ratio (lhs, rhs say it)
+    err_k = float(f.err[k])
+    if covered:
+        status, reason = ClaimStatus.NOT_APPLICABLE, covered
+    elif np.any(bad):
+        status, reason = ClaimStatus.VIOLATED, f"lhs - rhs exceeds the error estimate at t = " \
+            f"{float(f.t[k]):.6g}"
+    else:
+        status, reason = ClaimStatus.HOLDS, ""
+    if sides.premise_reason and status is not ClaimStatus.NOT_APPLICABLE:
+        reason = (reason + "; " if reason else "") + sides.premise_reason
+    return ClaimResult(claim_id, paper_ref, status, max_ratio, float(f.t[k]), float(f.lhs[k]),
+                       float(f.rhs[k]), err_k if math.isfinite(err_k) else None, source,
+                       reason)
+
+
+def count_applicable(pieces: Sequence[Piece]) -> int:
+    return sum(int(np.count_nonzero(p.premise)) if p.premise is not None else p.t.size
+               for p in pieces)
