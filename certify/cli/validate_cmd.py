@@ -101,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
                 title = text_safe(plant.name)[:80]
                 for fmt in ("png", "pdf"):
                     out.write_bytes(f"norm_bounds.{fmt}", norm_bounds_figure(
-                        report.curves, report.theorem, title, fmt=fmt))  # type: ignore[arg-type]
+                        report.curves, report.theorem, title, fmt=fmt))
             out.write_bytes("validation.json", json_bytes(d))
     sys.stdout.write(json.dumps(d, sort_keys=True, indent=2) + "\n" if args.format == "json"
                      else render_table(d))

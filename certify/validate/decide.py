@@ -122,7 +122,8 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
     if sides.extra_source:
         source += " + " + sides.extra_source
     if not np.any(f.ok):
-        why = covered or sides.premise_reason or "no recorded time where the claim applies"
+        why = "; ".join(r for r in (covered, sides.premise_reason) if r) or \
+            "no recorded time where the claim applies"
         return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, None, None, None,
                            None, None, source, why)
     idx = np.flatnonzero(f.ok)

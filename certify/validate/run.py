@@ -231,7 +231,8 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
                 N=N, plant_name=pv.name, plant_sha256=pv.sha256)
     if sc is None:
         claims = tuple(not_applicable(i, refs[i], why) for i in CLAIM_IDS)
-        return ValidationReport(claims=claims, trajectory=None, curves=None, error_source="",
+        return ValidationReport(claims=claims, trajectory=None, curves=None,
+                                error_source="not simulated",
                                 notes=tuple(notes), **base)  # type: ignore[arg-type]
     full = run_switched(pv, sc, N, H)
     half = run_switched(pv, sc, 2 * N, H) if options.error_estimate else None
