@@ -98,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
             if args.plot and report.curves is not None:
                 from certify.figures.norm_bounds import norm_bounds_figure
 
-                title = text_safe(plant.name)[:80]
+                title = plant.name
                 for fmt in ("png", "pdf"):
                     out.write_bytes(f"norm_bounds.{fmt}", norm_bounds_figure(
                         report.curves, report.theorem, title, fmt=fmt))

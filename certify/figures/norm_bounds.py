@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import io
 import math
+import textwrap
 from typing import Literal
 
 import numpy as np
 
 from certify.validate.run import ValidationCurves
 
-__all__ = ["norm_bounds_figure", "FIGSIZE"]
+__all__ = ["norm_bounds_figure", "plain_title", "FIGSIZE"]
 
 #: single-column width (3.5 in) of a two-column paper; the legend sits below the axes
 FIGSIZE = (3.5, 3.4)
@@ -27,10 +28,20 @@ def _positive(y: np.ndarray) -> np.ndarray:
     return out
 
 
+def plain_title(text: str, width: int = 60) -> str:
+    """User text made safe for a matplotlib title: control characters dropped, ``$`` escaped
+    (matplotlib would read mathtext between dollars), at most two lines of ``width``."""
+    clean = "".join(ch if ch.isprintable() else " " for ch in text).strip()
+    lines = textwrap.wrap(clean, width)[:2]
+    if len(lines) == 2 and len(" ".join(lines)) < len(" ".join(clean.split())):
+        lines[1] = lines[1][: width - 1] + "\u2026"
+    return "\n".join(lines).replace("$", r"\$")
+
+
 def norm_bounds_figure(curves: ValidationCurves, theorem: int, title: str = "",
                        fmt: Literal["png", "pdf"] = "png", dpi: int = 300) -> bytes:
     """The figure as PNG (``dpi`` >= 200) or vector PDF bytes (deterministic: no metadata
-    timestamps)."""
+    timestamps).  ``title`` is plain text (see :func:`plain_title`), never mathtext."""
     if fmt not in ("png", "pdf"):
         raise ValueError(f"fmt = {fmt!r}: 'png' or 'pdf'")
     if fmt == "png" and dpi < 200:
@@ -71,7 +82,7 @@ def norm_bounds_figure(curves: ValidationCurves, theorem: int, title: str = "",
         ax.grid(True, which="major", alpha=0.3, lw=0.4)
         fig.legend(loc="outside lower center", ncols=2, frameon=False)
         if title:
-            ax.set_title(title)
+            ax.set_title(plain_title(title))
         buf = io.BytesIO()
         meta = {"Software": None} if fmt == "png" else {"Creator": None, "Producer": None,
                                                          "CreationDate": None}

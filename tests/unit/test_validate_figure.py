@@ -64,3 +64,13 @@ def test_matplotlib_is_not_imported_by_validate_or_check() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_user_title_is_plain_text() -> None:
+    from certify.figures.norm_bounds import plain_title
+
+    assert plain_title("cost $x^2$\x1b[31m") == r"cost \$x^2\$ [31m"
+    long = plain_title("word " * 40)
+    assert long.count("\n") == 1 and long.endswith("\u2026")
+    # a title with dollars and backslashes renders (no mathtext parse error)
+    assert norm_bounds_figure(_curves(), 1, r"$\frac{$ \\ {") [:4] == b"\x89PNG"
