@@ -170,3 +170,13 @@ def test_bad_options_are_refused(check1: CheckResult) -> None:
         validate_plant(check1.plant, check1, ValidationOptions(horizon=-1.0))
     with pytest.raises(ValidationInputError, match="dt"):
         validate_plant(check1.plant, check1, ValidationOptions(dt=0.0))
+
+
+def test_public_names_are_pinned() -> None:
+    import certify.validate as v
+
+    assert v.__all__ == ["CLAIM_IDS", "ClaimResult", "ClaimStatus", "ValidationCurves",
+                         "ValidationOptions", "ValidationReport", "validate_plant"]
+    assert CLAIM_IDS == ("thm_bound_printed", "thm_bound_corrected", "lemma1_t0",
+                         "lemma1_at_t0", "lemma2_interval", "bound_i2", "no_saturation",
+                         "equivalence")
