@@ -49,16 +49,21 @@ def w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray
     for i in range(L):
         u = R[(head + i) % L]
         if i > 0:
-            # Icum <- e^{A dx} (Icum + dx/2 B u_prev) + dx/2 B u ;  Y <- e^{A dx} Y
+            # Icum <- e^{A dx} (Icum + dx/2 B u_prev) + dx/2 B u ;  Y <- e^{A dx} Y.
+            # tmp holds Icum + dx/2 B u_prev until every row of the product has read it (it
+            # used to be overwritten row by row with e^{A dx} Y, which corrupted ||w|| whenever
+            # e^{A dx} has an entry below the diagonal)
             for a in range(n):
                 tmp[a] = Icum[a] + 0.5 * dx * Bv[a] * u_prev
             for a in range(n):
                 s = 0.0
-                s2 = 0.0
                 for b in range(n):
                     s += E[a, b] * tmp[b]
-                    s2 += E[a, b] * Y[b]
                 Icum[a] = s + 0.5 * dx * Bv[a] * u
+            for a in range(n):
+                s2 = 0.0
+                for b in range(n):
+                    s2 += E[a, b] * Y[b]
                 tmp[a] = s2
             for a in range(n):
                 Y[a] = tmp[a]
