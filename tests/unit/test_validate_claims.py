@@ -4,7 +4,9 @@ the check's rigorous constants)."""
 from __future__ import annotations
 
 import dataclasses
+import json
 from fractions import Fraction
+from pathlib import Path
 
 import pytest
 
@@ -180,3 +182,21 @@ def test_public_names_are_pinned() -> None:
     assert CLAIM_IDS == ("thm_bound_printed", "thm_bound_corrected", "lemma1_t0",
                          "lemma1_at_t0", "lemma2_interval", "bound_i2", "no_saturation",
                          "equivalence")
+
+
+def test_equivalence_holds_when_e_A_dx_is_full(tmp_path: Path) -> None:
+    """A plant whose e^{A dx} has an entry below the diagonal (the paper's A is triangular):
+    the recorded ||w||_inf once made eq. equivalence fail by 10% here."""
+    doc = {"format": "certify/plant@1", "name": "full A", "A": [[1.44, -0.63], [-0.81, -0.37]],
+           "B": [0, 1], "K": [16.763, -4.874], "D": "0.5",
+           "quantizer": {"mode": "state", "type": "uniform", "M": 1, "Delta": "2e-13"},
+           "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto",
+                      "epsilon": "auto", "nu": "auto", "mu0": "1e-3", "tau": "0.76"},
+           "initial": {"X0": [-21, -59], "u0": 106}, "simulation": {"horizon": 5, "dt": "0.01"}}
+    f = tmp_path / "full.json"
+    f.write_text(json.dumps(doc))
+    rep = validate_plant(read_plant(str(f)), options=ValidationOptions(horizon=3.0))
+    eq = rep.claim("equivalence")
+    assert rep.verdict is Verdict.CERTIFIED
+    assert eq.status is ClaimStatus.HOLDS and eq.max_ratio is not None
+    assert 0.9 < eq.max_ratio <= 1.0  # tight here (open loop, u = 0 after t = D)
