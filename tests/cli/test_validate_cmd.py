@@ -82,3 +82,12 @@ def test_bad_plant_file_exit_2_nothing_written(tmp_path: Path,
     cap = capsys.readouterr()
     assert cap.err.count("\n") == 1 and cap.out == ""
     assert not out_dir.exists()
+
+
+def test_no_error_estimate_says_so(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["validate", T1, "--no-error-estimate", "--horizon", "6", "--format",
+                 "json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["error_estimate"] == "none (no rerun)"
+    assert all(c["error_source"].startswith("none") for c in d["claims"]
+               if c["status"] != "not-applicable")
