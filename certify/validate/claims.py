@@ -7,11 +7,32 @@ import math
 from dataclasses import dataclass
 from typing import Any, Final
 
-__all__ = ["ClaimStatus", "ClaimResult", "CLAIM_IDS", "not_applicable"]
+__all__ = ["ClaimStatus", "ClaimResult", "CLAIM_IDS", "PAPER_REFS", "not_applicable"]
 
 #: Every claim, in report order.
 CLAIM_IDS: Final = ("thm_bound_printed", "thm_bound_corrected", "lemma1_t0", "lemma1_at_t0",
                     "lemma2_interval", "bound_i2", "no_saturation", "equivalence")
+
+#: theorem (1 or 2) -> claim id -> the paper's label of what the claim checks
+PAPER_REFS: Final = {
+    1: {"thm_bound_printed": "Theorem 1, eq. (stability_result_u), as printed",
+        "thm_bound_corrected": "Theorem 1, eq. (stability_result_u) with errata E4",
+        "lemma1_t0": "Lemma 1, eq. (t0)",
+        "lemma1_at_t0": "Lemma 1, eq. (bound_in_time_t0)",
+        "lemma2_interval": "Lemma 2, eqs. (norm_X_w), (normXu1) under (hyplemma2)",
+        "bound_i2": "proof of Theorem 1, eq. (bound_Norm_X_u_i2)",
+        "no_saturation": "proof of Lemma 2: P1 applies (no saturation after t0)",
+        "equivalence": "eq. (equivalence) with eqs. (M1), (M2)"},
+    2: {"thm_bound_printed": "Theorem 2, eq. (stability_result_uinput), as printed",
+        "thm_bound_corrected": "Theorem 2, eq. (stability_result_uinput) with errata E4",
+        "lemma1_t0": "Lemma 3, eq. (t0input)",
+        "lemma1_at_t0": "Lemma 3, eq. (bound_in_time_t0input)",
+        "lemma2_interval": "Lemma 4, eqs. (norm_X_winput), (normXu1input) under "
+                           "(hyplemma4input)",
+        "bound_i2": "proof of Theorem 2: eq. (bound_Norm_X_u_i2) with M2 M / M3",
+        "no_saturation": "proof of Lemma 4: P1-bar applies (|U_nom| <= M mu after t0)",
+        "equivalence": "eq. (equivalence) with eqs. (M1), (M2)"},
+}
 
 
 class ClaimStatus(enum.Enum):

@@ -16,7 +16,6 @@ called violated there.  ``violated`` iff some time has gap > err.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -147,13 +146,10 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
             f"{float(f.t[k]):.6g}"
     else:
         status, reason = ClaimStatus.HOLDS, ""
-    if sides.premise_reason and status is not ClaimStatus.NOT_APPLICABLE:
-        reason = (reason + "; " if reason else "") + sides.premise_reason
+    extra = [r for r in (sides.premise_reason, *sides.notes) if r]
+    if extra and status is not ClaimStatus.NOT_APPLICABLE:
+        reason = "; ".join([reason, *extra] if reason else extra)
     return ClaimResult(claim_id, paper_ref, status, max_ratio, float(f.t[k]), float(f.lhs[k]),
                        float(f.rhs[k]), err_k if math.isfinite(err_k) else None, source,
                        reason)
 
-
-def count_applicable(pieces: Sequence[Piece]) -> int:
-    return sum(int(np.count_nonzero(p.premise)) if p.premise is not None else p.t.size
-               for p in pieces)

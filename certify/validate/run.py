@@ -18,9 +18,16 @@ from certify.simulate.run import Trajectories
 from certify.spec.limits import MAX_SIMULATION_STEPS
 from certify.spec.plant import U0, Initial, Plant, U0Constant
 from certify.validate.bounds import ClaimConstants, claim_constants
-from certify.validate.claims import CLAIM_IDS, ClaimResult, ClaimStatus, not_applicable
+from certify.validate.claims import (
+    CLAIM_IDS,
+    PAPER_REFS,
+    ClaimResult,
+    ClaimStatus,
+    not_applicable,
+)
+from certify.validate.claims_bound import bound_sides
 from certify.validate.claims_invariants import equivalence_sides, saturation_sides
-from certify.validate.claims_t0 import PAPER_REFS, at_t0_sides, bound_sides, t0_sides
+from certify.validate.claims_lemma1 import at_t0_sides, t0_sides
 from certify.validate.claims_zoom import i2_sides, lemma2_sides
 from certify.validate.decide import ClaimSides, decide
 from certify.validate.series import Series
