@@ -14,9 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg import expm
 
-from certify.simulate.discretize import FloatPlant
+from certify.simulate.discretize import FloatPlant, plant_key, steps_for_key
 from certify.simulate.run import Trajectories
 
 __all__ = ["Series", "series_of", "Interval"]
@@ -90,12 +89,8 @@ def _intervals(t: F64, dt: float, t0: float, T: float) -> tuple[Interval, ...]:
 def _u_nom(tr: Trajectories, fp: FloatPlant, u0_nodes: F64) -> F64:
     """U_nom(t_k) = K e^{AD} X(t_k) + int_0^D K e^{A(D-y)} B u(y, t_k) dy at every grid time."""
     N, dx = tr.N, tr.dx
-    E = expm(fp.A * dx)
-    g = np.empty(N + 1)
-    v = fp.B.copy()
-    for j in range(N, -1, -1):  # g_j = K e^{A (D - j dx)} B
-        g[j] = float(fp.K @ v)
-        v = E @ v
+    st = steps_for_key(plant_key(fp), N, None)  # the simulator's own (memoised) matrices
+    g = st.G @ fp.K  # g_j = K e^{A (D - j dx)} B
     c = g * dx
     c[0] *= 0.5
     c[N] *= 0.5
@@ -104,8 +99,7 @@ def _u_nom(tr: Trajectories, fp: FloatPlant, u0_nodes: F64) -> F64:
     c_exp[N - 1] += c[N]  # explicit end point: u(D^-, t_k) = U(t_{k-1}), as in the kernel
     integral = np.correlate(stream[:-1], c_exp, mode="valid")
     integral = np.concatenate([[float(stream[: N + 1] @ c)], integral[1:]])
-    KeAD = fp.K @ expm(fp.A * fp.D)
-    out: F64 = tr.X[0] @ KeAD + integral
+    out: F64 = tr.X[0] @ st.KeAD + integral
     return out
 
 
