@@ -14,9 +14,10 @@ and whenever mu changes (all entries re-quantized).  The point y = D is u(D^-, t
 the trapezoid end value there is the last stored input U(t - dt); this keeps the law explicit
 and costs O(dt^2).
 
-||u||_inf over the window is a sliding max / min (monotone deques, O(1) amortised); since q is
-nondecreasing, ||q(u/mu)||_inf = max(|q(max u/mu)|, |q(min u/mu)|), so event first_time_t0 costs
-O(n) per step as well.
+What is not this scheme's own (the zoom schedule and event, the law, the sliding window, the
+recording) is shared with the other schemes: :mod:`certify.simulate.schedule`,
+:mod:`certify.simulate.law_step`, :mod:`certify.simulate.window`,
+:mod:`certify.simulate.recording`; the state types are :mod:`certify.simulate.state`'s.
 """
 
 from __future__ import annotations
@@ -26,329 +27,228 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from certify.laws import fixed, switched_input, switched_state, unquantized
-from certify.laws.quantizer import estimate_q, estimate_q_mu_inv
-from certify.laws.zoom import (
-    GRID_EPS,
-    estimate_zoom_in_index,
-    estimate_zoom_out_index,
-    zoom_in_mu,
-    zoom_out_mu,
+from certify.laws.quantizer import estimate_q_mu_inv
+from certify.simulate.context import Ctx, make_context
+from certify.simulate.law_step import control, dot, dot_acc, saturation_bits, state_term
+from certify.simulate.recording import Sample, finish, norm2, record
+from certify.simulate.ring import Work, full_sum, new_work, requantize, w_nodes, w_sup
+from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
+from certify.simulate.state import (
+    SATURATION,
+    W_DIRECT,
+    Init,
+    Mats,
+    Plan,
+    PlantView,
+    Rec,
+    plant_view,
 )
-from certify.simulate.ring import (
-    finish,
-    full_sum,
-    push_max,
-    push_min,
-    record,
-    requantize,
-    w_sup,
+from certify.simulate.window import (
+    Deques,
+    Window,
+    new_deques,
+    push_w,
+    window_evict,
+    window_push,
+    window_start,
 )
 
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
-_UNQ = unquantized.CODE
-_FIX = fixed.CODE
-_SWS = switched_state.CODE
-_SWI = switched_input.CODE
+
+@njit(cache=True, inline="always")
+def _ode_slide(wk: Work, pv: PlantView, old: int, head: int, qout: float,
+               dxr: float) -> None:
+    """Exact ODE step with u(0, .) linear between s_{k-1} and s_k; slide the predictor sum
+    (drop node 0, advance by e^{A dx}), and its unquantized twin when kept (dxr = dx, else 0)."""
+    X, S, Sp = wk.X, wk.S, wk.Sp
+    u_a = wk.R[old]
+    u_b = wk.R[head]
+    Phi, E, G0 = pv.Phi, pv.E, pv.G[0]
+    if X.shape[0] == 2:  # the common case written out: the compiler cannot unroll a runtime n
+        x0 = X[0]
+        x1 = X[1]
+        X[0] = pv.Gam0[0] * u_a + pv.Gam1[0] * u_b + Phi[0, 0] * x0 + Phi[0, 1] * x1
+        X[1] = pv.Gam0[1] * u_a + pv.Gam1[1] * u_b + Phi[1, 0] * x0 + Phi[1, 1] * x1
+        s0 = S[0] - G0[0] * qout
+        s1 = S[1] - G0[1] * qout
+        Sp[0] = E[0, 0] * s0 + E[0, 1] * s1
+        Sp[1] = E[1, 0] * s0 + E[1, 1] * s1
+    else:
+        n = X.shape[0]
+        for a in range(n):
+            s = pv.Gam0[a] * u_a + pv.Gam1[a] * u_b
+            for c in range(n):
+                s += Phi[a, c] * X[c]
+            wk.Xn[a] = s
+        for a in range(n):
+            X[a] = wk.Xn[a]
+        _slide(S, Sp, wk.tmp, E, G0, qout)
+    if dxr != 0.0:
+        _slide(wk.SR, wk.SRp, wk.tmp, E, G0, dxr * u_a)
+
+
+@njit(cache=True, inline="always")
+def _slide(S: np.ndarray, Sp: np.ndarray, tmp: np.ndarray, E: np.ndarray, G0: np.ndarray,
+           qout: float) -> None:
+    n = S.shape[0]
+    for a in range(n):
+        tmp[a] = S[a] - G0[a] * qout
+    for a in range(n):
+        s = 0.0
+        for c in range(n):
+            s += E[a, c] * tmp[c]
+        Sp[a] = s
+
+
+@njit(cache=True, inline="always")
+def _control_store(cx: Ctx, wk: Work, pv: PlantView, z: Zoom, old: int,
+                   head: int) -> tuple[float, float, float]:
+    """U(t_k) from the trapezoid (Sp minus half the end weights; y = D uses U(t - dt)), stored
+    at node N (the slot just freed); returns (U, U_nom for Theorem 2, w(D, t_k))."""
+    N, dx = cx.N, cx.dx
+    R, Q, S, Sp = wk.R, wk.Q, wk.S, wk.Sp
+    slot = old
+    prev = slot - 1 if slot > 0 else N  # node N-1: U(t_{k-1})
+    KJ = dot_acc(cx.kB2 * Q[prev] - cx.kG02 * Q[head], pv.K, Sp)
+    KeX = state_term(cx.law, pv.KeAD, wk.X, z, cx.qp)
+    U = control(cx.law, z.closed, KeX, KJ, z.mu, cx.qp)
+    R[slot] = U
+    if cx.qbuf:
+        qp = cx.qp
+        Q[slot] = estimate_q_mu_inv(U, z.mu, z.imu, qp.M, qp.step, qp.pf, qp.layer)
+    else:
+        Q[slot] = U
+    qin = dx * Q[slot]
+    if S.shape[0] == 2:
+        S[0] = Sp[0] + pv.B[0] * qin
+        S[1] = Sp[1] + pv.B[1] * qin
+    else:
+        for a in range(S.shape[0]):
+            S[a] = Sp[a] + pv.B[a] * qin
+    wD = math.nan
+    if cx.with_w:  # w(D) = U - K e^{AD} X - K (trapezoid of e^{A(D-y)} B u, u(D) = U)
+        W = wk.SRp if cx.sep_w else Sp
+        wD = (U - dot(pv.KeAD, wk.X) - dot(pv.K, W) + cx.kG02 * R[head] - cx.kB2 * U)
+        if cx.sep_w:
+            for a in range(S.shape[0]):
+                wk.SR[a] = wk.SRp[a] + pv.B[a] * (dx * U)
+    return U, KeX + KJ, wD
+
+
+@njit(cache=True, inline="always")
+def _resync(cx: Ctx, wk: Work, pv: PlantView, z: Zoom, requant: bool, head: int) -> None:
+    """Recompute the sliding sums from the buffer (after a re-quantization at a new mu)."""
+    if requant:
+        qp = cx.qp
+        requantize(wk.R, wk.Q, z.mu, qp.M, qp.step, qp.pf, qp.layer)
+    full_sum(wk.Sp, pv.G, wk.Q, head, cx.N, cx.dx)
+    if cx.sep_w:
+        full_sum(wk.SRp, pv.G, wk.R, head, cx.N, cx.dx)
+
+
+@njit(cache=True, inline="always")
+def _start(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init, z: Zoom) -> Window:
+    """Initial state, buffers, sums and window of trajectory cx.b."""
+    b, N1 = cx.b, cx.N + 1
+    for a in range(wk.X.shape[0]):
+        wk.X[a] = init.X0[b, a]
+    for i in range(N1):
+        wk.R[i] = init.U0[b, i]
+    if cx.qbuf:
+        requantize(wk.R, wk.Q, z.mu, cx.qp.M, cx.qp.step, cx.qp.pf, cx.qp.layer)
+    else:
+        for i in range(N1):
+            wk.Q[i] = wk.R[i]
+    full_sum(wk.S, pv.G, wk.Q, 0, N1, cx.dx)
+    if cx.sep_w:
+        full_sum(wk.SR, pv.G, wk.R, 0, N1, cx.dx)
+    win = window_start(dq, wk.R)
+    if cx.with_w:
+        w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
+        for i in range(N1):
+            win = push_w(dq, win, abs(wk.wbuf[i]), i)
+    return win
 
 
 @njit(cache=True, error_model="numpy")
-def _trajectory(b: int, law: int, steps: int, rec_every: int, dx: float,
-                        Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, E: np.ndarray,
-                        G: np.ndarray, Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray,
-                        qpar: np.ndarray, zpar: np.ndarray, plant_of: np.ndarray,
-                        X0: np.ndarray, U0: np.ndarray,
-                        rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
-                        rec_norm: np.ndarray, rec_w: np.ndarray, t0_out: np.ndarray,
-                        norm_max: np.ndarray, sw_t: np.ndarray, sw_mu: np.ndarray,
-                        sw_n: np.ndarray, X_end: np.ndarray, u_end: np.ndarray,
-                        want_w: bool) -> None:
+def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """One trajectory b of :func:`run_characteristics`."""
-    n = X0.shape[1]
-    N1 = U0.shape[1]  # N + 1 nodes
+    p = init.plant_of[b]
+    N1 = init.U0.shape[1]
     N = N1 - 1
-    cap = N1 + 1
-    maxsw = sw_t.shape[1]
-    p = plant_of[b]
-    M = qpar[p, 0]
-    step_q = qpar[p, 1]
-    pf = qpar[p, 2] > 0.5
-    layer = qpar[p, 3]
-    mu0 = zpar[p, 0]
-    Mbar1 = zpar[p, 1]
-    normA = zpar[p, 2]
-    tau = zpar[p, 3]
-    Omega = zpar[p, 4]
-    T = zpar[p, 5]
-    rhs = zpar[p, 6]
-    kB_half = 0.0  # K B dx/2 and K e^{AD} B dx/2: the trapezoid's end corrections
-    kG0_half = 0.0
-    for a in range(X0.shape[1]):
-        kB_half += 0.5 * dx * Km[p, a] * Bm[p, a]
-        kG0_half += 0.5 * dx * Km[p, a] * G[p, 0, a]
-    quant_buf = law == _FIX or law == _SWS  # noqa: SIM109 - plain int tests for numba
-    switched = law == _SWS or law == _SWI  # noqa: SIM109 - plain int tests for numba
-    R = np.empty(N1)
-    Q = np.empty(N1)
-    dmax = np.empty(cap, dtype=np.int64)
-    dmin = np.empty(cap, dtype=np.int64)
-    dmaxv = np.empty(cap)
-    dminv = np.empty(cap)
-    rec_left = 0
-    X = np.empty(n)
-    Xn = np.empty(n)
-    S = np.empty(n)
-    Sp = np.empty(n)
-    qX = np.empty(n)
-    Icum = np.empty(n)
-    Y = np.empty(n)
-    tmp = np.empty(n)
-    for a in range(n):
-        X[a] = X0[b, a]
-    for i in range(N1):
-        R[i] = U0[b, i]
-    # zoom state
-    closed = not switched
-    if switched:
-        jz = estimate_zoom_out_index(0.0, tau)
-        mu = zoom_out_mu(jz, Mbar1, normA, tau, mu0)
-    else:
-        jz = 0
-        mu = mu0
-    iz = 1
-    mu_t0 = mu
-    t0 = -1.0
-    nsw = 0
-    if quant_buf:
-        requantize(R, Q, mu, M, step_q, pf, layer)
-    else:
-        for i in range(N1):
-            Q[i] = R[i]
+    cx = make_context(b, plan, mats, p, N)
+    pv = plant_view(mats, p)
+    wk = new_work(init.X0.shape[1], N1)
+    dq = new_deques(N1 + 1)
+    z = zoom_start(cx.zp)
+    win = _start(cx, wk, dq, pv, init, z)
     head = 0  # ring slot of node 0 (stream index k); node i sits at (head + i) mod N1
-    full_sum(S, G[p], Q, head, N1, dx)
-    # monotone deques over the stream: values and stream indices, ring of cap slots
-    hmax = 0
-    nmax = 0
-    hmin = 0
-    nmin = 0
-    for j in range(N1):
-        v = R[j]
-        nmax = push_max(dmaxv, dmax, hmax, nmax, v, j)
-        nmin = push_min(dminv, dmin, hmin, nmin, v, j)
-    U_last = R[N]
-    nm = 0.0
     since_sync = 0
-    imu = 1.0 / mu
-    for k in range(steps + 1):
+    U_last = wk.R[N]
+    nm = 0.0
+    rec_left = 0
+    sat = 0
+    dxr = cx.dx if cx.sep_w else 0.0
+    for k in range(plan.steps + 1):
+        unom = math.nan
         if k > 0:
             old = head  # slot of stream k-1 (leaving)
             head = old + 1
             if head == N1:
                 head = 0
-            # 1. exact ODE step with u(0, .) linear between s_{k-1} and s_k
-            u_a = R[old]
-            u_b = R[head]
-            qout = dx * Q[old]
-            if n == 2:  # the common case written out: the compiler cannot unroll a runtime n
-                x0 = X[0]
-                x1 = X[1]
-                X[0] = Gam0[p, 0] * u_a + Gam1[p, 0] * u_b + Phi[p, 0, 0] * x0 + Phi[p, 0, 1] * x1
-                X[1] = Gam0[p, 1] * u_a + Gam1[p, 1] * u_b + Phi[p, 1, 0] * x0 + Phi[p, 1, 1] * x1
-                s0 = S[0] - G[p, 0, 0] * qout
-                s1 = S[1] - G[p, 0, 1] * qout
-                Sp[0] = E[p, 0, 0] * s0 + E[p, 0, 1] * s1
-                Sp[1] = E[p, 1, 0] * s0 + E[p, 1, 1] * s1
-            else:
-                for a in range(n):
-                    s = Gam0[p, a] * u_a + Gam1[p, a] * u_b
-                    for c in range(n):
-                        s += Phi[p, a, c] * X[c]
-                    Xn[a] = s
-                for a in range(n):
-                    X[a] = Xn[a]
-                # 2. slide the predictor sum: drop node 0 (stream k-1), advance by e^{A dx}
-                for a in range(n):
-                    tmp[a] = S[a] - G[p, 0, a] * qout
-                for a in range(n):
-                    s = 0.0
-                    for c in range(n):
-                        s += E[p, a, c] * tmp[c]
-                    Sp[a] = s
-            if nmax > 0 and dmax[hmax] < k:
-                hmax += 1
-                nmax -= 1
-                if hmax == cap:
-                    hmax = 0
-            if nmin > 0 and dmin[hmin] < k:
-                hmin += 1
-                nmin -= 1
-                if hmin == cap:
-                    hmin = 0
-            t = k * dx
-            # 3. zoom schedule (eq. switching_parameter)
-            changed = False
-            if switched and not closed:
-                j_new = jz
-                if t >= (jz - GRID_EPS) * tau:  # cheap pre-test of floor(t/tau) + 1 > jz
-                    j_new = estimate_zoom_out_index(t, tau)
-                if j_new != jz:
-                    jz = j_new
-                    mu = zoom_out_mu(jz, Mbar1, normA, tau, mu0)
-                    changed = True
-                    if nsw < maxsw:
-                        sw_t[b, nsw] = (jz - 1) * tau
-                        sw_mu[b, nsw] = mu
-                    nsw += 1
-            elif switched and closed:
-                i_new = iz
-                if t > t0 + (iz + GRID_EPS) * T:  # pre-test of ceil((t - t0)/T) > iz
-                    i_new = estimate_zoom_in_index(t, t0, T)
-                if i_new != iz:
-                    iz = i_new
-                    mu = zoom_in_mu(iz, mu_t0, Omega)
-                    changed = True
-                    if nsw < maxsw:
-                        sw_t[b, nsw] = t0 + (iz - 1) * T
-                        sw_mu[b, nsw] = mu
-                    nsw += 1
+            _ode_slide(wk, pv, old, head, cx.dx * wk.Q[old], dxr)
+            win = window_evict(dq, win, k, cx.with_w)
+            z, changed = zoom_advance(z, cx.zp, k * cx.dx, rec.sw_t, rec.sw_mu, b)
             since_sync += 1
-            if changed:
-                imu = 1.0 / mu
-            if changed and quant_buf:
-                requantize(R, Q, mu, M, step_q, pf, layer)
-                full_sum(Sp, G[p], Q, head, N, dx)
+            if (changed and cx.qbuf) or since_sync >= N:
+                _resync(cx, wk, pv, z, changed and cx.qbuf, head)
                 since_sync = 0
-            elif since_sync >= N:
-                full_sum(Sp, G[p], Q, head, N, dx)  # re-synchronise the sliding sum
-                since_sync = 0
-            # 4. the control (trapezoid: Sp minus half the end weights; y = D uses U(t-dt))
-            slot = old  # node N at t_k reuses the slot just freed
-            prev = slot - 1 if slot > 0 else N  # node N-1: U(t_{k-1})
-            q_end = Q[prev]
-            Q0 = Q[head]
-            KJ = kB_half * q_end - kG0_half * Q0
-            KeX = 0.0
-            if n == 2:
-                KJ = KJ + Km[p, 0] * Sp[0] + Km[p, 1] * Sp[1]  # same order as the loop
-            else:
-                for a in range(n):
-                    KJ += Km[p, a] * Sp[a]
-            if law == _SWS or law == _FIX:  # noqa: SIM109 - plain int tests for numba
-                for a in range(n):
-                    KeX += KeAD[p, a] * estimate_q_mu_inv(X[a], mu, imu, M, step_q, pf,
-                                                          layer)
-            elif n == 2:
-                KeX = KeAD[p, 0] * X[0] + KeAD[p, 1] * X[1]
-            else:
-                for a in range(n):
-                    KeX += KeAD[p, a] * X[a]
-            if law == _UNQ:
-                U = unquantized.estimate_control(KeX, KJ)
-            elif law == _FIX:
-                U = fixed.estimate_control(KeX, KJ)
-            elif law == _SWS:
-                U = switched_state.estimate_control(closed, KeX, KJ)
-            else:
-                U = switched_input.estimate_control(closed, KeX + KJ, mu, M, step_q, pf,
-                                                    layer)
-            U_last = U
-            # 5. store U(t_k) at node N (stream index k + N)
-            R[slot] = U
-            if quant_buf:
-                Q[slot] = estimate_q_mu_inv(U, mu, imu, M, step_q, pf, layer)
-            else:
-                Q[slot] = U
-            qin = dx * Q[slot]
-            if n == 2:
-                S[0] = Sp[0] + Bm[p, 0] * qin
-                S[1] = Sp[1] + Bm[p, 1] * qin
-            else:
-                for a in range(n):
-                    S[a] = Sp[a] + Bm[p, a] * qin
-            jn = k + N
-            nmax = push_max(dmaxv, dmax, hmax, nmax, U, jn)
-            nmin = push_min(dminv, dmin, hmin, nmin, U, jn)
-        t = k * dx
-        umax = dmaxv[hmax]
-        umin = dminv[hmin]
-        sup_u = max(abs(umax), abs(umin))
-        if n == 2:
-            nx = math.sqrt(X[0] * X[0] + X[1] * X[1])
-        else:
-            nx = 0.0
-            for a in range(n):
-                nx += X[a] * X[a]
-            nx = math.sqrt(nx)
-        # 6. event first_time_t0 / bound_in_time_t0input, from the complete window at t_k
-        if switched and not closed:
-            if law == _SWS:
-                nq = 0.0
-                for a in range(n):
-                    qX[a] = estimate_q(X[a] / mu, M, step_q, pf, layer)
-                    nq += qX[a] * qX[a]
-                sup_q = max(abs(estimate_q(umax / mu, M, step_q, pf, layer)),
-                            abs(estimate_q(umin / mu, M, step_q, pf, layer)))
-                hit = switched_state.estimate_event(math.sqrt(nq), sup_q, mu, rhs)
-            else:
-                hit = switched_input.estimate_event(nx, sup_u, mu, rhs)
-            if hit:
-                closed = True
-                t0 = t
-                mu_t0 = mu
-                iz = 1
-        norm = nx + sup_u
-        if norm > nm or k == 0:
-            nm = norm
+            U_last, unom, wD = _control_store(cx, wk, pv, z, old, head)
+            win = window_push(dq, win, U_last, k + N)
+            if cx.with_w:
+                win = push_w(dq, win, abs(wD), k + N)
+        z, nm, sat, norm, smp = _grid_time(cx, wk.X, dq, win, z, k, nm, sat, unom, U_last)
         if rec_left == 0 or k == 0:
-            r = k // rec_every
-            record(b, r, X, U_last, mu, norm, rec_X, rec_U, rec_mu, rec_norm)
-            if want_w:
-                rec_w[b, r] = w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
-            rec_left = rec_every
+            r = k // plan.rec_every
+            record(rec, cx.flags, b, r, wk.X, smp)
+            if cx.flags & W_DIRECT:
+                rec.w_sup[b, r] = w_sup(wk, head, pv.E, pv.B, pv.K, cx.dx)
+            rec_left = plan.rec_every
+            sat = 0
         rec_left -= 1
-    t0_out[b] = t0
-    norm_max[b] = nm
-    sw_n[b] = nsw
-    finish(b, X, R, head, X_end, u_end)
+    finish(rec, b, wk.X, wk.R, head, nm, z.t0, z.nsw)
+
+
+@njit(cache=True, inline="always")
+def _grid_time(cx: Ctx, X: np.ndarray, dq: Deques, win: Window, z: Zoom, k: int, nm: float,
+               sat: int, unom: float, U: float) -> tuple[Zoom, float, int, float, Sample]:
+    """Norms, saturation and the event at t_k from the complete window."""
+    umax = dq.vmax[win.hmax]
+    umin = dq.vmin[win.hmin]
+    sup_u = max(abs(umax), abs(umin))
+    nx = norm2(X)
+    if cx.flags & SATURATION:
+        sat |= saturation_bits(cx.law, X, sup_u, unom, z, cx.qp)
+    if cx.zp.switched and not z.closed and event_hit(cx.law, X, umax, umin, nx, z, cx.zp,
+                                                     cx.qp):
+        z = zoom_close(z, k * cx.dx)
+    norm = nx + sup_u
+    if norm > nm or k == 0:
+        nm = norm
+    w_inf = dq.vw[win.hw] if cx.with_w else math.nan
+    return z, nm, sat, norm, Sample(U, z.mu, norm, nx, sup_u, w_inf, sat)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_characteristics(law: int, steps: int, rec_every: int, dx: float,
-                        Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, E: np.ndarray,
-                        G: np.ndarray, Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray,
-                        qpar: np.ndarray, zpar: np.ndarray, plant_of: np.ndarray,
-                        X0: np.ndarray, U0: np.ndarray,
-                        rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
-                        rec_norm: np.ndarray, rec_w: np.ndarray, t0_out: np.ndarray,
-                        norm_max: np.ndarray, sw_t: np.ndarray, sw_mu: np.ndarray,
-                        sw_n: np.ndarray, X_end: np.ndarray, u_end: np.ndarray,
-                        want_w: bool) -> None:
-    """Run ``steps`` steps of every trajectory b (initial X0[b], node values U0[b]).
-
-    Per plant p: Phi, Gam0, Gam1 (exact ODE step), E = e^{A dx}, G[p, i] = e^{A(D - x_i)} B,
-    Bm = B, Km = K, KeAD = K e^{AD}; qpar[p] = (M, step, paper_floor, layer); zpar[p] =
-    (mu_fixed_or_mu0, Mbar1, norm_A, tau, Omega, T, event_rhs).  Outputs are filled in place.
-    """
-    for b in prange(X0.shape[0]):
-        _trajectory(b, law, steps, rec_every, dx, Phi, Gam0, Gam1, E, G, Bm, Km, KeAD, qpar,
-                    zpar, plant_of, X0, U0, rec_X, rec_U, rec_mu, rec_norm, rec_w, t0_out,
-                    norm_max, sw_t, sw_mu, sw_n, X_end, u_end, want_w)
+def run_characteristics(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+    """Run ``plan.steps`` steps of every trajectory b (outputs filled in place)."""
+    for b in prange(init.X0.shape[0]):
+        _trajectory(b, plan, mats, init, rec)
 
 
 @njit(cache=True, error_model="numpy")
-def run_characteristics_serial(law: int, steps: int, rec_every: int, dx: float,
-                        Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, E: np.ndarray,
-                        G: np.ndarray, Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray,
-                        qpar: np.ndarray, zpar: np.ndarray, plant_of: np.ndarray,
-                        X0: np.ndarray, U0: np.ndarray,
-                        rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
-                        rec_norm: np.ndarray, rec_w: np.ndarray, t0_out: np.ndarray,
-                        norm_max: np.ndarray, sw_t: np.ndarray, sw_mu: np.ndarray,
-                        sw_n: np.ndarray, X_end: np.ndarray, u_end: np.ndarray,
-                        want_w: bool) -> None:
+def run_characteristics_serial(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """:func:`run_characteristics` on one thread (no thread-pool start-up)."""
-    for b in range(X0.shape[0]):
-        _trajectory(b, law, steps, rec_every, dx, Phi, Gam0, Gam1, E, G, Bm, Km, KeAD, qpar,
-                    zpar, plant_of, X0, U0, rec_X, rec_U, rec_mu, rec_norm, rec_w, t0_out,
-                    norm_max, sw_t, sw_mu, sw_n, X_end, u_end, want_w)
+    for b in range(init.X0.shape[0]):
+        _trajectory(b, plan, mats, init, rec)

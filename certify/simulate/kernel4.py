@@ -22,11 +22,34 @@ offered: their integrand q(u/mu) is piecewise constant, where a higher order gai
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
 
-from certify.simulate.ring import finish, full_sum, push_max, push_min, record, w_sup
+from certify.simulate.context import Ctx, make_context
+from certify.simulate.law_step import dot
+from certify.simulate.recording import Sample, finish, norm2, record
+from certify.simulate.ring import Work, full_sum, new_work, w_nodes, w_sup
+from certify.simulate.schedule import zoom_start
+from certify.simulate.state import (
+    W_DIRECT,
+    Init,
+    Mats,
+    Plan,
+    PlantView,
+    Rec,
+    plant_view,
+)
+from certify.simulate.window import (
+    Deques,
+    Window,
+    new_deques,
+    push_w,
+    window_evict,
+    window_push,
+    window_start,
+)
 
 __all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W"]
 
@@ -79,258 +102,260 @@ def _piece(a: int, L: int, N: int, head: int, N1: int, R: np.ndarray, kG: np.nda
     return corr, wN
 
 
-@njit(cache=True, error_model="numpy")
-def _trajectory4(b: int, steps: int, rec_every: int, dx: float, Phi: np.ndarray,
-                 Gam4: np.ndarray, E: np.ndarray, G: np.ndarray, kG: np.ndarray,
-                 Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray, mu_rec: float,
-                 plant_of: np.ndarray, X0: np.ndarray, U0: np.ndarray, short: np.ndarray,
-                 rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
-                 rec_norm: np.ndarray, rec_w: np.ndarray, norm_max: np.ndarray,
-                 X_end: np.ndarray, u_end: np.ndarray, want_w: bool) -> None:
-    n = X0.shape[1]
-    N1 = U0.shape[1]
+
+class Steady(NamedTuple):
+    """The steady state (k > N + 1, N >= 5): centred stencil (o = -1), one piece [0, N] with the
+    corrected nodes 0, 1, 2, N - 2, N - 1 (weights (w - 1) dx K G_i) and w_N = 3/8."""
+
+    g1: np.ndarray
+    ck0: float
+    ck1: float
+    ck2: float
+    ck3: float
+    ck4: float
+    inv_den: float
+    start: int  # first steady step
+
+
+@njit(cache=True, inline="always")
+def _steady(pv: PlantView, N: int, dx: float, steps: int) -> Steady:
+    kG = pv.kG
+    big = N >= 5
+    return Steady(pv.Gam4[1], (_END0 - 1.0) * dx * kG[0], (_END1 - 1.0) * dx * kG[1],
+                  (_END2 - 1.0) * dx * kG[2], (_END2 - 1.0) * dx * kG[N - 2] if big else 0.0,
+                  (_END1 - 1.0) * dx * kG[N - 1] if big else 0.0,
+                  1.0 / (1.0 - dx * _END0 * kG[N]), N + 2 if big else steps + 1)
+
+
+@njit(cache=True, inline="always")
+def _wrap(s: int, N1: int) -> int:
+    return s - N1 if s >= N1 else s
+
+
+@njit(cache=True, inline="always")
+def _ode_steady(wk: Work, pv: PlantView, g1: np.ndarray, old: int, hist1: float) -> None:
+    """X+ for the centred cubic through s_{a-1} .. s_{a+2} (into wk.Xn)."""
+    N1 = wk.R.shape[0]
+    s1 = _wrap(old + 1, N1)
+    s2 = _wrap(s1 + 1, N1)
+    u1 = wk.R[old]
+    u2 = wk.R[s1]
+    u3 = wk.R[s2]
+    X, Xn, Php = wk.X, wk.Xn, pv.Phi
+    if X.shape[0] == 2:  # the common case written out: a runtime n is not unrolled
+        x0 = X[0]
+        x1 = X[1]
+        Xn[0] = (g1[0, 0] * hist1 + g1[1, 0] * u1 + g1[2, 0] * u2 + g1[3, 0] * u3
+                 + Php[0, 0] * x0 + Php[0, 1] * x1)
+        Xn[1] = (g1[0, 1] * hist1 + g1[1, 1] * u1 + g1[2, 1] * u2 + g1[3, 1] * u3
+                 + Php[1, 0] * x0 + Php[1, 1] * x1)
+    else:
+        for c in range(X.shape[0]):
+            acc = g1[0, c] * hist1 + g1[1, c] * u1 + g1[2, c] * u2 + g1[3, c] * u3
+            for e in range(X.shape[0]):
+                acc += Php[c, e] * X[e]
+            Xn[c] = acc
+
+
+@njit(cache=True, inline="always")
+def _ode_start(wk: Work, pv: PlantView, old: int, a_: int, N: int, hist1: float,
+               hist2: float) -> None:
+    """X+ for the cubic whose stencil does not straddle the junction s_N | s_{N+1}."""
+    if a_ + 1 <= N:
+        lo = a_ - 1 if a_ - 1 < N - 3 else N - 3
+        if lo < 0:
+            lo = 0
+    else:
+        lo = a_ - 1 if a_ - 1 > N else N
+    o = lo - a_
+    N1 = N + 1
+    for c in range(wk.X.shape[0]):
+        acc = 0.0
+        for m in range(4):
+            d = o + m
+            if d == -2:
+                vm = hist2
+            elif d == -1:
+                vm = hist1
+            else:
+                vm = wk.R[_wrap(old + d, N1)]
+            acc += pv.Gam4[o + 2, m, c] * vm
+        for e in range(wk.X.shape[0]):
+            acc += pv.Phi[c, e] * wk.X[e]
+        wk.Xn[c] = acc
+
+
+@njit(cache=True, inline="always")
+def _slide4(wk: Work, pv: PlantView, qout: float) -> None:
+    """Slide the unit-weight sum (nodes 0..N-1 at t_k)."""
+    S, Sp, Ep, Gp = wk.S, wk.Sp, pv.E, pv.G
+    if S.shape[0] == 2:
+        s0 = S[0] - Gp[0, 0] * qout
+        s1 = S[1] - Gp[0, 1] * qout
+        Sp[0] = Ep[0, 0] * s0 + Ep[0, 1] * s1
+        Sp[1] = Ep[1, 0] * s0 + Ep[1, 1] * s1
+    else:
+        for c in range(S.shape[0]):
+            wk.tmp[c] = S[c] - Gp[0, c] * qout
+        for c in range(S.shape[0]):
+            acc = 0.0
+            for e in range(S.shape[0]):
+                acc += Ep[c, e] * wk.tmp[e]
+            Sp[c] = acc
+
+
+@njit(cache=True, inline="always")
+def _control_steady(wk: Work, pv: PlantView, st: Steady, head: int) -> float:
+    N1 = wk.R.shape[0]
+    R = wk.R
+    i3 = _wrap(head + N1 - 3, N1)
+    i4 = _wrap(i3 + 1, N1)
+    i1 = _wrap(head + 1, N1)
+    i2 = _wrap(i1 + 1, N1)
+    rhs = st.ck0 * R[head] + st.ck1 * R[i1] + st.ck2 * R[i2] + st.ck3 * R[i3] + st.ck4 * R[i4]
+    Sp, X, K, KeAD = wk.Sp, wk.X, pv.K, pv.KeAD
+    if X.shape[0] == 2:
+        rhs += K[0] * Sp[0] + KeAD[0] * X[0] + K[1] * Sp[1] + KeAD[1] * X[1]
+    else:
+        for c in range(X.shape[0]):
+            rhs += K[c] * Sp[c] + KeAD[c] * X[c]
+    return float(rhs * st.inv_den)
+
+
+@njit(cache=True, inline="always")
+def _control_start(wk: Work, pv: PlantView, short: np.ndarray, head: int, k: int,
+                   dx: float) -> float:
+    """Order-4 weights on the pieces (the junction at node N - k splits the window while
+    0 < k < N); node N solved for."""
+    N1 = wk.R.shape[0]
     N = N1 - 1
-    cap = N1 + 1
-    p = plant_of[b]
-    kB = kG[p, N]
-    R = np.empty(N1)
-    dmax = np.empty(cap, dtype=np.int64)
-    dmin = np.empty(cap, dtype=np.int64)
-    dmaxv = np.empty(cap)
-    dminv = np.empty(cap)
-    X = np.empty(n)
-    Xn = np.empty(n)
-    S = np.empty(n)
-    Sp = np.empty(n)
-    tmp = np.empty(n)
-    Icum = np.empty(n)
-    Y = np.empty(n)
-    v = np.empty(4)
-    for a in range(n):
-        X[a] = X0[b, a]
-    for i in range(N1):
-        R[i] = U0[b, i]
-    head = 0
-    full_sum(S, G[p], R, head, N1, dx)
-    hmax = 0
-    nmax = 0
-    hmin = 0
-    nmin = 0
-    for j in range(N1):
-        nmax = push_max(dmaxv, dmax, hmax, nmax, R[j], j)
-        nmin = push_min(dminv, dmin, hmin, nmin, R[j], j)
+    jn = N - k
+    if 0 < jn < N:
+        c1, w1 = _piece(0, jn, N, head, N1, wk.R, pv.kG, short)
+        c2, wN = _piece(jn, N - jn, N, head, N1, wk.R, pv.kG, short)
+        corr = c1 + c2 + pv.kG[jn] * wk.R[_wrap(head + jn, N1)]  # the shared node once
+    else:
+        corr, wN = _piece(0, N, N, head, N1, wk.R, pv.kG, short)
+    rhs = dx * corr
+    for c in range(wk.X.shape[0]):
+        rhs += pv.K[c] * wk.Sp[c] + pv.KeAD[c] * wk.X[c]
+    return float(rhs / (1.0 - dx * wN * pv.kG[N]))
+
+
+@njit(cache=True, inline="always")
+def _store4(cx: Ctx, wk: Work, pv: PlantView, old: int, head: int, U: float) -> float:
+    """U at node N (the slot just freed) and into the sum; returns w(D, t_k) if wanted."""
+    wk.R[old] = U
+    qin = cx.dx * U
+    S, Sp = wk.S, wk.Sp
+    if S.shape[0] == 2:
+        S[0] = Sp[0] + pv.B[0] * qin
+        S[1] = Sp[1] + pv.B[1] * qin
+    else:
+        for c in range(S.shape[0]):
+            S[c] = Sp[c] + pv.B[c] * qin
+    if not cx.with_w:
+        return math.nan
+    return float(U - dot(pv.KeAD, wk.X) - dot(pv.K, Sp) + cx.kG02 * wk.R[head] - cx.kB2 * U)
+
+
+@njit(cache=True, error_model="numpy")
+def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+    p = init.plant_of[b]
+    N1 = init.U0.shape[1]
+    N = N1 - 1
+    cx = make_context(b, plan, mats, p, N)
+    pv = plant_view(mats, p)
+    wk = new_work(init.X0.shape[1], N1)
+    dq = new_deques(N1 + 1)
+    mu = zoom_start(cx.zp).mu  # the unquantized law: recorded as given
+    win = _start4(cx, wk, dq, pv, init)
+    st = _steady(pv, N, cx.dx, plan.steps)
     hist1 = 0.0  # s_{a-1}
     hist2 = 0.0  # s_{a-2}
-    Php = Phi[p]
-    Ep = E[p]
-    Gp = G[p]
-    kGp = kG[p]
-    # steady state (k > N + 1, N >= 5): centred stencil (o = -1), one piece [0, N] with the
-    # corrected nodes 0, 1, 2, N - 2, N - 1 (premultiplied by (w - 1) dx K G_i) and w_N = 3/8
-    g1 = Gam4[p, 1]
-    ck0 = (_END0 - 1.0) * dx * kGp[0]
-    ck1 = (_END1 - 1.0) * dx * kGp[1]
-    ck2 = (_END2 - 1.0) * dx * kGp[2]
-    ck3 = (_END2 - 1.0) * dx * kGp[N - 2] if N >= 5 else 0.0
-    ck4 = (_END1 - 1.0) * dx * kGp[N - 1] if N >= 5 else 0.0
-    inv_den = 1.0 / (1.0 - dx * _END0 * kB)
-    steady_from = N + 2 if N >= 5 else steps + 1
-    U_last = R[N]
+    head = 0
+    U_last = wk.R[N]
     nm = 0.0
     since_sync = 0
     rec_left = 0
-    for k in range(steps + 1):
+    for k in range(plan.steps + 1):
         if k > 0:
-            a_ = k - 1  # the step covers stream [a_, a_ + 1]
-            old = head  # slot of stream a_
-            head = old + 1
-            if head == N1:
-                head = 0
-            steady = k >= steady_from
-            # 1. exact ODE step for the cubic through s_lo .. s_lo+3
+            old = head  # slot of stream a_ = k - 1: the step covers stream [a_, a_ + 1]
+            head = _wrap(old + 1, N1)
+            steady = k >= st.start
             if steady:
-                s1 = old + 1
-                if s1 == N1:
-                    s1 = 0
-                s2 = s1 + 1
-                if s2 == N1:
-                    s2 = 0
-                u1 = R[old]
-                u2 = R[s1]
-                u3 = R[s2]
-                if n == 2:  # the common case written out: a runtime n is not unrolled
-                    x0 = X[0]
-                    x1 = X[1]
-                    Xn[0] = (g1[0, 0] * hist1 + g1[1, 0] * u1 + g1[2, 0] * u2 + g1[3, 0] * u3
-                             + Php[0, 0] * x0 + Php[0, 1] * x1)
-                    Xn[1] = (g1[0, 1] * hist1 + g1[1, 1] * u1 + g1[2, 1] * u2 + g1[3, 1] * u3
-                             + Php[1, 0] * x0 + Php[1, 1] * x1)
-                else:
-                    for c in range(n):
-                        acc = (g1[0, c] * hist1 + g1[1, c] * u1 + g1[2, c] * u2
-                               + g1[3, c] * u3)
-                        for e in range(n):
-                            acc += Php[c, e] * X[e]
-                        Xn[c] = acc
-            elif a_ + 1 <= N:
-                lo = a_ - 1 if a_ - 1 < N - 3 else N - 3
-                if lo < 0:
-                    lo = 0
+                _ode_steady(wk, pv, st.g1, old, hist1)
             else:
-                lo = a_ - 1 if a_ - 1 > N else N
-            if not steady:
-                o = lo - a_
-                for m in range(4):
-                    d = o + m
-                    if d == -2:
-                        v[m] = hist2
-                    elif d == -1:
-                        v[m] = hist1
-                    else:
-                        s = old + d
-                        if s >= N1:
-                            s -= N1
-                        v[m] = R[s]
-                for c in range(n):
-                    acc = 0.0
-                    for m in range(4):
-                        acc += Gam4[p, o + 2, m, c] * v[m]
-                    for e in range(n):
-                        acc += Php[c, e] * X[e]
-                    Xn[c] = acc
-            for c in range(n):
-                X[c] = Xn[c]
-            # 2. slide the unit-weight sum (nodes 0..N-1 at t_k)
-            qout = dx * R[old]
-            if n == 2:
-                s0 = S[0] - Gp[0, 0] * qout
-                s1 = S[1] - Gp[0, 1] * qout
-                Sp[0] = Ep[0, 0] * s0 + Ep[0, 1] * s1
-                Sp[1] = Ep[1, 0] * s0 + Ep[1, 1] * s1
-            else:
-                for c in range(n):
-                    tmp[c] = S[c] - Gp[0, c] * qout
-                for c in range(n):
-                    acc = 0.0
-                    for e in range(n):
-                        acc += Ep[c, e] * tmp[e]
-                    Sp[c] = acc
+                _ode_start(wk, pv, old, k - 1, N, hist1, hist2)
+            for c in range(wk.X.shape[0]):
+                wk.X[c] = wk.Xn[c]
+            _slide4(wk, pv, cx.dx * wk.R[old])
             hist2 = hist1
-            hist1 = R[old]
-            if nmax > 0 and dmax[hmax] < k:
-                hmax += 1
-                nmax -= 1
-                if hmax == cap:
-                    hmax = 0
-            if nmin > 0 and dmin[hmin] < k:
-                hmin += 1
-                nmin -= 1
-                if hmin == cap:
-                    hmin = 0
+            hist1 = wk.R[old]
+            win = window_evict(dq, win, k, cx.with_w)
             since_sync += 1
             if since_sync >= N:
-                full_sum(Sp, Gp, R, head, N, dx)
+                full_sum(wk.Sp, pv.G, wk.R, head, N, cx.dx)
                 since_sync = 0
-            # 3. the control: order-4 weights on the pieces, node N solved for
-            jn = N - k  # node of the junction stream index N
             if steady:
-                i3 = head + N - 2
-                if i3 >= N1:
-                    i3 -= N1
-                i4 = i3 + 1
-                if i4 == N1:
-                    i4 = 0
-                i1 = head + 1
-                if i1 == N1:
-                    i1 = 0
-                i2 = i1 + 1
-                if i2 == N1:
-                    i2 = 0
-                rhs = ck0 * R[head] + ck1 * R[i1] + ck2 * R[i2] + ck3 * R[i3] + ck4 * R[i4]
-                if n == 2:
-                    rhs += (Km[p, 0] * Sp[0] + KeAD[p, 0] * X[0] + Km[p, 1] * Sp[1]
-                            + KeAD[p, 1] * X[1])
-                else:
-                    for c in range(n):
-                        rhs += Km[p, c] * Sp[c] + KeAD[p, c] * X[c]
-                U = rhs * inv_den
+                U_last = _control_steady(wk, pv, st, head)
             else:
-                if 0 < jn < N:
-                    c1, w1 = _piece(0, jn, N, head, N1, R, kGp, short)
-                    c2, wN = _piece(jn, N - jn, N, head, N1, R, kGp, short)
-                    s = head + jn
-                    if s >= N1:
-                        s -= N1
-                    corr = c1 + c2 + kGp[jn] * R[s]  # the shared node counted once
-                else:
-                    corr, wN = _piece(0, N, N, head, N1, R, kGp, short)
-                rhs = dx * corr
-                for c in range(n):
-                    rhs += Km[p, c] * Sp[c] + KeAD[p, c] * X[c]
-                U = rhs / (1.0 - dx * wN * kB)
-            U_last = U
-            R[old] = U  # node N at t_k reuses the slot just freed
-            qin = dx * U
-            if n == 2:
-                S[0] = Sp[0] + Bm[p, 0] * qin
-                S[1] = Sp[1] + Bm[p, 1] * qin
-            else:
-                for c in range(n):
-                    S[c] = Sp[c] + Bm[p, c] * qin
-            nmax = push_max(dmaxv, dmax, hmax, nmax, U, k + N)
-            nmin = push_min(dminv, dmin, hmin, nmin, U, k + N)
-        umax = dmaxv[hmax]
-        umin = dminv[hmin]
-        sup_u = max(abs(umax), abs(umin))
-        if n == 2:
-            nx = X[0] * X[0] + X[1] * X[1]
-        else:
-            nx = 0.0
-            for c in range(n):
-                nx += X[c] * X[c]
-        norm = math.sqrt(nx) + sup_u
-        if norm > nm or k == 0:
-            nm = norm
+                U_last = _control_start(wk, pv, mats.short, head, k, cx.dx)
+            wD = _store4(cx, wk, pv, old, head, U_last)
+            win = window_push(dq, win, U_last, k + N)
+            if cx.with_w:
+                win = push_w(dq, win, abs(wD), k + N)
+        nm, smp = _grid_time4(cx, wk.X, dq, win, mu, k, nm, U_last)
         if rec_left == 0:
-            r = k // rec_every
-            record(b, r, X, U_last, mu_rec, norm, rec_X, rec_U, rec_mu, rec_norm)
-            if want_w:
-                rec_w[b, r] = w_sup(R, head, X, E[p], Bm[p], Km[p], dx, Icum, Y, tmp)
-            rec_left = rec_every
+            r = k // plan.rec_every
+            record(rec, cx.flags, b, r, wk.X, smp)
+            if cx.flags & W_DIRECT:
+                rec.w_sup[b, r] = w_sup(wk, head, pv.E, pv.B, pv.K, cx.dx)
+            rec_left = plan.rec_every
         rec_left -= 1
-    norm_max[b] = nm
-    finish(b, X, R, head, X_end, u_end)
+    finish(rec, b, wk.X, wk.R, head, nm, -1.0, 0)
+
+
+@njit(cache=True, inline="always")
+def _start4(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init) -> Window:
+    for a in range(wk.X.shape[0]):
+        wk.X[a] = init.X0[cx.b, a]
+    for i in range(cx.N + 1):
+        wk.R[i] = init.U0[cx.b, i]
+    full_sum(wk.S, pv.G, wk.R, 0, cx.N + 1, cx.dx)
+    win = window_start(dq, wk.R)
+    if cx.with_w:
+        w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
+        for i in range(cx.N + 1):
+            win = push_w(dq, win, abs(wk.wbuf[i]), i)
+    return win
+
+
+@njit(cache=True, inline="always")
+def _grid_time4(cx: Ctx, X: np.ndarray, dq: Deques, win: Window, mu: float, k: int,
+                nm: float, U: float) -> tuple[float, Sample]:
+    umax = dq.vmax[win.hmax]
+    umin = dq.vmin[win.hmin]
+    sup_u = max(abs(umax), abs(umin))
+    nx = norm2(X)
+    norm = nx + sup_u
+    if norm > nm or k == 0:
+        nm = norm
+    w_inf = dq.vw[win.hw] if cx.with_w else math.nan
+    return nm, Sample(U, mu, norm, nx, sup_u, w_inf, 0)  # unquantized: nothing saturates
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_characteristics4(steps: int, rec_every: int, dx: float, Phi: np.ndarray,
-                         Gam4: np.ndarray, E: np.ndarray, G: np.ndarray, kG: np.ndarray,
-                         Bm: np.ndarray, Km: np.ndarray, KeAD: np.ndarray, mu_rec: float,
-                         plant_of: np.ndarray, X0: np.ndarray, U0: np.ndarray,
-                         short: np.ndarray, rec_X: np.ndarray, rec_U: np.ndarray,
-                         rec_mu: np.ndarray, rec_norm: np.ndarray, rec_w: np.ndarray,
-                         norm_max: np.ndarray, X_end: np.ndarray, u_end: np.ndarray,
-                         want_w: bool) -> None:
-    """Every trajectory b; per plant p: Phi = e^{A dx}, Gam4[p, o + 2, m] (cubic input weights,
-    offset o of the stencil), E = e^{A dx}, G[p, i] = e^{A(D - x_i)} B, kG[p, i] = K G[p, i],
-    Bm, Km, KeAD = K e^{AD}.  ``short`` is :data:`SHORT_W`.  Outputs filled in place."""
-    for b in prange(X0.shape[0]):
-        _trajectory4(b, steps, rec_every, dx, Phi, Gam4, E, G, kG, Bm, Km, KeAD, mu_rec,
-                     plant_of, X0, U0, short, rec_X, rec_U, rec_mu, rec_norm, rec_w, norm_max,
-                     X_end, u_end, want_w)
+def run_characteristics4(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+    """Every trajectory b; ``mats.Gam4[p, o + 2, m]`` are the cubic input weights (offset o of
+    the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`.  Outputs
+    filled in place."""
+    for b in prange(init.X0.shape[0]):
+        _trajectory4(b, plan, mats, init, rec)
 
 
 @njit(cache=True, error_model="numpy")
-def run_characteristics4_serial(steps: int, rec_every: int, dx: float, Phi: np.ndarray,
-                                Gam4: np.ndarray, E: np.ndarray, G: np.ndarray,
-                                kG: np.ndarray, Bm: np.ndarray, Km: np.ndarray,
-                                KeAD: np.ndarray, mu_rec: float, plant_of: np.ndarray,
-                                X0: np.ndarray, U0: np.ndarray, short: np.ndarray,
-                                rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
-                                rec_norm: np.ndarray, rec_w: np.ndarray, norm_max: np.ndarray,
-                                X_end: np.ndarray, u_end: np.ndarray, want_w: bool) -> None:
+def run_characteristics4_serial(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """:func:`run_characteristics4` on one thread (no thread-pool start-up)."""
-    for b in range(X0.shape[0]):
-        _trajectory4(b, steps, rec_every, dx, Phi, Gam4, E, G, kG, Bm, Km, KeAD, mu_rec,
-                     plant_of, X0, U0, short, rec_X, rec_U, rec_mu, rec_norm, rec_w, norm_max,
-                     X_end, u_end, want_w)
+    for b in range(init.X0.shape[0]):
+        _trajectory4(b, plan, mats, init, rec)

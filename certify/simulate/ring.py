@@ -1,21 +1,50 @@
-"""Whole-buffer operations of the characteristics kernel (O(N) each, called rarely).
+"""A trajectory's buffers and the whole-buffer operations on them (O(N) each, called rarely).
 
 The ring buffer holds node i of the grid x_i = i dx at slot (head + i) mod (N + 1).
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
 from certify.laws.quantizer import estimate_q_mu
 
-__all__ = ["full_sum", "requantize", "w_sup", "push_max", "push_min", "record", "finish"]
+__all__ = ["Work", "new_work", "full_sum", "requantize", "w_sup", "w_nodes"]
+
+
+class Work(NamedTuple):
+    """One trajectory's arrays: R the node values (a ring for the characteristics schemes), Q
+    the quantized ones (or a second buffer), X and Xn the state, S and Sp the sliding predictor
+    sum after and before the new node, SR and SRp the same for the unquantized values when Q is
+    quantized (for w), scratch tmp, Icum, Y, and wbuf (w at the nodes)."""
+
+    R: np.ndarray
+    Q: np.ndarray
+    X: np.ndarray
+    Xn: np.ndarray
+    S: np.ndarray
+    Sp: np.ndarray
+    SR: np.ndarray
+    SRp: np.ndarray
+    tmp: np.ndarray
+    Icum: np.ndarray
+    Y: np.ndarray
+    wbuf: np.ndarray
+
+
+@njit(cache=True)
+def new_work(n: int, N1: int) -> Work:
+    return Work(np.empty(N1), np.empty(N1), np.empty(n), np.empty(n), np.empty(n),
+                np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
+                np.empty(N1))
 
 
 @njit(cache=True)
 def full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
-              dx: float) -> None:
+             dx: float) -> None:
     """S = sum_{i<count} dx G_i Q[(head+i) mod (N+1)]."""
     n = S.shape[0]
     L = Q.shape[0]
@@ -29,16 +58,17 @@ def full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
 
 @njit(cache=True)
 def requantize(R: np.ndarray, Q: np.ndarray, mu: float, M: float, step: float, pf: bool,
-                layer: float) -> None:
+               layer: float) -> None:
     for j in range(R.shape[0]):
         Q[j] = estimate_q_mu(R[j], mu, M, step, pf, layer)
 
 
 @njit(cache=True)
-def w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray,
-           Kv: np.ndarray, dx: float, Icum: np.ndarray, Y: np.ndarray,
-           tmp: np.ndarray) -> float:
-    """||w||_inf of eq. backstepping_direct_transformation on the nodes (trapezoid per cell)."""
+def w_nodes(wk: Work, head: int, E: np.ndarray, Bv: np.ndarray, Kv: np.ndarray,
+            dx: float) -> float:
+    """w of eq. backstepping_direct_transformation at every node into ``wk.wbuf`` (trapezoid
+    per cell, from the node values wk.R and the state wk.X); returns ||w||_inf."""
+    R, X, Icum, Y, tmp = wk.R, wk.X, wk.Icum, wk.Y, wk.tmp
     n = X.shape[0]
     L = R.shape[0]
     for a in range(n):
@@ -65,71 +95,15 @@ def w_sup(R: np.ndarray, head: int, X: np.ndarray, E: np.ndarray, Bv: np.ndarray
         w = u
         for a in range(n):
             w -= Kv[a] * (Icum[a] + Y[a])
+        wk.wbuf[i] = w
         if abs(w) > best:
             best = abs(w)
         u_prev = u
     return best
 
 
-@njit(cache=True, inline="always")
-def push_max(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int) -> int:
-    """Push (v, stream index j) on a monotone max-deque (ring of len(dv) slots from h);
-    returns the new count.  The front then holds the window maximum."""
-    cap = dv.shape[0]
-    while cnt > 0:
-        pos = h + cnt - 1
-        if pos >= cap:
-            pos -= cap
-        if dv[pos] <= v:
-            cnt -= 1
-        else:
-            break
-    pos = h + cnt
-    if pos >= cap:
-        pos -= cap
-    dv[pos] = v
-    di[pos] = j
-    return cnt + 1
-
-
-@njit(cache=True, inline="always")
-def push_min(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int) -> int:
-    """As :func:`push_max` for the window minimum."""
-    cap = dv.shape[0]
-    while cnt > 0:
-        pos = h + cnt - 1
-        if pos >= cap:
-            pos -= cap
-        if dv[pos] >= v:
-            cnt -= 1
-        else:
-            break
-    pos = h + cnt
-    if pos >= cap:
-        pos -= cap
-    dv[pos] = v
-    di[pos] = j
-    return cnt + 1
-
-
-@njit(cache=True, inline="always")
-def record(b: int, r: int, X: np.ndarray, U: float, mu: float, norm: float,
-           rec_X: np.ndarray, rec_U: np.ndarray, rec_mu: np.ndarray,
-           rec_norm: np.ndarray) -> None:
-    """Recorded sample r of trajectory b (the kernels' common output)."""
-    for a in range(X.shape[0]):
-        rec_X[b, r, a] = X[a]
-    rec_U[b, r] = U
-    rec_mu[b, r] = mu
-    rec_norm[b, r] = norm
-
-
-@njit(cache=True, inline="always")
-def finish(b: int, X: np.ndarray, R: np.ndarray, head: int, X_end: np.ndarray,
-           u_end: np.ndarray) -> None:
-    """Final state and node values (node i at ring slot (head + i) mod (N + 1))."""
-    N1 = R.shape[0]
-    for a in range(X.shape[0]):
-        X_end[b, a] = X[a]
-    for i in range(N1):
-        u_end[b, i] = R[(head + i) % N1]
+@njit(cache=True)
+def w_sup(wk: Work, head: int, E: np.ndarray, Bv: np.ndarray, Kv: np.ndarray,
+          dx: float) -> float:
+    """||w||_inf of eq. backstepping_direct_transformation on the nodes (O(N n^2))."""
+    return w_nodes(wk, head, E, Bv, Kv, dx)

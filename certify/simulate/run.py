@@ -11,9 +11,10 @@ import enum
 import math
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -27,10 +28,23 @@ from certify.simulate.discretize import (
     plant_key,
     steps_for_key,
 )
+from certify.simulate.state import (
+    SAT_COLUMNS,
+    W_DIRECT,
+    Init,
+    Mats,
+    Plan,
+    Rec,
+    Signal,
+    allocate_rec,
+)
 
-__all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary", "summarize"]
+__all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary", "summarize",
+           "Signal", "SAT_COLUMNS"]
 
 F64 = npt.NDArray[np.float64]
+I64 = npt.NDArray[np.int64]
+NO_SIGNALS = Signal(0)
 
 
 class Scheme(enum.Enum):
@@ -66,6 +80,11 @@ class Trajectories:
     notes: tuple[str, ...] = field(default=())
     kernel_seconds: float = 0.0  # wall time of the compiled loop alone (for benchmarks)
     kernel_cpu_seconds: float = 0.0  # CPU time of the process (all threads) over that loop
+    # the optional signals (``signals=``), None when not asked for; (batch, R) each
+    x_norm: F64 | None = None  # |X(t)|
+    u_sup: F64 | None = None  # ||u(t)||_inf
+    w_inf: F64 | None = None  # ||w(t)||_inf (sliding update; Lax-Friedrichs: from the buffer)
+    saturated: npt.NDArray[np.bool_] | None = None  # (batch, R, 3): SAT_COLUMNS
 
     @property
     def horizon(self) -> float:
@@ -87,6 +106,12 @@ def _stack_keys(keys: tuple[PlantKey, ...], N: int, h: float | None,
         cub = [cubic_for_key(k, N) for k in keys]
         out["Gam4"] = np.stack([c[0] for c in cub])
         out["kG"] = np.stack([c[1] for c in cub])
+    else:  # one numba type for every scheme: small zero arrays the kernel does not read
+        n = keys[0][1]
+        out["Gam4"] = np.zeros((len(keys), 3, 4, n))
+        out["kG"] = np.zeros((len(keys), N + 1))
+    for arr in out.values():
+        arr.setflags(write=False)  # shared between calls (memoised)
     return out
 
 
@@ -116,41 +141,30 @@ def _params(fps: Sequence[FloatPlant], consts: Sequence[SwitchingConstants | Non
     return qpar, z
 
 
-def _run_kernel(scheme: Scheme, law: Law, steps: int, rec_every: int, dx: float,
-                step_dt: float, mats: dict[str, F64], qpar: F64, zpar: F64,
-                po: npt.NDArray[np.int64], X0c: F64, U0c: F64, o: dict[str, F64],
-                want_w: bool) -> None:
-    """One compiled call on trajectories ``X0c`` (outputs ``o`` filled in place)."""
-    many = X0c.shape[0] > 1
+def _kernel(scheme: Scheme, many: bool) -> Callable[[Plan, Mats, Init, Rec], None]:
+    """The compiled entry point (the serial one for a single trajectory: no thread pool)."""
     if scheme is Scheme.CHARACTERISTICS4:
-        from certify.simulate.kernel4 import (
-            SHORT_W,
-            run_characteristics4,
-            run_characteristics4_serial,
-        )
-        kern4 = run_characteristics4 if many else run_characteristics4_serial
-        kern4(steps, rec_every, dx, mats["Phi"], mats["Gam4"], mats["E"], mats["G"],
-              mats["kG"], mats["B"], mats["K"], mats["KeAD"], float(zpar[0, 0]),
-              po, X0c, U0c, SHORT_W, o["rec_X"], o["rec_U"],
-              o["rec_mu"], o["rec_norm"], o["rec_w"], o["norm_max"], o["X_end"],
-              o["u_end"], want_w)
-        o["t0"][:] = -1.0
-    elif scheme is Scheme.CHARACTERISTICS:
-        from certify.simulate.kernel import run_characteristics, run_characteristics_serial
-        kern = run_characteristics if many else run_characteristics_serial
-        kern(int(law), steps, rec_every, dx, mats["Phi"], mats["Gam0"], mats["Gam1"],
-             mats["E"], mats["G"], mats["B"], mats["K"], mats["KeAD"], qpar, zpar,
-             po, X0c, U0c, o["rec_X"], o["rec_U"], o["rec_mu"],
-             o["rec_norm"], o["rec_w"], o["t0"], o["norm_max"], o["sw_t"], o["sw_mu"],
-             o["sw_n"], o["X_end"], o["u_end"], want_w)
-    else:
-        from certify.simulate.lax_friedrichs import run_lax_friedrichs
-        run_lax_friedrichs(int(law), steps, rec_every, dx, step_dt, mats["Phi"],
-                           mats["Gam0"], mats["Gam1"], mats["G"], mats["B"], mats["K"],
-                           mats["KeAD"], qpar, zpar, po, X0c, U0c,
-                           o["rec_X"], o["rec_U"], o["rec_mu"], o["rec_norm"], o["t0"],
-                           o["norm_max"], o["sw_t"], o["sw_mu"], o["sw_n"], o["X_end"],
-                           o["u_end"])
+        from certify.simulate import kernel4
+        return kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial
+    if scheme is Scheme.CHARACTERISTICS:
+        from certify.simulate import kernel
+        return kernel.run_characteristics if many else kernel.run_characteristics_serial
+    from certify.simulate.lax_friedrichs import run_lax_friedrichs
+    return run_lax_friedrichs
+
+
+def _short_weights() -> F64:
+    from certify.simulate.kernel4 import SHORT_W
+    return SHORT_W
+
+
+def _switch_logs(rec: Rec, nb: int, maxsw: int) -> tuple[list[list[float]],
+                                                          list[list[float]], bool]:
+    """The switch times and mu per trajectory, and whether a log was truncated."""
+    sw_n = rec.sw_n
+    sw_t = [rec.sw_t[b, :min(int(sw_n[b]), maxsw)].tolist() for b in range(nb)]
+    sw_mu = [rec.sw_mu[b, :min(int(sw_n[b]), maxsw)].tolist() for b in range(nb)]
+    return sw_t, sw_mu, bool(nb) and int(sw_n.max()) > maxsw
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,45 +179,64 @@ class Prepared:
     N: int
     n: int
     n_plants: int
-    dx: float
-    step_dt: float
-    steps: int
-    rec_every: int
+    plan: Plan
+    mats: Mats
     samples_recorded: int
     maxsw: int
-    mats: dict[str, F64]
-    qpar: F64
-    zpar: F64
+    t: F64  # the recorded times (read-only, shared by the runs)
     constants: SwitchingConstants | None
     mu_fixed: float | None
-    want_w: bool
+    signals: Signal
+
+    @property
+    def dx(self) -> float:
+        return self.plan.dx
+
+    @property
+    def step_dt(self) -> float:
+        return self.plan.dt
+
+    @property
+    def steps(self) -> int:
+        return self.plan.steps
+
+    @property
+    def rec_every(self) -> int:
+        return self.plan.rec_every
+
+    @property
+    def want_w(self) -> bool:
+        return bool(self.plan.flags & W_DIRECT)
+
+    def _plant_of(self, nb: int, plant_of: npt.NDArray[np.int64] | None) -> I64:
+        if plant_of is None:
+            return np.zeros(nb, dtype=np.int64)
+        po = np.ascontiguousarray(plant_of, dtype=np.int64)
+        if po.shape != (nb,) or (nb and not 0 <= int(po.min()) <= int(po.max())
+                                 < self.n_plants):
+            raise ValueError("plant_of must give a prepared plant for every trajectory")
+        return po
 
     def run(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
             progress: bool = False) -> Trajectories:
         """Trajectories from X0 (batch, n) and u0 at the nodes (batch, N + 1); ``plant_of[b]``
         is the plant (index into the prepared plants) of trajectory b (default all 0)."""
         nb = X0.shape[0]
-        n, R, maxsw = self.n, self.samples_recorded, self.maxsw
-        if X0.shape != (nb, n) or u0_nodes.shape != (nb, self.N + 1):
-            raise ValueError(f"X0 must be (batch, {n}) and u0_nodes (batch, {self.N + 1})")
-        if plant_of is None:
-            po = np.zeros(nb, dtype=np.int64)
-        else:
-            po = np.ascontiguousarray(plant_of, dtype=np.int64)
-            if po.shape != (nb,) or (nb and not 0 <= int(po.min()) <= int(po.max())
-                                     < self.n_plants):
-                raise ValueError("plant_of must give a prepared plant for every trajectory")
-        out = {
-            "rec_X": np.empty((nb, R, n)), "rec_U": np.empty((nb, R)),
-            "rec_mu": np.empty((nb, R)), "rec_norm": np.empty((nb, R)),
-            "rec_w": np.full((nb, R), np.nan), "t0": np.empty(nb), "norm_max": np.empty(nb),
-            "sw_t": np.zeros((nb, maxsw)), "sw_mu": np.zeros((nb, maxsw)),
-            "sw_n": np.zeros(nb, dtype=np.int64), "X_end": np.empty((nb, n)),
-            "u_end": np.empty((nb, self.N + 1)),
-        }
-        X0c = np.ascontiguousarray(X0, dtype=np.float64)
-        U0c = np.ascontiguousarray(u0_nodes, dtype=np.float64)
-        # chunks of trajectories only to drive a progress bar; one call otherwise
+        if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
+            raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
+                             f"{self.N + 1})")
+        init = Init(np.ascontiguousarray(X0, dtype=np.float64),
+                    np.ascontiguousarray(u0_nodes, dtype=np.float64),
+                    self._plant_of(nb, plant_of))
+        rec = allocate_rec(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
+                           self.plan.flags)
+        tk, tc = self._call(init, rec, progress)
+        return self._trajectories(rec, nb, tk, tc)
+
+    def _call(self, init: Init, rec: Rec, progress: bool) -> tuple[float, float]:
+        """The compiled call(s): (wall, CPU seconds).  Chunks of trajectories only to drive a
+        progress bar; one call otherwise."""
+        nb = init.X0.shape[0]
         nchunks = min(nb, 20) if progress and nb > 1 else 1
         bar = None
         if nchunks > 1:
@@ -213,52 +246,47 @@ class Prepared:
         tk = tc = 0.0
         for c in range(nchunks):
             lo, hi = nb * c // nchunks, nb * (c + 1) // nchunks
-            o = {k: v[lo:hi] for k, v in out.items()} if nchunks > 1 else out
+            ini = init if nchunks == 1 else Init._make(a[lo:hi] for a in init)
+            out = rec if nchunks == 1 else Rec._make(a[lo:hi] for a in rec)
+            kern = _kernel(self.scheme, hi - lo > 1)
             w0, c0 = time.perf_counter(), time.process_time()
-            _run_kernel(self.scheme, self.law, self.steps, self.rec_every, self.dx,
-                        self.step_dt, self.mats, self.qpar, self.zpar, po[lo:hi],
-                        X0c[lo:hi], U0c[lo:hi], o, self.want_w)
+            kern(self.plan, self.mats, ini, out)
             tk += time.perf_counter() - w0
             tc += time.process_time() - c0
             if bar is not None:
                 bar.update(hi - lo)
         if bar is not None:
             bar.close()
-        t0 = out["t0"]
+        return tk, tc
+
+    def _trajectories(self, rec: Rec, nb: int, tk: float, tc: float) -> Trajectories:
+        t0 = rec.t0
         sw_t: list[list[float]] = [[] for _ in range(nb)]
         sw_mu: list[list[float]] = [[] for _ in range(nb)]
         notes: tuple[str, ...] = ()
-        sw_n = out["sw_n"]
         if self.law not in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
             t0.fill(np.nan)  # no event, no switch (the fixed and unquantized laws)
         elif nb:
             t0[t0 < 0] = np.nan
-            for b in range(nb):
-                m = min(int(sw_n[b]), maxsw)
-                sw_t[b] = out["sw_t"][b, :m].tolist()
-                sw_mu[b] = out["sw_mu"][b, :m].tolist()
-            if int(sw_n.max()) > maxsw:
+            sw_t, sw_mu, truncated = _switch_logs(rec, nb, self.maxsw)
+            if truncated:
                 notes = ("switch log truncated",)
+        sig = self.signals
         return Trajectories(
             law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
-            steps=self.steps,
-            t=np.arange(R, dtype=np.float64) * (self.rec_every * self.step_dt),
-            X=out["rec_X"], U=out["rec_U"], mu=out["rec_mu"], norm=out["rec_norm"],
-            w_sup=out["rec_w"], t0=t0, norm_max=out["norm_max"], switch_times=sw_t,
-            switch_mu=sw_mu, X_end=out["X_end"], u_end=out["u_end"],
-            constants=self.constants, mu_fixed=self.mu_fixed, notes=notes,
-            kernel_seconds=tk, kernel_cpu_seconds=tc)
+            steps=self.steps, t=self.t, X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm,
+            w_sup=rec.w_sup, t0=t0, norm_max=rec.norm_max, switch_times=sw_t,
+            switch_mu=sw_mu, X_end=rec.X_end, u_end=rec.u_end, constants=self.constants,
+            mu_fixed=self.mu_fixed, notes=notes, kernel_seconds=tk, kernel_cpu_seconds=tc,
+            x_norm=rec.x_norm if Signal.X_NORM in sig else None,
+            u_sup=rec.u_sup if Signal.U_SUP in sig else None,
+            w_inf=rec.w_inf if Signal.W_SUP in sig else None,
+            saturated=rec.sat.view(np.bool_) if Signal.SATURATION in sig else None)
 
 
-def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
-            constants: Sequence[SwitchingConstants | None] | None = None,
-            mu0: Sequence[float] = (), tau: Sequence[float] = (),
-            event_rhs: Sequence[float] = (), mu: float | None = None,
-            scheme: Scheme = Scheme.CHARACTERISTICS, dt: float | None = None,
-            samples: int = 2000, want_w: bool = True) -> Prepared:
-    """The initial-data-independent part of :func:`simulate` (same arguments)."""
-    if len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1:
-        raise ValueError("one batch holds plants of the same n and D")
+def _grid(scheme: Scheme, law: Law, fps: Sequence[FloatPlant], N: int,
+          dt: float | None) -> tuple[float, float]:
+    """(dx, the time step), after the scheme's own checks."""
     D = fps[0].D
     dx = D / N
     if scheme is Scheme.CHARACTERISTICS4:
@@ -272,28 +300,84 @@ def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
             raise ValueError(f"the fourth-order scheme needs D/N * |K B| <= 1: take N >= "
                              f"{math.ceil(D * kB)}")
     if scheme is not Scheme.LAX_FRIEDRICHS:
-        step_dt = dx
-    else:
-        if dt is None or not (0 < dt <= dx * (1 + 1e-12)):
-            raise ValueError("Lax-Friedrichs needs 0 < dt <= dx (CFL)")
-        step_dt = dt
+        return dx, dx
+    if dt is None or not (0 < dt <= dx * (1 + 1e-12)):
+        raise ValueError("Lax-Friedrichs needs 0 < dt <= dx (CFL)")
+    return dx, dt
+
+
+def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
+            constants: Sequence[SwitchingConstants | None] | None = None,
+            mu0: Sequence[float] = (), tau: Sequence[float] = (),
+            event_rhs: Sequence[float] = (), mu: float | None = None,
+            scheme: Scheme = Scheme.CHARACTERISTICS, dt: float | None = None,
+            samples: int = 2000, want_w: bool = True,
+            signals: Signal = NO_SIGNALS) -> Prepared:
+    """The initial-data-independent part of :func:`simulate` (same arguments).
+
+    Memoised for a few plants (campaigns call it again and again with the same arguments): the
+    result is immutable and its arrays read-only."""
+    if len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1:
+        raise ValueError("one batch holds plants of the same n and D")
+    cs = tuple(constants) if constants is not None else (None,) * len(fps)
+    args = (law, N, float(horizon), cs, tuple(mu0), tuple(tau), tuple(event_rhs), mu, scheme,
+            dt, samples, want_w, Signal(signals))
+    if len(fps) > 4:
+        return _prepare(tuple(fps), *args)
+    keys = tuple((plant_key(fp), fp.M, fp.step, fp.paper_floor, fp.layer) for fp in fps)
+    return _prepare_memo(keys, *args)
+
+
+@dataclass(frozen=True)
+class _Key:
+    """Hashable stand-in for a FloatPlant in the memo of :func:`prepare`."""
+
+    key: tuple[PlantKey, float, float, bool, float]
+
+    def plant(self) -> FloatPlant:
+        (Ab, n, Bb, Kb, D), M, step, pf, layer = self.key
+        return FloatPlant(A=np.frombuffer(Ab).reshape(n, n), B=np.frombuffer(Bb),
+                          K=np.frombuffer(Kb), D=D, M=M, step=step, paper_floor=pf,
+                          layer=layer)
+
+
+@lru_cache(maxsize=32)
+def _prepare_memo(keys: tuple[tuple[PlantKey, float, float, bool, float], ...],
+                  *args: Any) -> Prepared:
+    return _prepare(tuple(_Key(k).plant() for k in keys), *args)
+
+
+def _prepare(fps: tuple[FloatPlant, ...], law: Law, N: int, horizon: float,
+             cs: tuple[SwitchingConstants | None, ...], mu0: tuple[float, ...],
+             tau: tuple[float, ...], event_rhs: tuple[float, ...], mu: float | None,
+             scheme: Scheme, dt: float | None, samples: int, want_w: bool,
+             signals: Signal) -> Prepared:
+    dx, step_dt = _grid(scheme, law, fps, N, dt)
     steps = int(round(horizon / step_dt))
     rec_every = max(1, math.ceil(steps / samples))
     while steps % rec_every:
         rec_every += 1  # record the final time as well
-    cs: Sequence[SwitchingConstants | None] = (
-        constants if constants is not None else [None] * len(fps))
     qpar, zpar = _params(fps, cs, law, mu, mu0, tau, event_rhs)
-    mats = _stack(fps, N, None if scheme is not Scheme.LAX_FRIEDRICHS else step_dt,
-                  cubic=scheme is Scheme.CHARACTERISTICS4)
+    m = _stack(fps, N, None if scheme is not Scheme.LAX_FRIEDRICHS else step_dt,
+               cubic=scheme is Scheme.CHARACTERISTICS4)
+    qpar.setflags(write=False)
+    zpar.setflags(write=False)
+    mats = Mats(Phi=m["Phi"], Gam0=m["Gam0"], Gam1=m["Gam1"], E=m["E"], G=m["G"], B=m["B"],
+                K=m["K"], KeAD=m["KeAD"], Gam4=m["Gam4"], kG=m["kG"], short=_short_weights(),
+                qpar=qpar, zpar=zpar)
     maxsw = 8
     if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
         maxsw += int(max(horizon / zpar[p, 3] + horizon / zpar[p, 5] for p in range(len(fps))))
         # (T = inf, no zoom in, adds nothing)
-    return Prepared(law=law, scheme=scheme, N=N, n=fps[0].n, n_plants=len(fps), dx=dx,
-                    step_dt=step_dt, steps=steps, rec_every=rec_every,
-                    samples_recorded=steps // rec_every + 1, maxsw=maxsw, mats=mats,
-                    qpar=qpar, zpar=zpar, constants=cs[0], mu_fixed=mu, want_w=want_w)
+    flags = int(signals) | (W_DIRECT if want_w else 0)
+    plan = Plan(law=int(law), steps=steps, rec_every=rec_every, dx=dx, dt=step_dt,
+                flags=flags)
+    R = steps // rec_every + 1
+    t = np.arange(R, dtype=np.float64) * (rec_every * step_dt)
+    t.setflags(write=False)
+    return Prepared(law=law, scheme=scheme, N=N, n=fps[0].n, n_plants=len(fps), plan=plan,
+                    mats=mats, samples_recorded=R, maxsw=maxsw, t=t, constants=cs[0],
+                    mu_fixed=mu, signals=signals)
 
 
 def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
@@ -303,18 +387,21 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
              event_rhs: Sequence[float] = (), mu: float | None = None,
              scheme: Scheme = Scheme.CHARACTERISTICS, dt: float | None = None,
              samples: int = 2000, want_w: bool = True,
-             progress: bool = False) -> Trajectories:
+             progress: bool = False, signals: Signal = NO_SIGNALS) -> Trajectories:
     """Simulate ``len(X0)`` trajectories for ``horizon`` time units.
 
     ``u0_nodes[b]`` are u0 at x_i = i D/N, i = 0..N.  Characteristics: dt = dx = D/N (second
     order; ``Scheme.CHARACTERISTICS4``: fourth order, unquantized law).  Lax-Friedrichs: dx =
     D/N and ``dt`` (<= dx, CFL) given.  ``samples`` bounds the number of recorded times; the
-    maxima and the event use every grid time.  ``progress``: a tqdm bar on stderr over chunks
-    of trajectories (a single trajectory is one compiled call of a few ms).
+    maxima and the event use every grid time.  ``want_w``: ||w||_inf from the whole buffer at
+    the recorded times (``w_sup``).  ``signals``: the optional recorded signals
+    (:class:`Signal`; fields ``x_norm``, ``u_sup``, ``w_inf``, ``saturated``).  ``progress``: a
+    tqdm bar on stderr over chunks of trajectories (a single trajectory is one compiled call
+    of a few ms).
     """
     return prepare(fps, law, N=N, horizon=horizon, constants=constants, mu0=mu0, tau=tau,
                    event_rhs=event_rhs, mu=mu, scheme=scheme, dt=dt, samples=samples,
-                   want_w=want_w).run(X0, u0_nodes, plant_of, progress)
+                   want_w=want_w, signals=signals).run(X0, u0_nodes, plant_of, progress)
 
 
 @dataclass(frozen=True)
