@@ -28,11 +28,21 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q_mu_inv
+from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
-from certify.simulate.law_step import control, dot, dot_acc, saturation_bits, state_term
+from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
 from certify.simulate.recording import Sample, finish, norm2, record
-from certify.simulate.ring import Work, full_sum, new_work, requantize, w_nodes, w_sup
+from certify.simulate.ring import (
+    Work,
+    borrow_work,
+    full_sum,
+    new_work,
+    requantize,
+    w_nodes,
+    w_sup,
+)
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
+from certify.simulate.sliding import add_in, slide, w_entering
 from certify.simulate.state import (
     SATURATION,
     W_DIRECT,
@@ -46,6 +56,7 @@ from certify.simulate.state import (
 from certify.simulate.window import (
     Deques,
     Window,
+    borrow_deques,
     new_deques,
     push_w,
     window_evict,
@@ -56,98 +67,61 @@ from certify.simulate.window import (
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
 
+# The time loop's helpers take arrays, never a tuple of arrays (numba would reference-count
+# each member at each call, which costs more than the step); LLVM inlines them.
+
+
 @njit(cache=True, inline="always")
-def _ode_slide(wk: Work, pv: PlantView, old: int, head: int, qout: float,
-               dxr: float) -> None:
-    """Exact ODE step with u(0, .) linear between s_{k-1} and s_k; slide the predictor sum
-    (drop node 0, advance by e^{A dx}), and its unquantized twin when kept (dxr = dx, else 0)."""
-    X, S, Sp = wk.X, wk.S, wk.Sp
-    u_a = wk.R[old]
-    u_b = wk.R[head]
-    Phi, E, G0 = pv.Phi, pv.E, pv.G[0]
+def _ode(X: np.ndarray, Xn: np.ndarray, Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray,
+         u_a: float, u_b: float) -> None:
+    """Exact ODE step with u(0, .) linear between s_{k-1} = u_a and s_k = u_b."""
     if X.shape[0] == 2:  # the common case written out: the compiler cannot unroll a runtime n
         x0 = X[0]
         x1 = X[1]
-        X[0] = pv.Gam0[0] * u_a + pv.Gam1[0] * u_b + Phi[0, 0] * x0 + Phi[0, 1] * x1
-        X[1] = pv.Gam0[1] * u_a + pv.Gam1[1] * u_b + Phi[1, 0] * x0 + Phi[1, 1] * x1
-        s0 = S[0] - G0[0] * qout
-        s1 = S[1] - G0[1] * qout
-        Sp[0] = E[0, 0] * s0 + E[0, 1] * s1
-        Sp[1] = E[1, 0] * s0 + E[1, 1] * s1
-    else:
-        n = X.shape[0]
-        for a in range(n):
-            s = pv.Gam0[a] * u_a + pv.Gam1[a] * u_b
-            for c in range(n):
-                s += Phi[a, c] * X[c]
-            wk.Xn[a] = s
-        for a in range(n):
-            X[a] = wk.Xn[a]
-        _slide(S, Sp, wk.tmp, E, G0, qout)
-    if dxr != 0.0:
-        _slide(wk.SR, wk.SRp, wk.tmp, E, G0, dxr * u_a)
-
-
-@njit(cache=True, inline="always")
-def _slide(S: np.ndarray, Sp: np.ndarray, tmp: np.ndarray, E: np.ndarray, G0: np.ndarray,
-           qout: float) -> None:
-    n = S.shape[0]
+        X[0] = Gam0[0] * u_a + Gam1[0] * u_b + Phi[0, 0] * x0 + Phi[0, 1] * x1
+        X[1] = Gam0[1] * u_a + Gam1[1] * u_b + Phi[1, 0] * x0 + Phi[1, 1] * x1
+        return
+    n = X.shape[0]
     for a in range(n):
-        tmp[a] = S[a] - G0[a] * qout
-    for a in range(n):
-        s = 0.0
+        s = Gam0[a] * u_a + Gam1[a] * u_b
         for c in range(n):
-            s += E[a, c] * tmp[c]
-        Sp[a] = s
+            s += Phi[a, c] * X[c]
+        Xn[a] = s
+    for a in range(n):
+        X[a] = Xn[a]
 
 
 @njit(cache=True, inline="always")
-def _control_store(cx: Ctx, wk: Work, pv: PlantView, z: Zoom, old: int,
-                   head: int) -> tuple[float, float, float]:
-    """U(t_k) from the trapezoid (Sp minus half the end weights; y = D uses U(t - dt)), stored
-    at node N (the slot just freed); returns (U, U_nom for Theorem 2, w(D, t_k))."""
-    N, dx = cx.N, cx.dx
-    R, Q, S, Sp = wk.R, wk.Q, wk.S, wk.Sp
-    slot = old
-    prev = slot - 1 if slot > 0 else N  # node N-1: U(t_{k-1})
-    KJ = dot_acc(cx.kB2 * Q[prev] - cx.kG02 * Q[head], pv.K, Sp)
-    KeX = state_term(cx.law, pv.KeAD, wk.X, z, cx.qp)
-    U = control(cx.law, z.closed, KeX, KJ, z.mu, cx.qp)
-    R[slot] = U
-    if cx.qbuf:
-        qp = cx.qp
-        Q[slot] = estimate_q_mu_inv(U, z.mu, z.imu, qp.M, qp.step, qp.pf, qp.layer)
-    else:
-        Q[slot] = U
-    qin = dx * Q[slot]
-    if S.shape[0] == 2:
-        S[0] = Sp[0] + pv.B[0] * qin
-        S[1] = Sp[1] + pv.B[1] * qin
-    else:
-        for a in range(S.shape[0]):
-            S[a] = Sp[a] + pv.B[a] * qin
-    wD = math.nan
-    if cx.with_w:  # w(D) = U - K e^{AD} X - K (trapezoid of e^{A(D-y)} B u, u(D) = U)
-        W = wk.SRp if cx.sep_w else Sp
-        wD = (U - dot(pv.KeAD, wk.X) - dot(pv.K, W) + cx.kG02 * R[head] - cx.kB2 * U)
-        if cx.sep_w:
-            for a in range(S.shape[0]):
-                wk.SR[a] = wk.SRp[a] + pv.B[a] * (dx * U)
-    return U, KeX + KJ, wD
+def _control(cx: Ctx, z: Zoom, X: np.ndarray, Sp: np.ndarray, K: np.ndarray,
+             KeAD: np.ndarray, q_prev: float, q_head: float) -> tuple[float, float]:
+    """U(t_k) from the trapezoid (Sp minus half the end weights; y = D uses U(t - dt),
+    quantized: q_prev); returns (U, U_nom for Theorem 2)."""
+    KJ = dot_acc(cx.kB2 * q_prev - cx.kG02 * q_head, K, Sp)
+    KeX = state_term(cx.law, KeAD, X, z, cx.qp)
+    return control(cx.law, z.closed, KeX, KJ, z.mu, cx.qp), KeX + KJ
 
 
 @njit(cache=True, inline="always")
-def _resync(cx: Ctx, wk: Work, pv: PlantView, z: Zoom, requant: bool, head: int) -> None:
+def _quantized_in(cx: Ctx, z: Zoom, U: float) -> float:
+    """Q of the new node: q_mu(U) when the buffer is kept quantized, U otherwise."""
+    if not cx.qbuf:
+        return U
+    qp = cx.qp
+    return estimate_q_mu_inv(U, z.mu, z.imu, qp.M, qp.step, qp.pf, qp.layer)
+
+
+@njit(cache=True, error_model="numpy")
+def _resync(cx: Ctx, z: Zoom, requant: bool, wk: Work, G: np.ndarray, head: int) -> None:
     """Recompute the sliding sums from the buffer (after a re-quantization at a new mu)."""
     if requant:
         qp = cx.qp
         requantize(wk.R, wk.Q, z.mu, qp.M, qp.step, qp.pf, qp.layer)
-    full_sum(wk.Sp, pv.G, wk.Q, head, cx.N, cx.dx)
+    full_sum(wk.Sp, G, wk.Q, head, cx.N, cx.dx)
     if cx.sep_w:
-        full_sum(wk.SRp, pv.G, wk.R, head, cx.N, cx.dx)
+        full_sum(wk.SRp, G, wk.R, head, cx.N, cx.dx)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _start(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init, z: Zoom) -> Window:
     """Initial state, buffers, sums and window of trajectory cx.b."""
     b, N1 = cx.b, cx.N + 1
@@ -167,8 +141,24 @@ def _start(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init, z: Zoom) ->
     if cx.with_w:
         w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
         for i in range(N1):
-            win = push_w(dq, win, abs(wk.wbuf[i]), i)
+            win = push_w(dq.vw, dq.iw, win, abs(wk.wbuf[i]), i)
     return win
+
+
+@njit(cache=True, inline="always")
+def grid_time(cx: Ctx, X: np.ndarray, umax: float, umin: float, z: Zoom, t: float,
+              unom: float) -> tuple[Zoom, float, float, int]:
+    """|X|, ||u||_inf, the saturation bits and the event at grid time t from the complete
+    window (u's max and min over it); (zoom state, |X|, ||u||_inf, bits)."""
+    sup_u = max(abs(umax), abs(umin))
+    nx = norm2(X)
+    bits = 0
+    if cx.flags & SATURATION:
+        bits = saturation_bits(cx.law, X, sup_u, unom, z, cx.qp)
+    if cx.zp.switched and not z.closed and event_hit(cx.law, X, umax, umin, nx, z, cx.zp,
+                                                     cx.qp):
+        z = zoom_close(z, t)
+    return z, nx, sup_u, bits
 
 
 @njit(cache=True, error_model="numpy")
@@ -183,61 +173,60 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     dq = new_deques(N1 + 1)
     z = zoom_start(cx.zp)
     win = _start(cx, wk, dq, pv, init, z)
+    # the loop works on borrowed views (no reference counting): wk and dq stay alive to the end
+    w, d = borrow_work(wk), borrow_deques(dq)
+    R, Q, X, Xn, tmp, S, Sp, SR, SRp = w.R, w.Q, w.X, w.Xn, w.tmp, w.S, w.Sp, w.SR, w.SRp
+    vmax, imax, vmin, imin, vw, iw = d
+    Phi, Gam0, Gam1, E, G, B, K, KeAD = pv.Phi, pv.Gam0, pv.Gam1, pv.E, pv.G, pv.B, pv.K, pv.KeAD
+    G0, sw_t, sw_mu = borrowed(G[0]), borrowed(rec.sw_t), borrowed(rec.sw_mu)
+    dx, with_w = cx.dx, cx.with_w
     head = 0  # ring slot of node 0 (stream index k); node i sits at (head + i) mod N1
     since_sync = 0
-    U_last = wk.R[N]
+    U = R[N]
     nm = 0.0
     rec_left = 0
     sat = 0
-    dxr = cx.dx if cx.sep_w else 0.0
     for k in range(plan.steps + 1):
         unom = math.nan
         if k > 0:
-            old = head  # slot of stream k-1 (leaving)
-            head = old + 1
-            if head == N1:
-                head = 0
-            _ode_slide(wk, pv, old, head, cx.dx * wk.Q[old], dxr)
-            win = window_evict(dq, win, k, cx.with_w)
-            z, changed = zoom_advance(z, cx.zp, k * cx.dx, rec.sw_t, rec.sw_mu, b)
+            old = head  # slot of stream k-1 (leaving); node N at t_k reuses it
+            head = old + 1 if old + 1 < N1 else 0
+            _ode(X, Xn, Phi, Gam0, Gam1, R[old], R[head])
+            slide(S, Sp, tmp, E, G0, dx * Q[old])
+            if cx.sep_w:
+                slide(SR, SRp, tmp, E, G0, dx * R[old])
+            win = window_evict(imax, imin, iw, win, k, with_w)
+            z, changed = zoom_advance(z, cx.zp, k * dx, sw_t, sw_mu, b)
             since_sync += 1
             if (changed and cx.qbuf) or since_sync >= N:
-                _resync(cx, wk, pv, z, changed and cx.qbuf, head)
+                _resync(cx, z, changed and cx.qbuf, wk, G, head)
                 since_sync = 0
-            U_last, unom, wD = _control_store(cx, wk, pv, z, old, head)
-            win = window_push(dq, win, U_last, k + N)
-            if cx.with_w:
-                win = push_w(dq, win, abs(wD), k + N)
-        z, nm, sat, norm, smp = _grid_time(cx, wk.X, dq, win, z, k, nm, sat, unom, U_last)
+            U, unom = _control(cx, z, X, Sp, K, KeAD, Q[old - 1 if old > 0 else N], Q[head])
+            R[old] = U
+            Q[old] = _quantized_in(cx, z, U)
+            add_in(S, Sp, B, dx * Q[old])
+            win = window_push(vmax, imax, vmin, imin, win, U, k + N)
+            if with_w:
+                win = push_w(vw, iw, win, abs(w_entering(cx, X, SRp if cx.sep_w else Sp, K,
+                                                         KeAD, R[head], U)), k + N)
+                if cx.sep_w:
+                    add_in(SR, SRp, B, dx * U)
+        z, nx, sup_u, bits = grid_time(cx, X, vmax[win.hmax], vmin[win.hmin], z, k * dx, unom)
+        sat |= bits
+        norm = nx + sup_u
+        if norm > nm or k == 0:
+            nm = norm
         if rec_left == 0 or k == 0:
             r = k // plan.rec_every
-            record(rec, cx.flags, b, r, wk.X, smp)
+            record(rec, cx.flags, b, r, X, Sample(U, z.mu, norm, nx, sup_u,
+                                                  vw[win.hw] if with_w else math.nan, sat))
             if cx.flags & W_DIRECT:
-                rec.w_sup[b, r] = w_sup(wk, head, pv.E, pv.B, pv.K, cx.dx)
+                rec.w_sup[b, r] = w_sup(wk, head, E, B, K, dx)
             rec_left = plan.rec_every
             sat = 0
         rec_left -= 1
     finish(rec, b, wk.X, wk.R, head, nm, z.t0, z.nsw)
-
-
-@njit(cache=True, inline="always")
-def _grid_time(cx: Ctx, X: np.ndarray, dq: Deques, win: Window, z: Zoom, k: int, nm: float,
-               sat: int, unom: float, U: float) -> tuple[Zoom, float, int, float, Sample]:
-    """Norms, saturation and the event at t_k from the complete window."""
-    umax = dq.vmax[win.hmax]
-    umin = dq.vmin[win.hmin]
-    sup_u = max(abs(umax), abs(umin))
-    nx = norm2(X)
-    if cx.flags & SATURATION:
-        sat |= saturation_bits(cx.law, X, sup_u, unom, z, cx.qp)
-    if cx.zp.switched and not z.closed and event_hit(cx.law, X, umax, umin, nx, z, cx.zp,
-                                                     cx.qp):
-        z = zoom_close(z, k * cx.dx)
-    norm = nx + sup_u
-    if norm > nm or k == 0:
-        nm = norm
-    w_inf = dq.vw[win.hw] if cx.with_w else math.nan
-    return z, nm, sat, norm, Sample(U, z.mu, norm, nx, sup_u, w_inf, sat)
+    alive(wk, dq)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

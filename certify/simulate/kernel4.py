@@ -27,11 +27,12 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
+from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
-from certify.simulate.law_step import dot
 from certify.simulate.recording import Sample, finish, norm2, record
-from certify.simulate.ring import Work, full_sum, new_work, w_nodes, w_sup
+from certify.simulate.ring import Work, borrow_work, full_sum, new_work, w_nodes, w_sup
 from certify.simulate.schedule import zoom_start
+from certify.simulate.sliding import add_in, slide, w_entering
 from certify.simulate.state import (
     W_DIRECT,
     Init,
@@ -44,6 +45,7 @@ from certify.simulate.state import (
 from certify.simulate.window import (
     Deques,
     Window,
+    borrow_deques,
     new_deques,
     push_w,
     window_evict,
@@ -132,16 +134,19 @@ def _wrap(s: int, N1: int) -> int:
     return s - N1 if s >= N1 else s
 
 
+# The time loop's helpers take arrays, never a tuple of arrays (see certify.simulate.kernel).
+
+
 @njit(cache=True, inline="always")
-def _ode_steady(wk: Work, pv: PlantView, g1: np.ndarray, old: int, hist1: float) -> None:
-    """X+ for the centred cubic through s_{a-1} .. s_{a+2} (into wk.Xn)."""
-    N1 = wk.R.shape[0]
+def _ode_steady(X: np.ndarray, Xn: np.ndarray, R: np.ndarray, Php: np.ndarray,
+                g1: np.ndarray, old: int, hist1: float) -> None:
+    """X+ for the centred cubic through s_{a-1} .. s_{a+2} (into Xn)."""
+    N1 = R.shape[0]
     s1 = _wrap(old + 1, N1)
     s2 = _wrap(s1 + 1, N1)
-    u1 = wk.R[old]
-    u2 = wk.R[s1]
-    u3 = wk.R[s2]
-    X, Xn, Php = wk.X, wk.Xn, pv.Phi
+    u1 = R[old]
+    u2 = R[s1]
+    u3 = R[s2]
     if X.shape[0] == 2:  # the common case written out: a runtime n is not unrolled
         x0 = X[0]
         x1 = X[1]
@@ -158,9 +163,12 @@ def _ode_steady(wk: Work, pv: PlantView, g1: np.ndarray, old: int, hist1: float)
 
 
 @njit(cache=True, inline="always")
-def _ode_start(wk: Work, pv: PlantView, old: int, a_: int, N: int, hist1: float,
-               hist2: float) -> None:
-    """X+ for the cubic whose stencil does not straddle the junction s_N | s_{N+1}."""
+def _ode_start(X: np.ndarray, Xn: np.ndarray, R: np.ndarray, Phi: np.ndarray,
+               Gam4: np.ndarray, old: int, a_: int, hist: tuple[float, float]) -> None:
+    """X+ for the cubic whose stencil does not straddle the junction s_N | s_{N+1}
+    (hist = (s_{a-1}, s_{a-2}))."""
+    N1 = R.shape[0]
+    N = N1 - 1
     if a_ + 1 <= N:
         lo = a_ - 1 if a_ - 1 < N - 3 else N - 3
         if lo < 0:
@@ -168,52 +176,31 @@ def _ode_start(wk: Work, pv: PlantView, old: int, a_: int, N: int, hist1: float,
     else:
         lo = a_ - 1 if a_ - 1 > N else N
     o = lo - a_
-    N1 = N + 1
-    for c in range(wk.X.shape[0]):
+    for c in range(X.shape[0]):
         acc = 0.0
         for m in range(4):
             d = o + m
             if d == -2:
-                vm = hist2
+                vm = hist[1]
             elif d == -1:
-                vm = hist1
+                vm = hist[0]
             else:
-                vm = wk.R[_wrap(old + d, N1)]
-            acc += pv.Gam4[o + 2, m, c] * vm
-        for e in range(wk.X.shape[0]):
-            acc += pv.Phi[c, e] * wk.X[e]
-        wk.Xn[c] = acc
+                vm = R[_wrap(old + d, N1)]
+            acc += Gam4[o + 2, m, c] * vm
+        for e in range(X.shape[0]):
+            acc += Phi[c, e] * X[e]
+        Xn[c] = acc
 
 
 @njit(cache=True, inline="always")
-def _slide4(wk: Work, pv: PlantView, qout: float) -> None:
-    """Slide the unit-weight sum (nodes 0..N-1 at t_k)."""
-    S, Sp, Ep, Gp = wk.S, wk.Sp, pv.E, pv.G
-    if S.shape[0] == 2:
-        s0 = S[0] - Gp[0, 0] * qout
-        s1 = S[1] - Gp[0, 1] * qout
-        Sp[0] = Ep[0, 0] * s0 + Ep[0, 1] * s1
-        Sp[1] = Ep[1, 0] * s0 + Ep[1, 1] * s1
-    else:
-        for c in range(S.shape[0]):
-            wk.tmp[c] = S[c] - Gp[0, c] * qout
-        for c in range(S.shape[0]):
-            acc = 0.0
-            for e in range(S.shape[0]):
-                acc += Ep[c, e] * wk.tmp[e]
-            Sp[c] = acc
-
-
-@njit(cache=True, inline="always")
-def _control_steady(wk: Work, pv: PlantView, st: Steady, head: int) -> float:
-    N1 = wk.R.shape[0]
-    R = wk.R
+def _control_steady(R: np.ndarray, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
+                    KeAD: np.ndarray, st: Steady, head: int) -> float:
+    N1 = R.shape[0]
     i3 = _wrap(head + N1 - 3, N1)
     i4 = _wrap(i3 + 1, N1)
     i1 = _wrap(head + 1, N1)
     i2 = _wrap(i1 + 1, N1)
     rhs = st.ck0 * R[head] + st.ck1 * R[i1] + st.ck2 * R[i2] + st.ck3 * R[i3] + st.ck4 * R[i4]
-    Sp, X, K, KeAD = wk.Sp, wk.X, pv.K, pv.KeAD
     if X.shape[0] == 2:
         rhs += K[0] * Sp[0] + KeAD[0] * X[0] + K[1] * Sp[1] + KeAD[1] * X[1]
     else:
@@ -223,40 +210,27 @@ def _control_steady(wk: Work, pv: PlantView, st: Steady, head: int) -> float:
 
 
 @njit(cache=True, inline="always")
-def _control_start(wk: Work, pv: PlantView, short: np.ndarray, head: int, k: int,
-                   dx: float) -> float:
+def _corrections(R: np.ndarray, kG: np.ndarray, short: np.ndarray, head: int,
+                 k: int) -> tuple[float, float]:
     """Order-4 weights on the pieces (the junction at node N - k splits the window while
-    0 < k < N); node N solved for."""
-    N1 = wk.R.shape[0]
+    0 < k < N): (sum of (w - 1) K G_i u_i over the corrected nodes i < N, w_N)."""
+    N1 = R.shape[0]
     N = N1 - 1
     jn = N - k
     if 0 < jn < N:
-        c1, w1 = _piece(0, jn, N, head, N1, wk.R, pv.kG, short)
-        c2, wN = _piece(jn, N - jn, N, head, N1, wk.R, pv.kG, short)
-        corr = c1 + c2 + pv.kG[jn] * wk.R[_wrap(head + jn, N1)]  # the shared node once
-    else:
-        corr, wN = _piece(0, N, N, head, N1, wk.R, pv.kG, short)
-    rhs = dx * corr
-    for c in range(wk.X.shape[0]):
-        rhs += pv.K[c] * wk.Sp[c] + pv.KeAD[c] * wk.X[c]
-    return float(rhs / (1.0 - dx * wN * pv.kG[N]))
+        c1, w1 = _piece(0, jn, N, head, N1, R, kG, short)
+        c2, wN = _piece(jn, N - jn, N, head, N1, R, kG, short)
+        return c1 + c2 + kG[jn] * R[_wrap(head + jn, N1)], wN  # the shared node once
+    return _piece(0, N, N, head, N1, R, kG, short)
 
 
 @njit(cache=True, inline="always")
-def _store4(cx: Ctx, wk: Work, pv: PlantView, old: int, head: int, U: float) -> float:
-    """U at node N (the slot just freed) and into the sum; returns w(D, t_k) if wanted."""
-    wk.R[old] = U
-    qin = cx.dx * U
-    S, Sp = wk.S, wk.Sp
-    if S.shape[0] == 2:
-        S[0] = Sp[0] + pv.B[0] * qin
-        S[1] = Sp[1] + pv.B[1] * qin
-    else:
-        for c in range(S.shape[0]):
-            S[c] = Sp[c] + pv.B[c] * qin
-    if not cx.with_w:
-        return math.nan
-    return float(U - dot(pv.KeAD, wk.X) - dot(pv.K, Sp) + cx.kG02 * wk.R[head] - cx.kB2 * U)
+def _lin_terms(rhs: float, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
+               KeAD: np.ndarray) -> float:
+    """rhs + sum_c (K_c Sp_c + (K e^{AD})_c X_c), in that order."""
+    for c in range(X.shape[0]):
+        rhs += K[c] * Sp[c] + KeAD[c] * X[c]
+    return rhs
 
 
 @njit(cache=True, error_model="numpy")
@@ -271,10 +245,15 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     mu = zoom_start(cx.zp).mu  # the unquantized law: recorded as given
     win = _start4(cx, wk, dq, pv, init)
     st = _steady(pv, N, cx.dx, plan.steps)
-    hist1 = 0.0  # s_{a-1}
-    hist2 = 0.0  # s_{a-2}
+    # borrowed views in the loop (certify.simulate.borrow): wk and dq stay alive to the end
+    w, d = borrow_work(wk), borrow_deques(dq)
+    R, X, Xn, S, Sp, tmp = w.R, w.X, w.Xn, w.S, w.Sp, w.tmp
+    vmax, imax, vmin, imin, vw, iw = d
+    E, G, B, K, KeAD, kG = pv.E, pv.G, pv.B, pv.K, pv.KeAD, pv.kG
+    G0, short, dx, with_w = borrowed(G[0]), borrowed(mats.short), cx.dx, cx.with_w
+    hist = (0.0, 0.0)  # (s_{a-1}, s_{a-2})
     head = 0
-    U_last = wk.R[N]
+    U = R[N]
     nm = 0.0
     since_sync = 0
     rec_left = 0
@@ -284,39 +263,47 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             head = _wrap(old + 1, N1)
             steady = k >= st.start
             if steady:
-                _ode_steady(wk, pv, st.g1, old, hist1)
+                _ode_steady(X, Xn, R, pv.Phi, st.g1, old, hist[0])
             else:
-                _ode_start(wk, pv, old, k - 1, N, hist1, hist2)
-            for c in range(wk.X.shape[0]):
-                wk.X[c] = wk.Xn[c]
-            _slide4(wk, pv, cx.dx * wk.R[old])
-            hist2 = hist1
-            hist1 = wk.R[old]
-            win = window_evict(dq, win, k, cx.with_w)
+                _ode_start(X, Xn, R, pv.Phi, pv.Gam4, old, k - 1, hist)
+            for c in range(X.shape[0]):
+                X[c] = Xn[c]
+            slide(S, Sp, tmp, E, G0, dx * R[old])
+            hist = (R[old], hist[0])
+            win = window_evict(imax, imin, iw, win, k, with_w)
             since_sync += 1
             if since_sync >= N:
-                full_sum(wk.Sp, pv.G, wk.R, head, N, cx.dx)
+                full_sum(Sp, G, R, head, N, dx)
                 since_sync = 0
             if steady:
-                U_last = _control_steady(wk, pv, st, head)
+                U = _control_steady(R, Sp, X, K, KeAD, st, head)
             else:
-                U_last = _control_start(wk, pv, mats.short, head, k, cx.dx)
-            wD = _store4(cx, wk, pv, old, head, U_last)
-            win = window_push(dq, win, U_last, k + N)
-            if cx.with_w:
-                win = push_w(dq, win, abs(wD), k + N)
-        nm, smp = _grid_time4(cx, wk.X, dq, win, mu, k, nm, U_last)
+                corr, wN = _corrections(R, kG, short, head, k)
+                U = _lin_terms(dx * corr, Sp, X, K, KeAD) / (1.0 - dx * wN * kG[N])
+            R[old] = U  # node N at t_k reuses the slot just freed
+            add_in(S, Sp, B, dx * U)
+            win = window_push(vmax, imax, vmin, imin, win, U, k + N)
+            if with_w:
+                wD = w_entering(cx, X, Sp, K, KeAD, R[head], U)
+                win = push_w(vw, iw, win, abs(wD), k + N)
+        sup_u = max(abs(vmax[win.hmax]), abs(vmin[win.hmin]))
+        nx = norm2(X)
+        norm = nx + sup_u
+        if norm > nm or k == 0:
+            nm = norm
         if rec_left == 0:
             r = k // plan.rec_every
-            record(rec, cx.flags, b, r, wk.X, smp)
+            record(rec, cx.flags, b, r, X, Sample(U, mu, norm, nx, sup_u,
+                                                  vw[win.hw] if with_w else math.nan, 0))
             if cx.flags & W_DIRECT:
-                rec.w_sup[b, r] = w_sup(wk, head, pv.E, pv.B, pv.K, cx.dx)
+                rec.w_sup[b, r] = w_sup(wk, head, E, B, K, dx)
             rec_left = plan.rec_every
         rec_left -= 1
-    finish(rec, b, wk.X, wk.R, head, nm, -1.0, 0)
+    finish(rec, b, wk.X, wk.R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
+    alive(wk, dq)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _start4(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init) -> Window:
     for a in range(wk.X.shape[0]):
         wk.X[a] = init.X0[cx.b, a]
@@ -327,22 +314,8 @@ def _start4(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init) -> Window:
     if cx.with_w:
         w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
         for i in range(cx.N + 1):
-            win = push_w(dq, win, abs(wk.wbuf[i]), i)
+            win = push_w(dq.vw, dq.iw, win, abs(wk.wbuf[i]), i)
     return win
-
-
-@njit(cache=True, inline="always")
-def _grid_time4(cx: Ctx, X: np.ndarray, dq: Deques, win: Window, mu: float, k: int,
-                nm: float, U: float) -> tuple[float, Sample]:
-    umax = dq.vmax[win.hmax]
-    umin = dq.vmin[win.hmin]
-    sup_u = max(abs(umax), abs(umin))
-    nx = norm2(X)
-    norm = nx + sup_u
-    if norm > nm or k == 0:
-        nm = norm
-    w_inf = dq.vw[win.hw] if cx.with_w else math.nan
-    return nm, Sample(U, mu, norm, nx, sup_u, w_inf, 0)  # unquantized: nothing saturates
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

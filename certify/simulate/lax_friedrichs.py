@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q_mu
+from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
 from certify.simulate.recording import Sample, finish, norm2, record
-from certify.simulate.ring import Work, new_work, w_sup
+from certify.simulate.ring import Work, borrow_work, new_work, w_sup
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
 from certify.simulate.state import (
     SATURATION,
@@ -37,27 +39,27 @@ __all__ = ["run_lax_friedrichs"]
 
 
 @njit(cache=True, inline="always")
-def _transport_ode(wk: Work, pv: PlantView, r: float) -> None:
-    """Lax-Friedrichs inside, upwind at x = 0 (into wk.Q); the exact ODE step."""
-    u, un, X = wk.R, wk.Q, wk.X
+def _transport_ode(u: np.ndarray, un: np.ndarray, X: np.ndarray, Xn: np.ndarray,
+                   Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray, r: float) -> None:
+    """Lax-Friedrichs inside, upwind at x = 0 (into un); the exact ODE step."""
     N = u.shape[0] - 1
     n = X.shape[0]
     for i in range(1, N):
         un[i] = 0.5 * (u[i + 1] + u[i - 1]) + 0.5 * r * (u[i + 1] - u[i - 1])
     un[0] = u[0] + r * (u[1] - u[0])
     for a in range(n):
-        s = pv.Gam0[a] * u[0] + pv.Gam1[a] * un[0]
+        s = Gam0[a] * u[0] + Gam1[a] * un[0]
         for c in range(n):
-            s += pv.Phi[a, c] * X[c]
-        wk.Xn[a] = s
+            s += Phi[a, c] * X[c]
+        Xn[a] = s
     for a in range(n):
-        X[a] = wk.Xn[a]
+        X[a] = Xn[a]
 
 
 @njit(cache=True, inline="always")
-def _control(cx: Ctx, wk: Work, pv: PlantView, z: Zoom) -> tuple[float, float]:
+def _control(cx: Ctx, z: Zoom, u: np.ndarray, un: np.ndarray, X: np.ndarray, K: np.ndarray,
+             G: np.ndarray, KeAD: np.ndarray) -> tuple[float, float]:
     """U(t_{k+1}) from the trapezoid on the new nodes (y = D: U(t_k)); (U, U_nom)."""
-    u, un = wk.R, wk.Q
     N, dx, qp = cx.N, cx.dx, cx.qp
     U_prev = u[N]
     KJ = 0.0
@@ -66,9 +68,9 @@ def _control(cx: Ctx, wk: Work, pv: PlantView, z: Zoom) -> tuple[float, float]:
         if cx.qbuf:
             v = estimate_q_mu(v, z.mu, qp.M, qp.step, qp.pf, qp.layer)
         wgt = 0.5 * dx if (i == 0 or i == N) else dx
-        for a in range(wk.X.shape[0]):
-            KJ += pv.K[a] * pv.G[i, a] * wgt * v
-    KeX = state_term(cx.law, pv.KeAD, wk.X, z, qp)
+        for a in range(X.shape[0]):
+            KJ += K[a] * G[i, a] * wgt * v
+    KeX = state_term(cx.law, KeAD, X, z, qp)
     return control(cx.law, z.closed, KeX, KJ, z.mu, qp), KeX + KJ
 
 
@@ -80,36 +82,39 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
     wk = new_work(init.X0.shape[1], N1)
-    u = wk.R
     for i in range(N1):
-        u[i] = init.U0[b, i]
+        wk.R[i] = init.U0[b, i]
     for a in range(wk.X.shape[0]):
         wk.X[a] = init.X0[b, a]
     r = plan.dt / plan.dx
     z = zoom_start(cx.zp)
+    w = borrow_work(wk)  # borrowed views in the loop (certify.simulate.borrow)
+    u, un, X, Xn = w.R, w.Q, w.X, w.Xn
+    Phi, Gam0, Gam1, K, G, KeAD = pv.Phi, pv.Gam0, pv.Gam1, pv.K, pv.G, pv.KeAD
+    sw_t, sw_mu = borrowed(rec.sw_t), borrowed(rec.sw_mu)
     nm = 0.0
     sat = 0
     for k in range(plan.steps + 1):
         t = k * plan.dt
         unom = math.nan
         if k > 0:
-            _transport_ode(wk, pv, r)
-            z, _ = zoom_advance(z, cx.zp, t, rec.sw_t, rec.sw_mu, b)
-            U, unom = _control(cx, wk, pv, z)
-            wk.Q[N] = U
+            _transport_ode(u, un, X, Xn, Phi, Gam0, Gam1, r)
+            z, _ = zoom_advance(z, cx.zp, t, sw_t, sw_mu, b)
+            U, unom = _control(cx, z, u, un, X, K, G, KeAD)
+            un[N] = U
             for i in range(N1):
-                u[i] = wk.Q[i]
+                u[i] = un[i]
         umax = u[0]
         umin = u[0]
         for i in range(N1):
             umax = max(umax, u[i])
             umin = min(umin, u[i])
         sup_u = max(abs(umax), abs(umin))
-        nx = norm2(wk.X)
+        nx = norm2(X)
         if cx.flags & SATURATION:
-            sat |= saturation_bits(cx.law, wk.X, sup_u, unom, z, cx.qp)
-        if cx.zp.switched and not z.closed and event_hit(cx.law, wk.X, umax, umin, nx, z,
-                                                         cx.zp, cx.qp):
+            sat |= saturation_bits(cx.law, X, sup_u, unom, z, cx.qp)
+        if cx.zp.switched and not z.closed and event_hit(cx.law, X, umax, umin, nx, z, cx.zp,
+                                                         cx.qp):
             z = zoom_close(z, t)
         norm = nx + sup_u
         if norm > nm or k == 0:
@@ -118,10 +123,11 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
             _record_lf(cx, wk, pv, k // plan.rec_every, Sample(u[N], z.mu, norm, nx, sup_u,
                                                                 math.nan, sat), rec)
             sat = 0
-    finish(rec, b, wk.X, u, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
+    finish(rec, b, wk.X, wk.R, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
+    alive(wk)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _record_lf(cx: Ctx, wk: Work, pv: PlantView, r: int, s: Sample, rec: Rec) -> None:
     w = w_sup(wk, 0, pv.E, pv.B, pv.K, cx.dx) if cx.flags & W_SUP else math.nan
     record(rec, cx.flags, cx.b, r, wk.X,

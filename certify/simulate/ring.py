@@ -11,8 +11,9 @@ import numpy as np
 from numba import njit
 
 from certify.laws.quantizer import estimate_q_mu
+from certify.simulate.borrow import borrowed
 
-__all__ = ["Work", "new_work", "full_sum", "requantize", "w_sup", "w_nodes"]
+__all__ = ["Work", "new_work", "borrow_work", "full_sum", "requantize", "w_sup", "w_nodes"]
 
 
 class Work(NamedTuple):
@@ -40,6 +41,14 @@ def new_work(n: int, N1: int) -> Work:
     return Work(np.empty(N1), np.empty(N1), np.empty(n), np.empty(n), np.empty(n),
                 np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
                 np.empty(N1))
+
+
+@njit(cache=True, inline="always")
+def borrow_work(wk: Work) -> Work:
+    """The same buffers as borrowed views (:func:`certify.simulate.borrow.borrowed`)."""
+    return Work(borrowed(wk.R), borrowed(wk.Q), borrowed(wk.X), borrowed(wk.Xn),
+                borrowed(wk.S), borrowed(wk.Sp), borrowed(wk.SR), borrowed(wk.SRp),
+                borrowed(wk.tmp), borrowed(wk.Icum), borrowed(wk.Y), borrowed(wk.wbuf))
 
 
 @njit(cache=True)

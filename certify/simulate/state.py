@@ -23,6 +23,8 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit
 
+from certify.simulate.borrow import borrowed
+
 __all__ = ["Signal", "Plan", "Mats", "Init", "Rec", "allocate_rec", "SAT_COLUMNS",
            "W_DIRECT", "X_NORM", "U_SUP", "W_SUP", "SATURATION", "PlantView", "plant_view"]
 
@@ -152,5 +154,8 @@ class PlantView(NamedTuple):
 
 @njit(cache=True, inline="always")
 def plant_view(m: Mats, p: int) -> PlantView:
-    return PlantView(m.Phi[p], m.Gam0[p], m.Gam1[p], m.E[p], m.G[p], m.B[p], m.K[p],
-                     m.KeAD[p], m.Gam4[p], m.kG[p])
+    """Plant p's rows, borrowed (:func:`certify.simulate.borrow.borrowed`): ``m`` is a
+    kernel argument, alive for the whole call."""
+    return PlantView(borrowed(m.Phi[p]), borrowed(m.Gam0[p]), borrowed(m.Gam1[p]),
+                     borrowed(m.E[p]), borrowed(m.G[p]), borrowed(m.B[p]), borrowed(m.K[p]),
+                     borrowed(m.KeAD[p]), borrowed(m.Gam4[p]), borrowed(m.kG[p]))

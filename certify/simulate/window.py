@@ -6,6 +6,10 @@ deques ride on it: the maximum and minimum of u (so that, q being nondecreasing,
 the maximum of |w| (eq. backstepping_direct_transformation: w is transported like u, so a value
 entering at x = D stays the node value of its stream index).  Each deque is a ring of
 ``len(values)`` slots; :class:`Window` carries the heads and counts between steps.
+
+The per-step functions take the arrays themselves, not the :class:`Deques` tuple: numba
+reference-counts every member of a tuple of arrays handed to a function, which in the time loop
+costs more than the step (plain calls, inlined by LLVM, keep the loop free of it).
 """
 
 from __future__ import annotations
@@ -15,8 +19,10 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-__all__ = ["Window", "Deques", "new_deques", "window_start", "window_push", "window_evict",
-           "push_max", "push_min", "evict", "push_w"]
+from certify.simulate.borrow import borrowed
+
+__all__ = ["Window", "Deques", "new_deques", "borrow_deques", "window_start", "window_push",
+           "window_evict", "push_max", "push_min", "evict", "push_w"]
 
 
 class Window(NamedTuple):
@@ -45,6 +51,13 @@ class Deques(NamedTuple):
 def new_deques(cap: int) -> Deques:
     return Deques(np.empty(cap), np.empty(cap, dtype=np.int64), np.empty(cap),
                   np.empty(cap, dtype=np.int64), np.empty(cap), np.empty(cap, dtype=np.int64))
+
+
+@njit(cache=True, inline="always")
+def borrow_deques(d: Deques) -> Deques:
+    """The same deques as borrowed views (:func:`certify.simulate.borrow.borrowed`)."""
+    return Deques(borrowed(d.vmax), borrowed(d.imax), borrowed(d.vmin), borrowed(d.imin),
+                  borrowed(d.vw), borrowed(d.iw))
 
 
 @njit(cache=True, inline="always")
@@ -99,7 +112,7 @@ def evict(di: np.ndarray, h: int, cnt: int, k: int) -> tuple[int, int]:
     return h, cnt
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def window_start(d: Deques, R: np.ndarray) -> Window:
     """The u deques over the initial node values R[0..N] (stream indices 0..N)."""
     nmax = 0
@@ -112,26 +125,27 @@ def window_start(d: Deques, R: np.ndarray) -> Window:
 
 
 @njit(cache=True, inline="always")
-def window_push(d: Deques, w: Window, v: float, j: int) -> Window:
+def window_push(vmax: np.ndarray, imax: np.ndarray, vmin: np.ndarray, imin: np.ndarray,
+                w: Window, v: float, j: int) -> Window:
     """u(D, t_k) = v enters as stream index j = k + N."""
-    nmax = push_max(d.vmax, d.imax, w.hmax, w.nmax, v, j)
-    nmin = push_min(d.vmin, d.imin, w.hmin, w.nmin, v, j)
+    nmax = push_max(vmax, imax, w.hmax, w.nmax, v, j)
+    nmin = push_min(vmin, imin, w.hmin, w.nmin, v, j)
     return Window(w.hmax, nmax, w.hmin, nmin, w.hw, w.nw)
 
 
 @njit(cache=True, inline="always")
-def push_w(d: Deques, w: Window, absw: float, j: int) -> Window:
+def push_w(vw: np.ndarray, iw: np.ndarray, w: Window, absw: float, j: int) -> Window:
     """|w| of stream index j enters the |w| deque."""
-    return Window(w.hmax, w.nmax, w.hmin, w.nmin, w.hw,
-                  push_max(d.vw, d.iw, w.hw, w.nw, absw, j))
+    return Window(w.hmax, w.nmax, w.hmin, w.nmin, w.hw, push_max(vw, iw, w.hw, w.nw, absw, j))
 
 
 @njit(cache=True, inline="always")
-def window_evict(d: Deques, w: Window, k: int, with_w: bool) -> Window:
+def window_evict(imax: np.ndarray, imin: np.ndarray, iw: np.ndarray, w: Window, k: int,
+                 with_w: bool) -> Window:
     """Step k: stream index k - 1 leaves the window."""
-    hmax, nmax = evict(d.imax, w.hmax, w.nmax, k)
-    hmin, nmin = evict(d.imin, w.hmin, w.nmin, k)
+    hmax, nmax = evict(imax, w.hmax, w.nmax, k)
+    hmin, nmin = evict(imin, w.hmin, w.nmin, k)
     hw, nw = w.hw, w.nw
     if with_w:
-        hw, nw = evict(d.iw, hw, nw, k)
+        hw, nw = evict(iw, hw, nw, k)
     return Window(hmax, nmax, hmin, nmin, hw, nw)
