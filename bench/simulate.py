@@ -56,8 +56,13 @@ def batch_X0(nb: int) -> np.ndarray:
 
 
 def run_ours(N: int, nb: int, law: Law = Law.SWITCHED_STATE, horizon: float = H,
-             u0: float = 10.0, X0: np.ndarray | None = None):
+             u0: float = 10.0, X0: np.ndarray | None = None, cpu_time: bool = False):
+    """The whole simulate() call (its set-up is memoised after the first call)."""
     X = batch_X0(nb) if X0 is None else X0
+    if cpu_time:
+        pr = prepare([FP], law, N=N, horizon=horizon, constants=[C], mu0=[1.0], tau=[1.0],
+                     event_rhs=[RHS], samples=100, want_w=False)
+        return pr.run(X, np.full((nb, N + 1), u0), cpu_time=True)
     return simulate([FP], law, N=N, horizon=horizon, X0=X, u0_nodes=np.full((nb, N + 1), u0),
                     constants=[C], mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100,
                     want_w=False)
@@ -167,18 +172,27 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
 ''')
 
 
+def jitcdde_python() -> Path | None:
+    """This interpreter when it has jitcdde (installed into the shared venv for the bench:
+    it is not a project dependency), else None."""
+    probe = subprocess.run([sys.executable, "-c", "import jitcdde, symengine, scipy"],
+                           capture_output=True)
+    return Path(sys.executable) if probe.returncode == 0 else None
+
+
 def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A,
                 samples: int = 100) -> list[dict] | str:
     venv = HERE / ".venv-jitcdde"
-    py = venv / "bin" / "python"
+    here_py = jitcdde_python()
+    py = here_py if here_py is not None else venv / "bin" / "python"
     try:
         if not py.exists():
             subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True,
                            capture_output=True, timeout=300)
             (venv / ".gitignore").write_text("*\n")  # keep the venv out of git
-        probe = "import jitcdde, symengine, sympy, scipy"
+        probe = "import jitcdde, symengine, scipy"
         chk = subprocess.run([str(py), "-c", probe], capture_output=True)
-        if chk.returncode != 0:
+        if chk.returncode != 0 and here_py is None:
             subprocess.run([str(py), "-m", "pip", "install", "-q", "jitcdde", "numpy", "scipy",
                             "sympy"], check=True, capture_output=True, timeout=900)
         # a neutral cwd: jitcdde compiles through setuptools, which would read our
@@ -259,6 +273,7 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
           " the cheapest of ours at equal or better accuracy:")
     print(f"{'rtol':>7} {'jitcdde':>9} {'rel. error':>10}   {'ours':>22} {'run()':>7}"
           f" {'simulate()':>10} {'batch':>7}")
+    worst_single = worst_batch = math.inf
     for d in jr:
         err = float(np.linalg.norm(np.array(d["X20"]) - exact) / np.linalg.norm(exact))
         ok = [r for r in rows if r[0] <= err]
@@ -270,9 +285,15 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             print(f"{head}   ours less accurate at every N tried")
             continue
         best = min(ok, key=lambda r: r[1])
+        worst_single = min(worst_single, d["seconds"] / min(r[2] for r in ok))
+        worst_batch = min(worst_batch, d["seconds"] / min(r[3] for r in ok))
         print(f"{head}   {best[4].value + ' N=' + str(best[5]):>22}"
               f" {d['seconds'] / best[1]:>6.0f}x {d['seconds'] / min(r[2] for r in ok):>9.0f}x"
               f" {d['seconds'] / min(r[3] for r in ok):>6.0f}x")
+    if worst_batch < math.inf:
+        print(f"smallest ratio over the tolerances: {worst_single:.0f}x for a single simulate()"
+              f" call (target >= 100x), {worst_batch:.0f}x per trajectory in a batch"
+              " (target >= 300x)")
 
 
 def main() -> None:
@@ -290,6 +311,7 @@ def main() -> None:
     run_ours(20, 2)  # JIT warm-up (cached compile) outside the timed region
     run_ours(20, 1)  # the serial kernel too
     if a.only != "unquantized":
+        targets_section(a.quick)
         quantized_section(a.quick, nb_batch)
     if a.only != "quantized":
         print("\njitcdde needs a discrete-delay DDE: the predictor integral becomes Z' = AZ + BU"
@@ -315,7 +337,7 @@ def quantized_section(quick: bool, nb_batch: int) -> None:
         for nb in (1, nb_batch):
             tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if quick else 3)
             rate = steps * nb / sec
-            cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb))
+            cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb, cpu_time=True))
             ours_err = float(np.linalg.norm(run_ours(N, 1).X_end[0] - ref))
             nsteps = steps if nb == 1 else max(20, int(2e6 / (N * nb)))
             X0 = batch_X0(nb)
@@ -329,6 +351,37 @@ def quantized_section(quick: bool, nb_batch: int) -> None:
             print(f"{N:>6} {nb:>6} {rate:>14.3e} {cpu:>11.3e} {steps * nb / tot:>13.3e}"
                   f" {nrate:>14.3e} {rate / nrate:>8.1f}"
                   f" {ours_err:>18.2e} {nerr:>10}")
+
+
+def targets_section(quick: bool) -> None:
+    """The speed targets, each a ratio or rate measured in this run (best of repeats)."""
+    import numba
+
+    print("\n== targets (quantized switched law, paper's plant, horizon 20) ==")
+    reps = 10 if quick else 40
+    # per-call overhead: the whole simulate() call against its own compiled loop, N = 100
+    run_ours(100, 1)
+    tot, ker = timed_kernel(lambda: run_ours(100, 1), reps)
+    print(f"N = 100, one trajectory: whole simulate() call {tot * 1e6:.1f} us, compiled loop"
+          f" {ker * 1e6:.1f} us: ratio {tot / ker:.2f} (target <= 1.5)")
+    steps = int(H * 1000 / D)
+    _, ker1 = timed_kernel(lambda: run_ours(1000, 1), 5 if quick else 10)
+    cpu1 = cpu_kernel(lambda: run_ours(1000, 1, cpu_time=True), 5)
+    print(f"N = 1000, one trajectory: {steps / ker1:.3e} trajectory-steps/s wall,"
+          f" {steps / cpu1:.3e} per CPU-second (target >= 3e7 on an idle core)")
+    nb = 100 if quick else 1000
+    nthreads = numba.get_num_threads()
+    walls = {}
+    for th in (1, nthreads):
+        numba.set_num_threads(th)
+        run_ours(1000, nb)
+        walls[th] = min(run_ours(1000, nb).kernel_seconds for _ in range(2))
+    numba.set_num_threads(nthreads)
+    print(f"N = 1000, batch of {nb}: {steps * nb / walls[1]:.3e} steps/s on 1 thread,"
+          f" {steps * nb / walls[nthreads]:.3e} on {nthreads}: x{walls[1] / walls[nthreads]:.2f}"
+          f" (target >= 1.8 on 2 cores; other jobs on the machine take their share)")
+    load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
+    print(f"load average after: {load}")
 
 
 if __name__ == "__main__":

@@ -30,7 +30,11 @@ from certify.simulate.discretize import (
 )
 from certify.simulate.state import (
     SAT_COLUMNS,
+    SATURATION,
+    U_SUP,
     W_DIRECT,
+    W_SUP,
+    X_NORM,
     Init,
     Mats,
     Plan,
@@ -79,7 +83,9 @@ class Trajectories:
     mu_fixed: float | None = None
     notes: tuple[str, ...] = field(default=())
     kernel_seconds: float = 0.0  # wall time of the compiled loop alone (for benchmarks)
-    kernel_cpu_seconds: float = 0.0  # CPU time of the process (all threads) over that loop
+    # CPU time of the process (all threads) over that loop: measured by run(cpu_time=True) only
+    # (a system call, a few us: the whole cost of a short run)
+    kernel_cpu_seconds: float = 0.0
     # the optional signals (``signals=``), None when not asked for; (batch, R) each
     x_norm: F64 | None = None  # |X(t)|
     u_sup: F64 | None = None  # ||u(t)||_inf
@@ -218,9 +224,10 @@ class Prepared:
         return po
 
     def run(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
-            progress: bool = False) -> Trajectories:
+            progress: bool = False, cpu_time: bool = False) -> Trajectories:
         """Trajectories from X0 (batch, n) and u0 at the nodes (batch, N + 1); ``plant_of[b]``
-        is the plant (index into the prepared plants) of trajectory b (default all 0)."""
+        is the plant (index into the prepared plants) of trajectory b (default all 0).
+        ``cpu_time``: also measure ``kernel_cpu_seconds`` (for benchmarks)."""
         nb = X0.shape[0]
         if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
             raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
@@ -230,10 +237,11 @@ class Prepared:
                     self._plant_of(nb, plant_of))
         rec = allocate_rec(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
                            self.plan.flags)
-        tk, tc = self._call(init, rec, progress)
+        tk, tc = self._call(init, rec, progress, cpu_time)
         return self._trajectories(rec, nb, tk, tc)
 
-    def _call(self, init: Init, rec: Rec, progress: bool) -> tuple[float, float]:
+    def _call(self, init: Init, rec: Rec, progress: bool,
+              cpu_time: bool) -> tuple[float, float]:
         """The compiled call(s): (wall, CPU seconds).  Chunks of trajectories only to drive a
         progress bar; one call otherwise."""
         nb = init.X0.shape[0]
@@ -249,10 +257,12 @@ class Prepared:
             ini = init if nchunks == 1 else Init._make(a[lo:hi] for a in init)
             out = rec if nchunks == 1 else Rec._make(a[lo:hi] for a in rec)
             kern = _kernel(self.scheme, hi - lo > 1)
-            w0, c0 = time.perf_counter(), time.process_time()
+            c0 = time.process_time() if cpu_time else 0.0
+            w0 = time.perf_counter()
             kern(self.plan, self.mats, ini, out)
             tk += time.perf_counter() - w0
-            tc += time.process_time() - c0
+            if cpu_time:
+                tc += time.process_time() - c0
             if bar is not None:
                 bar.update(hi - lo)
         if bar is not None:
@@ -271,17 +281,17 @@ class Prepared:
             sw_t, sw_mu, truncated = _switch_logs(rec, nb, self.maxsw)
             if truncated:
                 notes = ("switch log truncated",)
-        sig = self.signals
+        f = self.plan.flags
         return Trajectories(
             law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
             steps=self.steps, t=self.t, X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm,
             w_sup=rec.w_sup, t0=t0, norm_max=rec.norm_max, switch_times=sw_t,
             switch_mu=sw_mu, X_end=rec.X_end, u_end=rec.u_end, constants=self.constants,
             mu_fixed=self.mu_fixed, notes=notes, kernel_seconds=tk, kernel_cpu_seconds=tc,
-            x_norm=rec.x_norm if Signal.X_NORM in sig else None,
-            u_sup=rec.u_sup if Signal.U_SUP in sig else None,
-            w_inf=rec.w_inf if Signal.W_SUP in sig else None,
-            saturated=rec.sat.view(np.bool_) if Signal.SATURATION in sig else None)
+            x_norm=rec.x_norm if f & X_NORM else None,
+            u_sup=rec.u_sup if f & U_SUP else None,
+            w_inf=rec.w_inf if f & W_SUP else None,
+            saturated=rec.sat.view(np.bool_) if f & SATURATION else None)
 
 
 def _grid(scheme: Scheme, law: Law, fps: Sequence[FloatPlant], N: int,
