@@ -16,6 +16,7 @@ Run: .venv/bin/python bench/simulate.py [--quick] [--no-jitcdde] [--only quantiz
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import os
@@ -48,6 +49,13 @@ C = SwitchingConstants(Mbar=0.6, Mbar1=2.0, Omega=0.63, T=2.0, norm_A=NA, M3=30.
 RHS = C.M * C.Mbar - C.Delta
 
 
+@functools.lru_cache(maxsize=16)
+def _inputs(N: int, nb: int, u0: float) -> tuple[np.ndarray, np.ndarray]:
+    """X0 and u0 of a batch, built once (outside the timed calls: a random generator costs
+    about as much as a short run)."""
+    return batch_X0(nb), np.full((nb, N + 1), u0)
+
+
 def batch_X0(nb: int) -> np.ndarray:
     rng = np.random.default_rng(1)
     X = np.tile([10.0, 0.0], (nb, 1))
@@ -58,14 +66,14 @@ def batch_X0(nb: int) -> np.ndarray:
 def run_ours(N: int, nb: int, law: Law = Law.SWITCHED_STATE, horizon: float = H,
              u0: float = 10.0, X0: np.ndarray | None = None, cpu_time: bool = False):
     """The whole simulate() call (its set-up is memoised after the first call)."""
-    X = batch_X0(nb) if X0 is None else X0
+    Xd, ud = _inputs(N, nb, u0)
+    X = Xd if X0 is None else X0
     if cpu_time:
         pr = prepare([FP], law, N=N, horizon=horizon, constants=[C], mu0=[1.0], tau=[1.0],
                      event_rhs=[RHS], samples=100, want_w=False)
-        return pr.run(X, np.full((nb, N + 1), u0), cpu_time=True)
-    return simulate([FP], law, N=N, horizon=horizon, X0=X, u0_nodes=np.full((nb, N + 1), u0),
-                    constants=[C], mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100,
-                    want_w=False)
+        return pr.run(X, ud, cpu_time=True)
+    return simulate([FP], law, N=N, horizon=horizon, X0=X, u0_nodes=ud, constants=[C],
+                    mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100, want_w=False)
 
 
 def timed(fn, repeat: int = 3) -> float:

@@ -7,6 +7,7 @@ the Lax-Friedrichs kernel (:mod:`certify.simulate.lax_friedrichs`, the paper's s
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 import sys
@@ -97,6 +98,20 @@ class Trajectories:
         return self.steps * self.dt
 
 
+_TRAJ_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Trajectories)
+                  if f.default is not dataclasses.MISSING}
+_TRAJ_DEFAULTS["notes"] = ()
+
+
+def _new_trajectories(**values: Any) -> Trajectories:
+    """``Trajectories(**values)`` without the frozen dataclass's per-field ``__setattr__``
+    (a third of a short run's fixed cost); every field is given or has its default."""
+    tr = object.__new__(Trajectories)
+    tr.__dict__.update(_TRAJ_DEFAULTS)
+    tr.__dict__.update(values)
+    return tr
+
+
 def _stack_keys(keys: tuple[PlantKey, ...], N: int, h: float | None,
                 cubic: bool) -> dict[str, F64]:
     """The per-plant step matrices stacked along a leading plant axis (fresh arrays)."""
@@ -167,10 +182,10 @@ def _short_weights() -> F64:
 def _switch_logs(rec: Rec, nb: int, maxsw: int) -> tuple[list[list[float]],
                                                           list[list[float]], bool]:
     """The switch times and mu per trajectory, and whether a log was truncated."""
-    sw_n = rec.sw_n
-    sw_t = [rec.sw_t[b, :min(int(sw_n[b]), maxsw)].tolist() for b in range(nb)]
-    sw_mu = [rec.sw_mu[b, :min(int(sw_n[b]), maxsw)].tolist() for b in range(nb)]
-    return sw_t, sw_mu, bool(nb) and int(sw_n.max()) > maxsw
+    counts = rec.sw_n.tolist()
+    sw_t = [rec.sw_t[b, :min(c, maxsw)].tolist() for b, c in enumerate(counts)]
+    sw_mu = [rec.sw_mu[b, :min(c, maxsw)].tolist() for b, c in enumerate(counts)]
+    return sw_t, sw_mu, any(c > maxsw for c in counts)
 
 
 @dataclass(frozen=True, eq=False)
@@ -277,12 +292,15 @@ class Prepared:
         if self.law not in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
             t0.fill(np.nan)  # no event, no switch (the fixed and unquantized laws)
         elif nb:
-            t0[t0 < 0] = np.nan
+            if nb == 1:  # a scalar test: the mask costs more than a short run's step loop
+                t0[0] = np.nan if t0[0] < 0 else t0[0]
+            else:
+                t0[t0 < 0] = np.nan
             sw_t, sw_mu, truncated = _switch_logs(rec, nb, self.maxsw)
             if truncated:
                 notes = ("switch log truncated",)
         f = self.plan.flags
-        return Trajectories(
+        return _new_trajectories(
             law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
             steps=self.steps, t=self.t, X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm,
             w_sup=rec.w_sup, t0=t0, norm_max=rec.norm_max, switch_times=sw_t,

@@ -120,21 +120,23 @@ class Rec(NamedTuple):
     u_end: F64  # (batch, N + 1)
 
 
+# the outputs of signals not asked for: shared and empty (nothing can be written into them;
+# writable, so that the kernels keep one numba type), so a short run does not allocate them
+_NONE2 = np.empty((0, 0))
+_NONE_SAT = np.empty((0, 0, 3), dtype=np.uint8)
+
+
 def allocate_rec(nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> Rec:
     """Fresh outputs for ``nb`` trajectories of ``R`` samples (the flags choose the extras)."""
-
-    def opt(bit: int) -> F64:
-        return np.empty((nb, R) if flags & bit else (0, 0))
-
     return Rec(
-        X=np.empty((nb, R, n)), U=np.empty((nb, R)), mu=np.empty((nb, R)),
-        norm=np.empty((nb, R)),
-        w_sup=np.full((nb, R), np.nan),
-        x_norm=opt(X_NORM), u_sup=opt(U_SUP), w_inf=opt(W_SUP),
-        sat=np.zeros((nb, R, 3) if flags & SATURATION else (0, 0, 3), dtype=np.uint8),
-        t0=np.empty(nb), norm_max=np.empty(nb), sw_t=np.zeros((nb, maxsw)),
-        sw_mu=np.zeros((nb, maxsw)), sw_n=np.zeros(nb, dtype=np.int64),
-        X_end=np.empty((nb, n)), u_end=np.empty((nb, N1)))
+        np.empty((nb, R, n)), np.empty((nb, R)), np.empty((nb, R)), np.empty((nb, R)),
+        np.full((nb, R), np.nan),
+        np.empty((nb, R)) if flags & X_NORM else _NONE2,
+        np.empty((nb, R)) if flags & U_SUP else _NONE2,
+        np.empty((nb, R)) if flags & W_SUP else _NONE2,
+        np.zeros((nb, R, 3), dtype=np.uint8) if flags & SATURATION else _NONE_SAT,
+        np.empty(nb), np.empty(nb), np.zeros((nb, maxsw)), np.zeros((nb, maxsw)),
+        np.zeros(nb, dtype=np.int64), np.empty((nb, n)), np.empty((nb, N1)))
 
 
 class PlantView(NamedTuple):

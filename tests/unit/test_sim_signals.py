@@ -136,3 +136,14 @@ def test_lax_friedrichs_w_inf_from_the_buffer() -> None:
     assert np.all(np.isnan(tr.w_sup))  # want_w has never applied to this scheme
     # w vanishes (to the scheme's first-order error) once the nominal law has acted for D
     assert np.max(tr.w_inf[0, tr.t >= 1.5]) < 0.2 * np.max(tr.w_inf[0, tr.t < 0.5])
+
+
+def test_fast_trajectories_equal_the_dataclass_ones() -> None:
+    import dataclasses
+
+    tr = _switched(20, ALL)
+    again = dataclasses.replace(tr)  # through the dataclass's own __init__
+    for f in dataclasses.fields(tr):
+        assert getattr(again, f.name) is getattr(tr, f.name), f.name
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        tr.dt = 1.0  # type: ignore[misc]
