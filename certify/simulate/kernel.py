@@ -51,6 +51,7 @@ from certify.simulate.state import (
     Plan,
     PlantView,
     Rec,
+    borrow_rec,
     plant_view,
 )
 from certify.simulate.window import (
@@ -110,7 +111,7 @@ def _quantized_in(cx: Ctx, z: Zoom, U: float) -> float:
     return estimate_q_mu_inv(U, z.mu, z.imu, qp.M, qp.step, qp.pf, qp.layer)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
 def _resync(cx: Ctx, z: Zoom, requant: bool, wk: Work, G: np.ndarray, head: int) -> None:
     """Recompute the sliding sums from the buffer (after a re-quantization at a new mu)."""
     if requant:
@@ -178,7 +179,8 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     R, Q, X, Xn, tmp, S, Sp, SR, SRp = w.R, w.Q, w.X, w.Xn, w.tmp, w.S, w.Sp, w.SR, w.SRp
     vmax, imax, vmin, imin, vw, iw = d
     Phi, Gam0, Gam1, E, G, B, K, KeAD = pv.Phi, pv.Gam0, pv.Gam1, pv.E, pv.G, pv.B, pv.K, pv.KeAD
-    G0, sw_t, sw_mu = borrowed(G[0]), borrowed(rec.sw_t), borrowed(rec.sw_mu)
+    rb = borrow_rec(rec)
+    G0, sw_t, sw_mu = borrowed(G[0]), rb.sw_t, rb.sw_mu
     dx, with_w = cx.dx, cx.with_w
     head = 0  # ring slot of node 0 (stream index k); node i sits at (head + i) mod N1
     since_sync = 0
@@ -199,7 +201,7 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             z, changed = zoom_advance(z, cx.zp, k * dx, sw_t, sw_mu, b)
             since_sync += 1
             if (changed and cx.qbuf) or since_sync >= N:
-                _resync(cx, z, changed and cx.qbuf, wk, G, head)
+                _resync(cx, z, changed and cx.qbuf, w, G, head)
                 since_sync = 0
             U, unom = _control(cx, z, X, Sp, K, KeAD, Q[old - 1 if old > 0 else N], Q[head])
             R[old] = U
@@ -218,14 +220,14 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             nm = norm
         if rec_left == 0 or k == 0:
             r = k // plan.rec_every
-            record(rec, cx.flags, b, r, X, Sample(U, z.mu, norm, nx, sup_u,
+            record(rb, cx.flags, b, r, X, Sample(U, z.mu, norm, nx, sup_u,
                                                   vw[win.hw] if with_w else math.nan, sat))
             if cx.flags & W_DIRECT:
-                rec.w_sup[b, r] = w_sup(wk, head, E, B, K, dx)
+                rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
             rec_left = plan.rec_every
             sat = 0
         rec_left -= 1
-    finish(rec, b, wk.X, wk.R, head, nm, z.t0, z.nsw)
+    finish(rb, b, X, R, head, nm, z.t0, z.nsw)
     alive(wk, dq)
 
 

@@ -40,6 +40,7 @@ from certify.simulate.state import (
     Plan,
     PlantView,
     Rec,
+    borrow_rec,
     plant_view,
 )
 from certify.simulate.window import (
@@ -251,6 +252,7 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     vmax, imax, vmin, imin, vw, iw = d
     E, G, B, K, KeAD, kG = pv.E, pv.G, pv.B, pv.K, pv.KeAD, pv.kG
     G0, short, dx, with_w = borrowed(G[0]), borrowed(mats.short), cx.dx, cx.with_w
+    rb = borrow_rec(rec)
     hist = (0.0, 0.0)  # (s_{a-1}, s_{a-2})
     head = 0
     U = R[N]
@@ -293,13 +295,13 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             nm = norm
         if rec_left == 0:
             r = k // plan.rec_every
-            record(rec, cx.flags, b, r, X, Sample(U, mu, norm, nx, sup_u,
+            record(rb, cx.flags, b, r, X, Sample(U, mu, norm, nx, sup_u,
                                                   vw[win.hw] if with_w else math.nan, 0))
             if cx.flags & W_DIRECT:
-                rec.w_sup[b, r] = w_sup(wk, head, E, B, K, dx)
+                rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
             rec_left = plan.rec_every
         rec_left -= 1
-    finish(rec, b, wk.X, wk.R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
+    finish(rb, b, X, R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
     alive(wk, dq)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q_mu
-from certify.simulate.borrow import alive, borrowed
+from certify.simulate.borrow import alive
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
 from certify.simulate.recording import Sample, finish, norm2, record
@@ -32,6 +32,7 @@ from certify.simulate.state import (
     Plan,
     PlantView,
     Rec,
+    borrow_rec,
     plant_view,
 )
 
@@ -91,7 +92,8 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
     w = borrow_work(wk)  # borrowed views in the loop (certify.simulate.borrow)
     u, un, X, Xn = w.R, w.Q, w.X, w.Xn
     Phi, Gam0, Gam1, K, G, KeAD = pv.Phi, pv.Gam0, pv.Gam1, pv.K, pv.G, pv.KeAD
-    sw_t, sw_mu = borrowed(rec.sw_t), borrowed(rec.sw_mu)
+    rb = borrow_rec(rec)
+    sw_t, sw_mu = rb.sw_t, rb.sw_mu
     nm = 0.0
     sat = 0
     for k in range(plan.steps + 1):
@@ -120,10 +122,10 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
         if norm > nm or k == 0:
             nm = norm
         if k % plan.rec_every == 0:
-            _record_lf(cx, wk, pv, k // plan.rec_every, Sample(u[N], z.mu, norm, nx, sup_u,
-                                                                math.nan, sat), rec)
+            _record_lf(cx, w, pv, k // plan.rec_every, Sample(u[N], z.mu, norm, nx, sup_u,
+                                                                math.nan, sat), rb)
             sat = 0
-    finish(rec, b, wk.X, wk.R, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
+    finish(rb, b, X, u, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
     alive(wk)
 
 

@@ -42,7 +42,7 @@ def norm2(X: np.ndarray) -> float:
     return math.sqrt(s)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
 def record(rec: Rec, flags: int, b: int, r: int, X: np.ndarray, s: Sample) -> None:
     """Recorded sample r of trajectory b."""
     for a in range(X.shape[0]):

@@ -38,9 +38,13 @@ class Work(NamedTuple):
 
 @njit(cache=True)
 def new_work(n: int, N1: int) -> Work:
-    return Work(np.empty(N1), np.empty(N1), np.empty(n), np.empty(n), np.empty(n),
-                np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
-                np.empty(N1))
+    """One allocation, cut into the buffers (a batch of short runs pays per allocation)."""
+    a = np.empty(3 * N1 + 9 * n)
+    v = 3 * N1
+    return Work(a[0:N1], a[N1:2 * N1], a[v:v + n], a[v + n:v + 2 * n], a[v + 2 * n:v + 3 * n],
+                a[v + 3 * n:v + 4 * n], a[v + 4 * n:v + 5 * n], a[v + 5 * n:v + 6 * n],
+                a[v + 6 * n:v + 7 * n], a[v + 7 * n:v + 8 * n], a[v + 8 * n:v + 9 * n],
+                a[2 * N1:3 * N1])
 
 
 @njit(cache=True, inline="always")

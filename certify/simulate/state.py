@@ -26,7 +26,8 @@ from numba import njit
 from certify.simulate.borrow import borrowed
 
 __all__ = ["Signal", "Plan", "Mats", "Init", "Rec", "allocate_rec", "SAT_COLUMNS",
-           "W_DIRECT", "X_NORM", "U_SUP", "W_SUP", "SATURATION", "PlantView", "plant_view"]
+           "W_DIRECT", "X_NORM", "U_SUP", "W_SUP", "SATURATION", "PlantView", "plant_view",
+           "borrow_rec"]
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
@@ -118,6 +119,16 @@ class Rec(NamedTuple):
     sw_n: I64  # (batch,): switches (may exceed maxsw: the log is then truncated)
     X_end: F64
     u_end: F64  # (batch, N + 1)
+
+
+@njit(cache=True, inline="always")
+def borrow_rec(r: Rec) -> Rec:
+    """The outputs as borrowed views (:func:`certify.simulate.borrow.borrowed`): ``r`` is a
+    kernel argument, alive for the whole call."""
+    return Rec(borrowed(r.X), borrowed(r.U), borrowed(r.mu), borrowed(r.norm),
+               borrowed(r.w_sup), borrowed(r.x_norm), borrowed(r.u_sup), borrowed(r.w_inf),
+               borrowed(r.sat), borrowed(r.t0), borrowed(r.norm_max), borrowed(r.sw_t),
+               borrowed(r.sw_mu), borrowed(r.sw_n), borrowed(r.X_end), borrowed(r.u_end))
 
 
 # the outputs of signals not asked for: shared and empty (nothing can be written into them;

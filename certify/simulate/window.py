@@ -49,8 +49,11 @@ class Deques(NamedTuple):
 
 @njit(cache=True)
 def new_deques(cap: int) -> Deques:
-    return Deques(np.empty(cap), np.empty(cap, dtype=np.int64), np.empty(cap),
-                  np.empty(cap, dtype=np.int64), np.empty(cap), np.empty(cap, dtype=np.int64))
+    """Two allocations (values, indices), cut into the three deques."""
+    v = np.empty(3 * cap)
+    i = np.empty(3 * cap, dtype=np.int64)
+    return Deques(v[0:cap], i[0:cap], v[cap:2 * cap], i[cap:2 * cap], v[2 * cap:],
+                  i[2 * cap:])
 
 
 @njit(cache=True, inline="always")
