@@ -160,12 +160,13 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
     times = np.linspace(0.0, 20.0, samples + 1)[1:]
     out = []
     for rtol in rtols:
-        best = math.inf
+        best = cpu = math.inf
         try:
             for _ in range(3):
                 dde.purge_past(); dde.constant_past([X0[0], X0[1], Z0[0], Z0[1]], time=0.0)
                 dde.set_integration_parameters(rtol=rtol, atol=rtol * 1e-3)
                 t1 = time.perf_counter()
+                c1 = time.process_time()
                 # jitcdde's accurate start: integrate onto the derivative jumps of the
                 # constant past (t = 0, D, 2D, ...); adjust_diff() would smooth the past
                 # instead and cap the accuracy near 4e-5 here
@@ -173,9 +174,11 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
                 for tt in times:
                     s = dde.integrate(tt)
                 best = min(best, time.perf_counter() - t1)
+                cpu = min(cpu, time.process_time() - c1)
         except UnsuccessfulIntegration:
             continue  # rtol below what its minimal step can reach
-        out.append({"rtol": rtol, "seconds": best, "X20": [float(s[0]), float(s[1])]})
+        out.append({"rtol": rtol, "seconds": best, "cpu": cpu,
+                    "X20": [float(s[0]), float(s[1])]})
     print(json.dumps(out))
 ''')
 
@@ -267,9 +270,11 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             Xb = np.tile(X0u, (nb, 1))
             ub = np.full((nb, N + 1), c)
             t_b = timed(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2) / nb
-            rows.append((err, t_run, t_sim, t_b, scheme, N))
+            # CPU seconds per trajectory (all threads): what a loaded machine cannot distort
+            c_b = min(pr.run(Xb, ub, cpu_time=True).kernel_cpu_seconds for _ in range(2)) / nb
+            rows.append((err, t_run, t_sim, t_b, scheme, N, c_b))
             print(f"{scheme.value:>17} {N:>5} {err:>10.2e} {t_run * 1e6:>7.1f}us"
-                  f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us")
+                  f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us {c_b * 1e6:>9.2f}us CPU")
     if not use_jitcdde:
         print("jitcdde skipped (--no-jitcdde)")
         return
@@ -280,8 +285,8 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
     print(f"\njitcdde (step_on_discontinuities, atol = rtol/1000, {SAMPLES} output times) vs"
           " the cheapest of ours at equal or better accuracy:")
     print(f"{'rtol':>7} {'jitcdde':>9} {'rel. error':>10}   {'ours':>22} {'run()':>7}"
-          f" {'simulate()':>10} {'batch':>7}")
-    worst_single = worst_batch = math.inf
+          f" {'simulate()':>10} {'batch':>7} {'batch CPU':>10}")
+    worst_single = worst_batch = worst_cpu = math.inf
     for d in jr:
         err = float(np.linalg.norm(np.array(d["X20"]) - exact) / np.linalg.norm(exact))
         ok = [r for r in rows if r[0] <= err]
@@ -295,13 +300,16 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
         best = min(ok, key=lambda r: r[1])
         worst_single = min(worst_single, d["seconds"] / min(r[2] for r in ok))
         worst_batch = min(worst_batch, d["seconds"] / min(r[3] for r in ok))
+        r_cpu = d["cpu"] / min(r[6] for r in ok)
+        worst_cpu = min(worst_cpu, r_cpu)
         print(f"{head}   {best[4].value + ' N=' + str(best[5]):>22}"
               f" {d['seconds'] / best[1]:>6.0f}x {d['seconds'] / min(r[2] for r in ok):>9.0f}x"
-              f" {d['seconds'] / min(r[3] for r in ok):>6.0f}x")
+              f" {d['seconds'] / min(r[3] for r in ok):>6.0f}x {r_cpu:>9.0f}x")
     if worst_batch < math.inf:
         print(f"smallest ratio over the tolerances: {worst_single:.0f}x for a single simulate()"
-              f" call (target >= 100x), {worst_batch:.0f}x per trajectory in a batch"
-              " (target >= 300x)")
+              f" call (target >= 100x), {worst_batch:.0f}x per trajectory in a batch, wall"
+              f" (target >= 300x), {worst_cpu:.0f}x in CPU seconds per trajectory (jitcdde's"
+              " CPU time against ours summed over both threads)")
 
 
 def main() -> None:
