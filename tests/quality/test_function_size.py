@@ -65,7 +65,7 @@ def test_known_exceptions_still_exist() -> None:
 
 
 def test_simulator_kernels_within_limit() -> None:
-    """The numba kernels themselves (the issue's 257-, 220- and 137-line functions)."""
+    """The numba kernels themselves (formerly functions of 257, 220 and 137 lines)."""
     kern = [(n, name) for n, name in function_lengths()
             if name.startswith("simulate/") and n > LIMIT]
     assert not kern, kern
