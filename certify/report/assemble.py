@@ -1,0 +1,47 @@
+"""Run what a report needs (check; simulation and campaign when asked) and build its files."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from certify.report.build import ReportFiles, make_report, report_files
+from certify.report.model import Section
+from certify.report.render import Format
+
+__all__ = ["ReportRequest", "assemble"]
+
+
+@dataclass(frozen=True)
+class ReportRequest:
+    plant_file: str
+    fmt: Format
+    max_prec: int
+    command: str  # the command line quoted in the footer
+    simulate: bool = False
+    campaign_dir: str | None = None
+
+
+def assemble(req: ReportRequest) -> ReportFiles:
+    from certify.certificate.writer import to_json
+    from certify.check import run_check
+    from certify.spec.reader import read_plant
+
+    plant = read_plant(req.plant_file)
+    result = run_check(plant, prec_cap=req.max_prec)
+    cert = to_json(result)
+    sections: list[Section] = []
+    figures: dict[str, bytes] = {}
+    if req.simulate:
+        from certify.report.simulation import simulation_section
+
+        sec, figs = simulation_section(result, vector=req.fmt is not Format.MD)
+        sections.append(sec)
+        figures.update(figs)
+    if req.campaign_dir is not None:
+        from certify.report.campaign import campaign_section
+
+        sec, figs = campaign_section(req.campaign_dir, vector=req.fmt is not Format.MD)
+        sections.append(sec)
+        figures.update(figs)
+    report = make_report(result, cert, req.command, tuple(sections))
+    return report_files(report, req.fmt, cert, figures)
