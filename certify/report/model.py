@@ -84,7 +84,8 @@ class Bound:
 @dataclass(frozen=True)
 class Figure:
     stem: Trusted  # file name without extension (.png for Markdown, .pdf for LaTeX)
-    caption: str  # certify-generated plain text
+    caption: str  # plain text (escaped on output)
+    ext: Trusted | None = None  # file extension when fixed (else png for Markdown, pdf for LaTeX)
 
 
 @dataclass(frozen=True)

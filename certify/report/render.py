@@ -83,19 +83,20 @@ def _tex_code(s: str) -> Trusted:
 
 
 def _env(fmt: Format) -> jinja2.Environment:
-    loader = jinja2.PackageLoader("certify.report", "templates")
+    # HTML autoescaping does not apply (Markdown, LaTeX): finalize escapes for the format.
+    common: dict[str, Any] = {
+        "loader": jinja2.PackageLoader("certify.report", "templates"), "trim_blocks": True,
+        "lstrip_blocks": True, "keep_trailing_newline": True, "autoescape": False,
+        "undefined": jinja2.StrictUndefined}
     if fmt is Format.MD:
-        env = jinja2.Environment(loader=loader, autoescape=False, trim_blocks=True,
-                                 lstrip_blocks=True, keep_trailing_newline=True,
-                                 undefined=jinja2.StrictUndefined, finalize=_finalize(md_text, _md_num))
-        env.filters.update(m=_md_math, dm=_md_display, num=_md_num, code=md_code, prose=md_prose)
+        env = jinja2.Environment(finalize=_finalize(md_text, _md_num), **common)  # noqa: S701
+        env.filters.update(m=_md_math, dm=_md_display, num=_md_num, code=md_code,
+                           prose=md_prose)
         return env
-    env = jinja2.Environment(loader=loader, autoescape=False, trim_blocks=True,
-                             lstrip_blocks=True, keep_trailing_newline=True,
-                             undefined=jinja2.StrictUndefined, finalize=_finalize(tex_text, _tex_num),
-                             block_start_string="<%", block_end_string="%>",
-                             variable_start_string="<<", variable_end_string=">>",
-                             comment_start_string="<#", comment_end_string="#>")
+    env = jinja2.Environment(  # noqa: S701 - LaTeX: finalize escapes every value
+        finalize=_finalize(tex_text, _tex_num), block_start_string="<%", block_end_string="%>",
+        variable_start_string="<<", variable_end_string=">>", comment_start_string="<#",
+        comment_end_string="#>", **common)
     env.filters.update(m=_tex_math, dm=_tex_display, num=_tex_num, code=_tex_code,
                        prose=tex_text)
     return env

@@ -56,36 +56,9 @@ def npz_bytes(tr: Trajectories, b: int = 0) -> bytes:
 
 
 def figure_png(tr: Trajectories, title: str, b: int = 0, mbar_line: float | None = None) -> bytes:
-    """Laid out like the paper's Figs. 2-4: left the norm |X| + ||u||_inf on a log scale (with
-    the dashed switching signal mu(t) M Mbar when ``mbar_line`` = M Mbar is given), right the
-    states X_i and the input U(t) = u(D, t)."""
-    import matplotlib
+    """Laid out like the paper's Figs. 2-4 (:func:`certify.figures.trajectory.closed_loop_png`):
+    left the norm |X| + ||u||_inf on a log scale (with the dashed switching signal mu(t) M Mbar
+    when ``mbar_line`` = M Mbar is given), right the states X_i and the input U(t) = u(D, t)."""
+    from certify.figures.trajectory import closed_loop_png
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.0), constrained_layout=True)
-    t = tr.t
-    norm = np.where(tr.norm[b] > 0, tr.norm[b], np.nan)
-    ax1.semilogy(t, norm, lw=1.4, label=r"$|X(t)|+\|u(t)\|_\infty$")
-    if mbar_line is not None:
-        ax1.semilogy(t, tr.mu[b] * mbar_line, "--", lw=1.2, color="tab:red",
-                     label=r"$\mu(t) M \overline{M}$")
-    t0 = float(tr.t0[b])
-    if not math.isnan(t0):
-        ax1.axvline(t0, color="0.6", lw=0.8, ls=":")
-    ax1.set_xlabel("t")
-    ax1.set_ylabel("norm")
-    ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(loc="best", fontsize=9)
-    for i in range(tr.X.shape[2]):
-        ax2.plot(t, tr.X[b, :, i], lw=1.2, label=f"$X_{i + 1}(t)$")
-    ax2.plot(t, tr.U[b], lw=1.0, label=r"$U(t)=u(D,t)$")
-    ax2.set_xlabel("t")
-    ax2.grid(True, alpha=0.3)
-    ax2.legend(loc="best", fontsize=9)
-    fig.suptitle(title, fontsize=10)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
-    plt.close(fig)
-    return buf.getvalue()
+    return closed_loop_png(tr, title, b, mbar_line)

@@ -1,0 +1,1 @@
+"""Figures: one module per figure kind (matplotlib, paper notation)."""

@@ -1,0 +1,62 @@
+"""The report's simulation section: closed-loop figures of the switched law (float estimate).
+
+Uses the theorem's switching constants when certify can compute them, else the plant file's
+``simulation.overrides`` (the paper's printed values), and says which.
+"""
+
+from __future__ import annotations
+
+from certify.errors import CertifyError
+from certify.report.escape import Trusted
+from certify.report.model import Figure, Section
+from certify.result import CheckResult
+
+__all__ = ["simulation_section", "FIGURE_KINDS"]
+
+#: (file stem, kind, caption) of the simulation figures, in report order.
+FIGURE_KINDS = (
+    ("fig-norm", "norm", "Norm |X(t)| + ||u(t)|| (log scale) with the switching signal "
+                         "mu(t) M Mbar; t0 and the switches of mu marked."),
+    ("fig-mu", "mu", "The zoom variable mu(t) (log scale): zoom out until t0, then zoom in."),
+    ("fig-states", "states", "States X_i(t) and the delayed input U(t) = u(D, t)."),
+)
+
+
+def simulation_section(r: CheckResult, vector: bool) -> tuple[Section, dict[str, bytes]]:
+    from certify.figures.trajectory import figure_bytes
+    from certify.simulate.constants import SwitchingConstants, from_overrides, from_theorem
+    from certify.simulate.discretize import float_plant
+    from certify.simulate.from_plant import simulate_plant, switched_law_for
+    from certify.simulate.run import summarize
+
+    plant = r.plant
+    source = "the theorem's constants (mid values of certify's enclosures)"
+    constants: SwitchingConstants | None = None
+    try:
+        constants = from_theorem(plant)
+    except CertifyError as exc:
+        why = str(exc)
+        if plant.simulation.overrides:
+            try:
+                constants = from_overrides(plant, float_plant(plant))
+                source = ("the plant file's simulation.overrides (as printed), because the "
+                          f"theorem's constants are not available: {why}")
+            except CertifyError as exc2:
+                why = f"{why}; {exc2}"
+        if constants is None:
+            return Section("Simulation", (f"No simulation: {why}.",)), {}
+    tr = simulate_plant(plant, switched_law_for(plant), constants=constants)
+    s = summarize(tr)
+    lead = (
+        f"Float simulation (an estimate, not a proof) of the switched law over t in [0, "
+        f"{s.horizon:g}] with dt = {s.dt:g}, using {source}.",
+        f"Event time t0 = {'never' if s.t0 is None else f'{s.t0:.6g}'}; {len(s.switch_times)} "
+        f"switches of mu; max norm {s.norm_max:.6g}; final norm {s.norm_final:.6g}; "
+        f"{'converged' if s.converged else 'not converged'} (heuristic reading).",
+    )
+    line = constants.M * constants.Mbar
+    ext = "pdf" if vector else "png"
+    figs = {f"{stem}.{ext}": figure_bytes(kind, tr, vector, 0, line)
+            for stem, kind, _ in FIGURE_KINDS}
+    return Section("Simulation", lead, figures=tuple(
+        Figure(Trusted(stem), cap) for stem, _, cap in FIGURE_KINDS)), figs
