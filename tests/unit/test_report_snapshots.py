@@ -1,0 +1,87 @@
+"""Snapshot tests: the Markdown, LaTeX and fragment reports of every bundled example.
+
+Regenerate after an intended change (then review the diff)::
+
+    CERTIFY_UPDATE_SNAPSHOTS=1 .venv/bin/python -m pytest tests/unit/test_report_snapshots.py
+
+The library-versions line of the footer is masked: it describes the environment, not the
+report's content.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+from certify.certificate.writer import to_json
+from certify.check import run_check
+from certify.report.build import make_report
+from certify.report.render import Format, render
+from certify.result import CheckResult
+from certify.spec.reader import read_plant
+
+ROOT = Path(__file__).resolve().parents[2]
+SNAP = ROOT / "tests" / "snapshots"
+EXAMPLES = sorted(p.stem for p in (ROOT / "examples").glob("*.json"))
+EXT = {Format.MD: "md", Format.TEX: "tex", Format.FRAGMENT: "fragment.tex"}
+
+
+def mask_versions(text: str) -> str:
+    """Replace the library versions (environment, not content) by a placeholder."""
+    return re.sub(r"(?m)^(\| libraries \| |libraries & ).*$", r"\1<versions>", text)
+
+
+@functools.lru_cache(maxsize=None)
+def _result(stem: str) -> CheckResult:
+    cwd = os.getcwd()
+    os.chdir(ROOT)  # the plant's source name is part of the report: "examples/<stem>.json"
+    try:
+        return run_check(read_plant(f"examples/{stem}.json"))
+    finally:
+        os.chdir(cwd)
+
+
+def rendered(stem: str, fmt: Format) -> str:
+    r = _result(stem)
+    report = make_report(r, to_json(r), f"certify report examples/{stem}.json")
+    return mask_versions(render(report, fmt))
+
+
+@pytest.mark.parametrize("fmt", list(EXT), ids=[f.value for f in EXT])
+@pytest.mark.parametrize("stem", EXAMPLES)
+def test_snapshot(stem: str, fmt: Format) -> None:
+    text = rendered(stem, fmt)
+    path = SNAP / f"report_{stem}.{EXT[fmt]}"
+    if os.environ.get("CERTIFY_UPDATE_SNAPSHOTS") == "1":
+        path.write_text(text, encoding="utf-8")
+    assert path.exists(), f"no snapshot {path.name}: run with CERTIFY_UPDATE_SNAPSHOTS=1"
+    assert text == path.read_text(encoding="utf-8"), (
+        f"{path.name} differs: review, then regenerate with CERTIFY_UPDATE_SNAPSHOTS=1")
+
+
+def test_render_is_deterministic() -> None:
+    assert rendered(EXAMPLES[0], Format.TEX) == rendered(EXAMPLES[0], Format.TEX)
+
+
+def test_report_content_in_order() -> None:
+    text = rendered("paper_as_printed", Format.MD)
+    heads = [h for h in re.findall(r"(?m)^## (.*)$", text)]
+    assert heads == ["Plant and quantizer", "Parameters", "Hypotheses of Theorem 1",
+                     "Constants", "The bound", "Stated vs computed", "Notes",
+                     "Errata that apply", "Reproducibility"]
+    assert r"\begin{bmatrix} -1 & 1 \\ 0 & 1 \end{bmatrix}" in text
+    # numbers read as written (no backslash before '.', '-', '_' inside words)
+    assert "[16.12949693, 16.12949694]" in text and "\\." not in text
+    assert "| $\\overline{M}$ | 0.6 | [0.000292171931, 0.0002921719311] | ✗ disagrees |" in text
+    assert "**E1**" in text and "**E11**" not in text
+
+
+def test_certified_report_writes_the_bound_with_numbers() -> None:
+    text = rendered("input_theorem2_holds", Format.MD)
+    assert "Certified: every hypothesis of Theorem 2 is proved" in text
+    assert r"|X(t)|+\|u(t)\|_\infty \le 2.97912\times 10^{16}\, e^{-0.227367\, t}" in text
+    assert "Chosen by `auto`:" in text
