@@ -89,14 +89,15 @@ def md_code(s: str) -> Trusted:
 _TEX: Final = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#",
     "^": r"\textasciicircum{}", "_": r"\_", "~": r"\textasciitilde{}", "%": r"\%",
-    "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}", '"': r"\textquotedbl{}",
+    "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}", '"': r"{\char34}",
     "`": r"\textasciigrave{}", "'": r"\textquotesingle{}", "-": "-{}",
 }
 
-#: Non-ASCII characters the standalone preamble (inputenc utf8, fontenc T1, textcomp) typesets;
-#: any other one is printed as its code point, so no input can break the compilation.
+#: Non-ASCII characters that LaTeX typesets in both the OT1 and T1 font encodings (a fragment
+#: lands in the user's preamble); any other one is printed as its code point, so no input can
+#: break the compilation.
 _TEX_UNICODE_OK: Final = frozenset("–—‘’“”…°±×÷µ·§¶©®£") | frozenset(
-    chr(c) for c in range(0xC0, 0x100))
+    chr(c) for c in range(0xC0, 0x100) if c not in (0xD0, 0xDE, 0xF0, 0xFE))
 
 
 def tex_text(s: str) -> Trusted:

@@ -10,7 +10,7 @@ from fractions import Fraction
 
 from certify.numeric.truth import Truth
 from certify.report.numbers import directed
-from certify.result import CheckItem, CheckResult
+from certify.result import Basis, CheckItem, CheckResult
 
 __all__ = ["fix_for"]
 
@@ -55,6 +55,8 @@ def fix_for(c: CheckItem, r: CheckResult) -> str:
     """Empty for a proved check; otherwise what would make it pass."""
     if c.verdict is Truth.TRUE:
         return ""
+    if c.basis is Basis.SKIPPED:
+        return "not decided: an earlier hypothesis failed; fix that one first"
     if c.verdict is Truth.UNKNOWN:
         return ("undecided at the precision cap: raise --max-prec, or move the parameters away "
                 "from the boundary")

@@ -39,11 +39,11 @@ def test_tex_text_leaves_no_active_character(s: str) -> None:
     assert isinstance(out, Trusted)
     # Remove the commands the escaper emits; what is left must contain no TeX specials.
     rest = re.sub(r"\\(textbackslash|textasciicircum|textasciitilde|textless|textgreater|"
-                  r"textbar|textquotedbl|textasciigrave|textquotesingle)\{\}|\\[{}$&#_%]|-\{\}",
+                  r"textbar|textasciigrave|textquotesingle)\{\}|\\[{}$&#_%]|-\{\}|\{\\char34\}",
                   "", out)
     assert not set(rest) & set("\\{}$&#^_~%\n\r\t\x00")
-    assert all(ord(c) < 127 or c in "–—‘’“”…°±×÷µ·§¶©®£" or 0xC0 <= ord(c) < 0x100
-               for c in rest)
+    assert all(ord(c) < 127 or c in "–—‘’“”…°±×÷µ·§¶©®£" or (0xC0 <= ord(c) < 0x100
+               and ord(c) not in (0xD0, 0xDE, 0xF0, 0xFE)) for c in rest)
 
 
 def test_tex_hostile_strings_become_text_commands() -> None:

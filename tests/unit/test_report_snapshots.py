@@ -10,45 +10,16 @@ report's content.
 
 from __future__ import annotations
 
-import functools
 import os
 import re
-from pathlib import Path
 
 import pytest
 
-from certify.certificate.writer import to_json
-from certify.check import run_check
-from certify.report.build import make_report
-from certify.report.render import Format, render
-from certify.result import CheckResult
-from certify.spec.reader import read_plant
+from certify.report.render import Format
+from tests.reference.report_examples import EXAMPLES, ROOT, rendered
 
-ROOT = Path(__file__).resolve().parents[2]
 SNAP = ROOT / "tests" / "snapshots"
-EXAMPLES = sorted(p.stem for p in (ROOT / "examples").glob("*.json"))
 EXT = {Format.MD: "md", Format.TEX: "tex", Format.FRAGMENT: "fragment.tex"}
-
-
-def mask_versions(text: str) -> str:
-    """Replace the library versions (environment, not content) by a placeholder."""
-    return re.sub(r"(?m)^(\| libraries \| |libraries & ).*$", r"\1<versions>", text)
-
-
-@functools.lru_cache(maxsize=None)
-def _result(stem: str) -> CheckResult:
-    cwd = os.getcwd()
-    os.chdir(ROOT)  # the plant's source name is part of the report: "examples/<stem>.json"
-    try:
-        return run_check(read_plant(f"examples/{stem}.json"))
-    finally:
-        os.chdir(cwd)
-
-
-def rendered(stem: str, fmt: Format) -> str:
-    r = _result(stem)
-    report = make_report(r, to_json(r), f"certify report examples/{stem}.json")
-    return mask_versions(render(report, fmt))
 
 
 @pytest.mark.parametrize("fmt", list(EXT), ids=[f.value for f in EXT])
