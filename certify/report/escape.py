@@ -90,7 +90,7 @@ _TEX: Final = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#",
     "^": r"\textasciicircum{}", "_": r"\_", "~": r"\textasciitilde{}", "%": r"\%",
     "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}", '"': r"{\char34}",
-    "`": r"\textasciigrave{}", "'": r"\textquotesingle{}", "-": "-{}",
+    "`": r"\textasciigrave{}", "'": r"\textquotesingle{}",
 }
 
 #: Non-ASCII characters that LaTeX typesets in both the OT1 and T1 font encodings (a fragment
@@ -104,9 +104,11 @@ def tex_text(s: str) -> Trusted:
     """User text for LaTeX text mode: every special character replaced by a command printing
     it, so ``\\input{...}``, ``^^5c`` and ``\\write18`` are text; line breaks become spaces."""
     out = []
-    for ch in s:
+    for i, ch in enumerate(s):
         if ch in _TEX:
             out.append(_TEX[ch])
+        elif ch == "-":  # "--" and "---" would become dashes
+            out.append("-{}" if s[i + 1:i + 2] == "-" else "-")
         elif ord(ch) < 32 or ord(ch) == 127 or ch in "\u2028\u2029":
             out.append(" ")
         elif ord(ch) < 127 or ch in _TEX_UNICODE_OK:
