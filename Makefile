@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup example test lint proofs bench clean
+.PHONY: setup example test lint proofs bench clean reports
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -21,6 +21,13 @@ example: $(STAMP)
 ## Set up and run the whole test suite (what CI runs).
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q
+
+## Regenerate reports/<example>/ (Markdown, LaTeX, PDF, certificate) for every bundled example.
+reports: $(STAMP)
+	@for f in examples/*.json; do s=$$(basename $$f .json); \
+	  $(BIN)/certify report $$f --format md --out reports/$$s || exit 1; \
+	  $(BIN)/certify report $$f --format tex --pdf --out reports/$$s || exit 1; \
+	done
 
 lint: $(STAMP)
 	$(BIN)/ruff check certify
