@@ -31,6 +31,7 @@ _COMMANDS: Final = {
     "verify": "certify.cli.verify_cmd",
     "proofs": "certify.cli.proofs_cmd",
     "report": "certify.cli.report_cmd",
+    "validate": "certify.cli.validate_cmd",
 }
 
 
