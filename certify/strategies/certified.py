@@ -38,7 +38,7 @@ from certify.strategies.systems import Gain, System, draw_system
 
 __all__ = ["Constructed", "ConstructionError", "draw_certified", "delta_ratio_upper",
            "certified_delta", "draw_tightness", "is_certified", "REPAIRABLE",
-           "ATTEMPTS"]
+           "ATTEMPTS", "Base", "draw_base", "draw_base_retrying", "finish"]
 
 #: hypotheses that depend on Delta (or on Omega, which is proportional to it)
 REPAIRABLE = frozenset({"delta_over_M", "Omega_lt_1", "M_gt_Delta"})
@@ -86,8 +86,8 @@ def certified_delta(threshold_lower: Fraction, M: Fraction, mode: str, n: int,
     return _round_down(tightness * threshold_lower * M / delta_ratio_upper(mode, n))
 
 
-def _system(src: Source) -> System:
-    s = draw_system(src)
+def _system(src: Source, n: int | None) -> System:
+    s = draw_system(src, n)
     if s.gain is Gain.LQR and decide_hurwitz(closed_loop(s.A, s.B, s.K)).truth is not Truth.TRUE:
         # the rounded LQR gain lost stability: draw an exactly placed system instead
         s = draw_system(src, s.n, allow_lqr=False)
@@ -102,15 +102,28 @@ def draw_tightness(src: Source) -> Fraction:
     return Fraction(src.integer(1, 99), 100) ** (1 + kind)
 
 
-def _attempt(src: Source, mode: str | None, tightness: Fraction | None) -> Constructed | str:
+@dataclass(frozen=True)
+class Base:
+    """Steps 1-2 of the recipe: everything but the step Delta and the initial data."""
+
+    system: System
+    D: Fraction
+    quantizer: dk.Doc
+    design: dk.Doc  # the explicit design chosen by the placeholder check (exact strings)
+    threshold_lower: Fraction
+    placeholder: CheckResult
+
+
+def draw_base(src: Source, mode: str | None = None, n: int | None = None) -> Base | str:
+    """Steps 1-2 (n states, drawn in 1..6 if None), or the reason this draw cannot be repaired
+    by the choice of Delta."""
     from certify.check import run_check
 
-    system = _system(src)
+    system = _system(src, n)
     D = Fraction(src.integer(1, 100), 20)
     quant = dk.draw_quantizer(src, mode, uniform_only=True)
     design = dk.draw_design(src, auto_share=4)
-    initial = dk.draw_initial(src, system.n, D)
-    doc = dk.make_doc(system, D, quant, design, initial)
+    doc = dk.make_doc(system, D, quant, design, {"X0": ["1"] * system.n, "u0": "0"})
     first = run_check(dk.plant_from_doc(doc))
     failed = {c.id for c in first.checks if c.verdict is Truth.FALSE}
     unknown = {c.id for c in first.checks if c.verdict is Truth.UNKNOWN}
@@ -118,30 +131,43 @@ def _attempt(src: Source, mode: str | None, tightness: Fraction | None) -> Const
     if failed - REPAIRABLE or unknown - REPAIRABLE or thr is None or thr.lower is None \
             or thr.lower <= 0:
         return f"placeholder check: {first.verdict.value} ({first.reason})"
+    fixed = {k: dk.q(first.params[k]) for k in dk.DESIGN_KEYS}
+    fixed.update(mu0=design["mu0"], tau=design["tau"])
+    return Base(system, D, quant, fixed, thr.lower, first)
+
+
+def finish(base: Base, src: Source, tightness: Fraction | None = None,
+           initial: dk.Doc | None = None) -> Constructed:
+    """Step 3: the step Delta for tightness f (drawn if None) and the initial data (drawn if
+    None, magnitudes 1e-12 .. 1e6)."""
     f = draw_tightness(src) if tightness is None else tightness
-    M = Fraction(quant["M"])
-    Delta = certified_delta(thr.lower, M, quant["mode"], system.n, f)
-    quant = dict(quant)
+    quant = dict(base.quantizer)
+    Delta = certified_delta(base.threshold_lower, Fraction(quant["M"]), quant["mode"],
+                            base.system.n, f)
     quant["Delta"] = dk.q(Delta)
     if "layer" in quant:
         quant["layer"] = dk.q(Delta * Fraction(src.integer(1, 9), 10))
-    p = first.params
-    fixed = {k: dk.q(p[k]) for k in dk.DESIGN_KEYS}
-    fixed.update(mu0=design["mu0"], tau=design["tau"])
-    out = dk.make_doc(system, D, quant, fixed, initial, name="certified by construction")
-    return Constructed(out, system, f, thr.lower, first)
+    ini = dk.draw_initial(src, base.system.n, base.D) if initial is None else initial
+    out = dk.make_doc(base.system, base.D, quant, base.design, ini,
+                      name="certified by construction")
+    return Constructed(out, base.system, f, base.threshold_lower, base.placeholder)
 
 
-def draw_certified(src: Source, *, mode: str | None = None,
-                   tightness: Fraction | None = None) -> Constructed:
-    """A plant document that ``certify check`` certifies (see the module docstring)."""
+def draw_base_retrying(src: Source, mode: str | None = None, n: int | None = None) -> Base:
+    """:func:`draw_base`, drawing again (at most ATTEMPTS times) while it fails."""
     why = ""
     for _ in range(ATTEMPTS):
-        r = _attempt(src, mode, tightness)
-        if isinstance(r, Constructed):
+        r = draw_base(src, mode, n)
+        if isinstance(r, Base):
             return r
         why = r
     raise ConstructionError(f"no certified plant in {ATTEMPTS} attempts; last: {why}")
+
+
+def draw_certified(src: Source, *, mode: str | None = None, n: int | None = None,
+                   tightness: Fraction | None = None) -> Constructed:
+    """A plant document that ``certify check`` certifies (see the module docstring)."""
+    return finish(draw_base_retrying(src, mode, n), src, tightness)
 
 
 def is_certified(result: CheckResult) -> bool:

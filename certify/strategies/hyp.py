@@ -64,8 +64,8 @@ def plants(n: int | None = None) -> st.SearchStrategy[Plant]:
 
 
 @st.composite
-def certified_plants(draw: Any, mode: str | None = None,
+def certified_plants(draw: Any, mode: str | None = None, n: int | None = None,
                      tightness: Fraction | None = None) -> Constructed:
     """Plants certified by construction (:mod:`certify.strategies.certified`); ``.doc`` is the
     document, ``.tightness`` the fraction of the allowed Delta that was used."""
-    return draw_certified(DrawSource(draw), mode=mode, tightness=tightness)
+    return draw_certified(DrawSource(draw), mode=mode, n=n, tightness=tightness)
