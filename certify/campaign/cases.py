@@ -28,19 +28,21 @@ from certify.strategies.source import RngSource, rng_source
 from certify.strategies.systems import draw_system
 
 __all__ = ["Profile", "GROUP", "GROUP_TAG", "SEARCH_EVERY", "CaseInput", "generated_case",
-           "plant_case_initial", "SIM_POINTS"]
+           "plant_case_initial", "SIM_POINTS", "MAX_STEPS", "with_sim"]
 
 GROUP = 8
 GROUP_TAG = 7_777  # keeps the group streams apart from the per-case streams [seed, index]
 SEARCH_EVERY = 10
 #: nodes per delay in the campaign's simulations (dt = D / SIM_POINTS)
 SIM_POINTS = 40
+#: at most this many time steps per validation run (the auto horizon t0_bound + 4 T is cut)
+MAX_STEPS = 4000
 
 
 class Profile(enum.Enum):
-    DEFAULT = "default"  # certified by construction, n = 1..4, N0 in [1e-12, 1e6]
-    SMALL_N0 = "small-n0"  # certified by construction, N0 in [1e-12, 1e-4] (rediscovers E4)
-    WIDE = "wide"  # certified by construction, n = 1..6
+    DEFAULT = "default"  # certified by construction, n = 1..4, D <= 1, N0 in [1e-12, 1e6]
+    SMALL_N0 = "small-n0"  # as DEFAULT with N0 in [1e-12, 1e-4] (rediscovers E4)
+    WIDE = "wide"  # certified by construction, n = 1..6, D <= 5
     ANY = "any"  # any valid plant (the check decides; most are not certified)
 
 
@@ -58,9 +60,10 @@ class CaseInput:
 @lru_cache(maxsize=16)
 def _base(seed: int, group: int, profile: Profile) -> Base | str:
     src = RngSource(np.random.default_rng([seed, group, GROUP_TAG]))
-    n_max = 6 if profile is Profile.WIDE else 4
+    wide = profile is Profile.WIDE
     try:
-        return draw_base_retrying(src, n=src.integer(1, n_max))
+        return draw_base_retrying(src, n=src.integer(1, 6 if wide else 4),
+                                  D_max=Fraction(5 if wide else 1))
     except ConstructionError as exc:
         return str(exc)
 

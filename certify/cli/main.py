@@ -30,6 +30,7 @@ _COMMANDS: Final = {
     "reproduce": "certify.cli.reproduce_cmd",
     "verify": "certify.cli.verify_cmd",
     "proofs": "certify.cli.proofs_cmd",
+    "campaign": "certify.cli.campaign_cmd",
 }
 
 

@@ -114,13 +114,14 @@ class Base:
     placeholder: CheckResult
 
 
-def draw_base(src: Source, mode: str | None = None, n: int | None = None) -> Base | str:
-    """Steps 1-2 (n states, drawn in 1..6 if None), or the reason this draw cannot be repaired
-    by the choice of Delta."""
+def draw_base(src: Source, mode: str | None = None, n: int | None = None,
+              D_max: Fraction = Fraction(5)) -> Base | str:
+    """Steps 1-2 (n states, drawn in 1..6 if None; D in [1/20, D_max] in steps of 1/20), or the
+    reason this draw cannot be repaired by the choice of Delta."""
     from certify.check import run_check
 
     system = _system(src, n)
-    D = Fraction(src.integer(1, 100), 20)
+    D = Fraction(src.integer(1, max(1, int(D_max * 20))), 20)
     quant = dk.draw_quantizer(src, mode, uniform_only=True)
     design = dk.draw_design(src, auto_share=4)
     doc = dk.make_doc(system, D, quant, design, {"X0": ["1"] * system.n, "u0": "0"})
@@ -153,11 +154,12 @@ def finish(base: Base, src: Source, tightness: Fraction | None = None,
     return Constructed(out, base.system, f, base.threshold_lower, base.placeholder)
 
 
-def draw_base_retrying(src: Source, mode: str | None = None, n: int | None = None) -> Base:
+def draw_base_retrying(src: Source, mode: str | None = None, n: int | None = None,
+                       D_max: Fraction = Fraction(5)) -> Base:
     """:func:`draw_base`, drawing again (at most ATTEMPTS times) while it fails."""
     why = ""
     for _ in range(ATTEMPTS):
-        r = draw_base(src, mode, n)
+        r = draw_base(src, mode, n, D_max)
         if isinstance(r, Base):
             return r
         why = r
