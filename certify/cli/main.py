@@ -32,6 +32,7 @@ _COMMANDS: Final = {
     "proofs": "certify.cli.proofs_cmd",
     "report": "certify.cli.report_cmd",
     "validate": "certify.cli.validate_cmd",
+    "campaign": "certify.cli.campaign_cmd",
 }
 
 
