@@ -32,9 +32,9 @@ def assemble(req: ReportRequest) -> ReportFiles:
     sections: list[Section] = []
     figures: dict[str, bytes] = {}
     if req.simulate:
-        from certify.report.simulation import simulation_section
+        from certify.report.simulation import validation_section
 
-        sec, figs = simulation_section(result, vector=req.fmt is not Format.MD)
+        sec, figs = validation_section(result, vector=req.fmt is not Format.MD)
         sections.append(sec)
         figures.update(figs)
     if req.campaign_dir is not None:

@@ -32,6 +32,24 @@ def _why(exc: Exception) -> str:
     return exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)[:200]
 
 
+def _plots(path: str, sub: str) -> list[str]:
+    return [f"{sub}/{n}" if sub else n for n in os.listdir(path) if _PLOT.fullmatch(n)]
+
+
+def _flatten(d: dict[str, Any], prefix: str = "", depth: int = 0) -> list[tuple[str, str]]:
+    """Scalars of a nested summary as (dotted key, value) rows (three levels at most)."""
+    out: list[tuple[str, str]] = []
+    for k, v in sorted(d.items()):
+        key = f"{prefix}{k}"
+        if isinstance(v, dict) and depth < 2:
+            out += _flatten(v, key + ".", depth + 1)
+        elif isinstance(v, list):
+            out.append((key, f"{len(v)} entries"))
+        elif (s := _scalar(v)) is not None:
+            out.append((key, s))
+    return out
+
+
 def _read_plain(path: str) -> bytes:
     """A regular file's bytes; a symlink is refused (a report copies only the campaign's own
     plots)."""
@@ -55,21 +73,22 @@ def campaign_section(directory: str, vector: bool) -> tuple[Section, dict[str, b
     if not isinstance(summary, dict):
         raise SpecError(f"{_show(path)}", "", type(summary).__name__,
                         "the campaign summary must be a JSON object")
-    rows = tuple((str(k), s) for k, v in sorted(summary.items())
-                 if (s := _scalar(v)) is not None)
+    rows = tuple(_flatten({k: v for k, v in summary.items() if k != "campaign"}))
     want = "pdf" if vector else "png"
     files: dict[str, bytes] = {}
     figures: list[Figure] = []
-    names = sorted(n for n in os.listdir(directory) if _PLOT.fullmatch(n))
+    names = sorted(n for sub in ("", "plots") if os.path.isdir(os.path.join(directory, sub))
+                   for n in _plots(os.path.join(directory, sub), sub))
     for name in names:
         stem, ext = name.rsplit(".", 1)
+        base = name.rsplit("/", 1)[-1]
         if ext != want and f"{stem}.{want}" in names:
             continue
         if not vector and ext == "pdf":
             continue  # Markdown shows PNG only
         new = f"campaign-{len(figures) + 1}"
         files[f"{new}.{ext}"] = _read_plain(os.path.join(directory, name))
-        figures.append(Figure(Trusted(new), f"Campaign plot {name}", Trusted(ext)))
+        figures.append(Figure(Trusted(new), f"Campaign plot {base}", Trusted(ext)))
     lead = (f"Campaign directory {directory}: summary.json and its plots.",)
     return Section("Campaign", lead, ("key", "value"), (Trusted("4cm"), Trusted("12cm")),
                    rows, tuple(figures)), files

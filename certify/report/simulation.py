@@ -11,7 +11,13 @@ from certify.report.escape import Trusted
 from certify.report.model import Figure, Section
 from certify.result import CheckResult
 
-__all__ = ["simulation_section", "FIGURE_KINDS"]
+__all__ = ["simulation_section", "validation_section", "FIGURE_KINDS"]
+
+_NORM_BOUNDS_CAPTION = ("Norm |X(t)| + ||u(t)|| (log scale) against the printed bound gamma N0^p "
+                        "e^{(ln Omega/T) t} and the corrected bound, with mu(t) M Mbar and "
+                        "the switches (certify validate's figure).")
+_CLAIM_HEADER = ("claim", "paper", "status", "max lhs/rhs", "at t", "error estimate", "reason")
+_CLAIM_WIDTHS = ("2.4cm", "2.2cm", "1.6cm", "1.6cm", "1.2cm", "1.7cm", "5.6cm")
 
 #: (file stem, kind, caption) of the simulation figures, in report order.
 FIGURE_KINDS = (
@@ -20,6 +26,42 @@ FIGURE_KINDS = (
     ("fig-mu", "mu", "The zoom variable mu(t) (log scale): zoom out until t0, then zoom in."),
     ("fig-states", "states", "States X_i(t) and the delayed input U(t) = u(D, t)."),
 )
+
+
+def _g(v: float | None) -> str:
+    return "—" if v is None else f"{v:.4g}"
+
+
+def validation_section(r: CheckResult, vector: bool) -> tuple[Section, dict[str, bytes]]:
+    """``certify validate``'s claims table and figures; the plain simulation section when the
+    validation has no trajectory (the theorem's constants are not available)."""
+    from certify.figures.norm_bounds import norm_bounds_figure
+    from certify.figures.trajectory import figure_bytes
+    from certify.validate import validate_plant
+
+    vr = validate_plant(r.plant, r)
+    rows = tuple((c.id, c.paper_ref, c.status.value, _g(c.max_ratio), _g(c.worst_t),
+                  _g(c.error_estimate), c.reason) for c in vr.claims)
+    tr, curves = vr.trajectory, vr.curves
+    if tr is None or curves is None:
+        sec, figs = simulation_section(r, vector)
+        return Section(sec.title, (*sec.lead, "Claims of certify validate (no trajectory of "
+                                   "the theorem's law):"), _CLAIM_HEADER,
+                       tuple(Trusted(w) for w in _CLAIM_WIDTHS), rows, sec.figures), figs
+    ext = "pdf" if vector else "png"
+    figs = {f"fig-norm-bounds.{ext}": norm_bounds_figure(curves, r.theorem, "",
+                                                         "pdf" if vector else "png")}
+    figures = [Figure(Trusted("fig-norm-bounds"), _NORM_BOUNDS_CAPTION)]
+    for stem, kind, cap in FIGURE_KINDS[1:]:
+        figs[f"{stem}.{ext}"] = figure_bytes(kind, tr, vector)
+        figures.append(Figure(Trusted(stem), cap))
+    lead = (f"Float simulation (an estimate, not a proof) of the switched law with the "
+            f"theorem's constants over t in [0, {vr.horizon:g}], dt = {vr.dt:g}; each claim of "
+            f"the theorem and its lemmas is evaluated along the trajectory (certify validate: "
+            f"violated only when it fails by more than the error estimate, "
+            f"{vr.error_source}).",)
+    return Section("Simulation and validation", lead, _CLAIM_HEADER,
+                   tuple(Trusted(w) for w in _CLAIM_WIDTHS), rows, tuple(figures)), figs
 
 
 def simulation_section(r: CheckResult, vector: bool) -> tuple[Section, dict[str, bytes]]:
