@@ -17,7 +17,7 @@ _NORM_BOUNDS_CAPTION = ("Norm |X(t)| + ||u(t)|| (log scale) against the printed 
                         "e^{(ln Omega/T) t} and the corrected bound, with mu(t) M Mbar and "
                         "the switches (certify validate's figure).")
 _CLAIM_HEADER = ("claim", "paper", "status", "max lhs/rhs", "at t", "error estimate", "reason")
-_CLAIM_WIDTHS = ("2.4cm", "2.2cm", "1.6cm", "1.6cm", "1.2cm", "1.7cm", "5.6cm")
+_CLAIM_WIDTHS = ("2.8cm", "2.4cm", "1.3cm", "1.5cm", "1.0cm", "1.5cm", "3.4cm")
 
 #: (file stem, kind, caption) of the simulation figures, in report order.
 FIGURE_KINDS = (
