@@ -75,7 +75,7 @@ def states_panel(ax: Any, tr: Trajectories, b: int = 0) -> None:
     ax.plot(tr.t, tr.U[b], lw=0.9, color="0.25", label=r"$U(t)=u(D,t)$")
     thr = _spans_decades(np.concatenate([tr.X[b].ravel(), tr.U[b]]))
     if thr is not None:
-        ax.set_yscale("symlog", linthresh=thr)
+        ax.set_yscale("symlog", linthresh=thr, linscale=1.5)
         ax.set_ylabel(r"$X_i(t)$, $U(t)$ (symlog)")
     else:
         ax.set_ylabel(r"$X_i(t)$, $U(t)$")
@@ -87,11 +87,14 @@ def states_panel(ax: Any, tr: Trajectories, b: int = 0) -> None:
 
 def closed_loop_figure(tr: Trajectories, title: str, b: int = 0,
                        mbar_line: float | None = None) -> Any:
-    """Laid out like the paper's Figs. 2-4: the norm (log) beside the states and U."""
+    """Laid out like the paper's Figs. 2-4: the norm (log) beside the states and U.  ``title``
+    is plain text (a plant name may contain ``$``: never read as mathtext)."""
+    from certify.figures.norm_bounds import plain_title
+
     fig, (ax1, ax2) = new_figure(2, 2.8)
     norm_panel(ax1, tr, b, mbar_line)
     states_panel(ax2, tr, b)
-    fig.suptitle(title, fontsize=8)
+    fig.suptitle(plain_title(title, 100), fontsize=8)
     return fig
 
 
