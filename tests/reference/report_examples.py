@@ -24,7 +24,7 @@ def mask_versions(text: str) -> str:
     return re.sub(r"(?m)^(libraries & ).*( \\\\)$", r"\1versions\2", text)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def check_result(stem: str) -> CheckResult:
     cwd = os.getcwd()
     os.chdir(ROOT)  # the plant's source name is part of the report: "examples/<stem>.json"

@@ -15,7 +15,6 @@ import pytest
 
 from certify.report.pdf import PDFLATEX_ARGS, compile_pdf
 from certify.report.render import Format
-
 from tests.reference.report_examples import EXAMPLES, rendered
 
 PDFLATEX = shutil.which("pdflatex")
