@@ -125,3 +125,58 @@ def test_hostile_names_print_as_text_in_the_pdf_and_nothing_leaves_out(
     assert "\\input{/etc/passwd} ^^5cinput \\write18{touch pwned}" in flat
     assert "$(rm -rf x)" in flat and "<script>|*_" in flat
     assert not (work / "pwned").exists() and not (work / "out" / "pwned").exists()
+
+
+def test_simulate_adds_claims_and_figures_the_report_links(tmp_path: Path) -> None:
+    out = tmp_path / "s"
+    plant = ROOT / "examples" / "paper_theorem1_holds.json"
+    assert main(["report", str(plant), "--simulate", "--out", str(out)]) == 0
+    names = sorted(os.listdir(out))
+    assert names == ["certificate.json", "fig-mu.png", "fig-norm-bounds.png", "fig-states.png",
+                     "report.md"]
+    md = (out / "report.md").read_text()
+    assert "## Simulation and validation" in md
+    for stem in ("fig-norm-bounds", "fig-mu", "fig-states"):
+        assert f"]({stem}.png)" in md
+    assert "| thm_bound_corrected |" in md and "| violated |" not in md
+
+
+def _campaign_dir(tmp_path: Path) -> Path:
+    d = tmp_path / "camp"
+    (d / "plots").mkdir(parents=True)
+    summary = {"format": "certify/campaign-summary@1", "cases": 3, "errors": 0,
+               "verdicts": {"certified": 3}, "claims": {"lemma1_t0": {"holds": 3}},
+               "findings": [], "campaign": {"seed": 0}}
+    (d / "summary.json").write_text(json.dumps(summary))
+    (d / "plots" / "verdicts.png").write_bytes(b"\x89PNG\r\n\x1a\nfake")
+    (tmp_path / "secret.png").write_bytes(b"secret")
+    os.symlink(tmp_path / "secret.png", d / "plots" / "leak.png")
+    return d
+
+
+def test_campaign_symlinked_plot_is_refused(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    d = _campaign_dir(tmp_path)
+    assert main(["report", str(PAPER), "--campaign", str(d), "--out", str(tmp_path / "o")]) == 2
+    assert "cannot read it" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+def test_campaign_summary_and_plots(tmp_path: Path) -> None:
+    d = _campaign_dir(tmp_path)
+    os.unlink(d / "plots" / "leak.png")
+    out = tmp_path / "o"
+    assert main(["report", str(PAPER), "--campaign", str(d), "--out", str(out)]) == 0
+    md = (out / "report.md").read_text()
+    assert "## Campaign" in md and "| verdicts.certified | 3 |" in md
+    assert "| claims.lemma1_t0.holds | 3 |" in md and "| findings | 0 entries |" in md
+    assert "](campaign-1.png)" in md
+    assert (out / "campaign-1.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_campaign_without_summary_exits_2(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["report", str(PAPER), "--campaign", str(tmp_path), "--out",
+                 str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "summary.json" in err and err.count("\n") == 1
