@@ -180,3 +180,13 @@ def test_campaign_without_summary_exits_2(tmp_path: Path,
                  str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "summary.json" in err and err.count("\n") == 1
+
+
+def test_check_out_writes_the_report_markdown(tmp_path: Path) -> None:
+    out = tmp_path / "c"
+    assert main(["check", str(PAPER), "--out", str(out)]) == 1  # not certified
+    md = (out / "report.md").read_text()
+    sha = hashlib.sha256((out / "certificate.json").read_bytes()).hexdigest()
+    assert md.startswith("# certify report: ") and sha in md
+    assert "Delta\\_P" not in md and "0\\." not in md and "\\(A, B\\)" not in md
+    assert "certify check" in md.split("| command |")[1]
