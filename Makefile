@@ -22,11 +22,14 @@ example: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q
 
-## Regenerate reports/<example>/ (Markdown, LaTeX, PDF, certificate) for every bundled example.
+## Regenerate reports/<example>/ (Markdown, LaTeX, PDF, certificate) for every bundled example;
+## the certified ones also with the simulation and validation figures.
+SIMULATED_REPORTS := paper_theorem1_holds input_theorem2_holds
 reports: $(STAMP)
 	@for f in examples/*.json; do s=$$(basename $$f .json); \
-	  $(BIN)/certify report $$f --format md --out reports/$$s || exit 1; \
-	  $(BIN)/certify report $$f --format tex --pdf --out reports/$$s || exit 1; \
+	  sim=""; case " $(SIMULATED_REPORTS) " in *" $$s "*) sim="--simulate";; esac; \
+	  $(BIN)/certify report $$f --format md $$sim --out reports/$$s || exit 1; \
+	  $(BIN)/certify report $$f --format tex --pdf $$sim --out reports/$$s || exit 1; \
 	done
 
 lint: $(STAMP)

@@ -56,12 +56,14 @@ def mu_panel(ax: Any, tr: Trajectories, b: int = 0) -> None:
 
 
 def _spans_decades(values: Any) -> float | None:
-    """A symlog threshold when the curves' peak dwarfs their early level (else None)."""
-    a = np.abs(values[np.isfinite(values)])
-    if a.size == 0:
+    """A symlog threshold (the initial level) when the curves' peak exceeds their initial
+    level by more than two decades, so a blow-up does not flatten the rest (else None)."""
+    a = np.abs(values)
+    a = np.where(np.isfinite(a), a, 0.0)
+    if a.size == 0 or a.ndim != 2:
         return None
-    early = a[: max(1, a.size // 10)]
-    base = float(np.max(early)) if early.size else 0.0
+    start = a[:, : max(1, a.shape[1] // 100)]
+    base = float(np.max(start))
     peak = float(np.max(a))
     if base > 0 and peak > 100 * base:
         return base
@@ -73,7 +75,7 @@ def states_panel(ax: Any, tr: Trajectories, b: int = 0) -> None:
     for i in range(n):
         ax.plot(tr.t, tr.X[b, :, i], label=f"$X_{{{i + 1}}}(t)$")
     ax.plot(tr.t, tr.U[b], lw=0.9, color="0.25", label=r"$U(t)=u(D,t)$")
-    thr = _spans_decades(np.concatenate([tr.X[b].ravel(), tr.U[b]]))
+    thr = _spans_decades(np.vstack([tr.X[b].T, tr.U[b][None, :]]))
     if thr is not None:
         ax.set_yscale("symlog", linthresh=thr, linscale=1.5)
         ax.set_ylabel(r"$X_i(t)$, $U(t)$ (symlog)")

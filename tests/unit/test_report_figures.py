@@ -94,3 +94,20 @@ def test_unknown_kind_is_refused() -> None:
         figure_bytes("nope", tr, vector=False)
 
 
+
+
+def test_states_blowing_up_get_a_symlog_axis() -> None:
+    tr, _ = _traj()
+    import dataclasses
+
+    import numpy as np
+
+    grow = np.exp(tr.t)[None, :, None] * tr.X  # e^20 ~ 5e8: decades above the start
+    big = dataclasses.replace(tr, X=grow, U=tr.U * np.exp(tr.t)[None, :])
+    fig, (ax,) = new_figure(1)
+    states_panel(ax, big)
+    assert ax.get_yscale() == "symlog" and "symlog" in ax.get_ylabel()
+    fig2, (ax2,) = new_figure(1)
+    flat = dataclasses.replace(tr, X=np.clip(tr.X, -10, 10), U=np.clip(tr.U, -10, 10))
+    states_panel(ax2, flat)
+    assert ax2.get_yscale() == "linear"

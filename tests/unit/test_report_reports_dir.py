@@ -18,10 +18,14 @@ from certify.report.render import Format
 from tests.reference.report_examples import EXAMPLES, ROOT, mask_versions
 
 
+#: The examples ``make reports`` also simulates (Makefile: SIMULATED_REPORTS).
+SIMULATED = ("paper_theorem1_holds", "input_theorem2_holds")
+
+
 def _args(stem: str, fmt: str) -> argparse.Namespace:
     """The options ``make reports`` passes."""
     return argparse.Namespace(file=f"examples/{stem}.json", format=fmt, fragment=False,
-                              pdf=fmt == "tex", simulate=False, campaign=None,
+                              pdf=fmt == "tex", simulate=stem in SIMULATED, campaign=None,
                               max_prec=DEFAULT_PREC_CAP, out=f"reports/{stem}")
 
 
@@ -32,7 +36,7 @@ def test_committed_report_is_current(stem: str, fmt: str, monkeypatch: pytest.Mo
     monkeypatch.chdir(ROOT)
     args = _args(stem, fmt)
     files = assemble(ReportRequest(args.file, Format.MD if fmt == "md" else Format.TEX,
-                                   args.max_prec, command_line(args)))
+                                   args.max_prec, command_line(args), args.simulate))
     committed = ROOT / "reports" / stem / files.document_name
     assert committed.exists(), f"{committed} missing: run make reports"
     assert mask_versions(files.document) == mask_versions(committed.read_text()), (
@@ -41,6 +45,11 @@ def test_committed_report_is_current(stem: str, fmt: str, monkeypatch: pytest.Mo
         assert (ROOT / "reports" / stem / "report.pdf").exists()
     cert = (ROOT / "reports" / stem / "certificate.json").read_text()
     assert cert == files.certificate, f"reports/{stem}/certificate.json is stale"
+
+
+def test_makefile_simulates_the_same_examples() -> None:
+    make = (ROOT / "Makefile").read_text()
+    assert f"SIMULATED_REPORTS := {' '.join(SIMULATED)}" in make
 
 
 def test_every_example_has_a_report() -> None:
