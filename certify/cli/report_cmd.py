@@ -73,6 +73,10 @@ def run(args: argparse.Namespace) -> int:
     fmt = Format.MD if args.format == "md" else (Format.FRAGMENT if args.fragment else Format.TEX)
     from certify.report.assemble import ReportRequest, assemble
 
+    if args.simulate and sys.stderr.isatty():
+        sys.stderr.write("certify report: simulating and validating the claims (float "
+                         "estimate; the first run compiles the kernel)...\n")
+
     files = assemble(ReportRequest(args.file, fmt, args.max_prec, command_line(args),
                                    args.simulate, args.campaign))
     if args.out is None:

@@ -77,3 +77,15 @@ def test_broken_latex_is_reported_in_one_line() -> None:
     res = compile_pdf("\\documentclass{article}\\begin{document}\\undefinedmacro\\end{document}",
                       {}, PDFLATEX)
     assert res.pdf is None and res.message.startswith("!") and "\n" not in res.message
+
+
+def test_ci_installs_tex_when_missing_and_ends_with_make_test() -> None:
+    from tests.reference.report_examples import ROOT
+
+    script = (ROOT / ".ci" / "run").read_text()
+    lines = [ln for ln in script.splitlines() if ln.strip()]
+    assert lines[-1] == "make test"
+    for pkg in ("texlive-latex-base", "texlive-latex-recommended", "texlive-fonts-recommended",
+                "poppler-utils"):
+        assert pkg in script
+    assert "command -v pdflatex" in script
