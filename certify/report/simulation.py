@@ -59,7 +59,7 @@ def validation_section(r: CheckResult, vector: bool) -> tuple[Section, dict[str,
             f"theorem's constants over t in [0, {vr.horizon:g}], dt = {vr.dt:g}; each claim of "
             f"the theorem and its lemmas is evaluated along the trajectory (certify validate: "
             f"violated only when it fails by more than the error estimate, "
-            f"{vr.error_source}).",)
+            f"{vr.error_source}).", *(f"Note: {n}." for n in vr.notes))
     return Section("Simulation and validation", lead, _CLAIM_HEADER,
                    tuple(Trusted(w) for w in _CLAIM_WIDTHS), rows, tuple(figures)), figs
 
