@@ -15,7 +15,7 @@ COLUMN_WIDTH_IN: Final = 3.5
 _RC: Final[dict[str, Any]] = {
     "font.size": 8, "axes.labelsize": 8, "legend.fontsize": 7, "xtick.labelsize": 7,
     "ytick.labelsize": 7, "axes.titlesize": 8, "lines.linewidth": 1.1,
-    "svg.hashsalt": "certify", "pdf.compression": 6}
+    "svg.hashsalt": "certify", "pdf.compression": 6, "pdf.fonttype": 42}
 
 
 def new_figure(ncols: int = 1, height_in: float = 2.4) -> tuple[Any, Any]:

@@ -90,7 +90,7 @@ _TEX: Final = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#",
     "^": r"\textasciicircum{}", "_": r"\_", "~": r"\textasciitilde{}", "%": r"\%",
     "<": r"\textless{}", ">": r"\textgreater{}", "|": r"\textbar{}", '"': r"{\char34}",
-    "`": r"\textasciigrave{}", "'": r"\textquotesingle{}",
+    "`": r"\`{}", "'": r"\textquotesingle{}",
 }
 
 #: Non-ASCII characters that LaTeX typesets in both the OT1 and T1 font encodings (a fragment

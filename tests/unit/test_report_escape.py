@@ -39,7 +39,7 @@ def test_tex_text_leaves_no_active_character(s: str) -> None:
     assert isinstance(out, Trusted)
     # Remove the commands the escaper emits; what is left must contain no TeX specials.
     rest = re.sub(r"\\(textbackslash|textasciicircum|textasciitilde|textless|textgreater|"
-                  r"textbar|textasciigrave|textquotesingle)\{\}|\\[{}$&#_%]|-\{\}|\{\\char34\}",
+                  r"textbar|textquotesingle)\{\}|\\`\{\}|\\[{}$&#_%]|-\{\}|\{\\char34\}",
                   "", out)
     assert not set(rest) & set("\\{}$&#^_~%\n\r\t\x00")
     assert all(ord(c) < 127 or c in "–—‘’“”…°±×÷µ·§¶©®£" or (0xC0 <= ord(c) < 0x100
