@@ -84,7 +84,7 @@ class Bound:
 @dataclass(frozen=True)
 class Figure:
     stem: Trusted  # file name without extension (.png for Markdown, .pdf for LaTeX)
-    caption: str  # plain text (escaped on output)
+    caption: str  # plain text (escaped on output), or Trusted text with $...$ math
     ext: Trusted | None = None  # file extension when fixed (else png for Markdown, pdf for LaTeX)
 
 

@@ -78,6 +78,14 @@ def _tex_num(x: _Number) -> Trusted:
     return Trusted(f"${x.tex}$")
 
 
+def _prose(escape: Callable[[str], Trusted]) -> Callable[[str], Trusted]:
+    """Paragraph text: escaped unless certify generated it (Trusted, e.g. a caption with math:
+    ``$...$`` is the same in GitHub Markdown and LaTeX)."""
+    def prose(s: str) -> Trusted:
+        return s if isinstance(s, Trusted) else escape(s)
+    return prose
+
+
 def _tex_code(s: str) -> Trusted:
     return Trusted(r"\texttt{" + tex_text(s) + "}")
 
@@ -91,14 +99,14 @@ def _env(fmt: Format) -> jinja2.Environment:
     if fmt is Format.MD:
         env = jinja2.Environment(finalize=_finalize(md_text, _md_num), **common)  # noqa: S701
         env.filters.update(m=_md_math, dm=_md_display, num=_md_num, code=md_code,
-                           prose=md_prose)
+                           prose=_prose(md_prose))
         return env
     env = jinja2.Environment(  # noqa: S701 - LaTeX: finalize escapes every value
         finalize=_finalize(tex_text, _tex_num), block_start_string="<%", block_end_string="%>",
         variable_start_string="<<", variable_end_string=">>", comment_start_string="<#",
         comment_end_string="#>", **common)
     env.filters.update(m=_tex_math, dm=_tex_display, num=_tex_num, code=_tex_code,
-                       prose=tex_text)
+                       prose=_prose(tex_text))
     return env
 
 

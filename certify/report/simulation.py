@@ -13,18 +13,23 @@ from certify.result import CheckResult
 
 __all__ = ["simulation_section", "validation_section", "FIGURE_KINDS"]
 
-_NORM_BOUNDS_CAPTION = ("Norm |X(t)| + ||u(t)|| (log scale) against the printed bound gamma N0^p "
-                        "e^{(ln Omega/T) t} and the corrected bound, with mu(t) M Mbar and "
-                        "the switches (certify validate's figure).")
+_NORM_BOUNDS_CAPTION = Trusted(
+    r"The norm $|X(t)|+\|u(t)\|_\infty$ (log scale) against the printed bound "
+    r"$\gamma N_0^{p} e^{(\ln\Omega/T)t}$ and the corrected bound (erratum E4), with "
+    r"$\mu(t) M \overline{M}$, $t_0$ and the zoom-in switches (certify validate's figure).")
 _CLAIM_HEADER = ("claim", "paper", "status", "max lhs/rhs", "at t", "error estimate", "reason")
 _CLAIM_WIDTHS = ("2.8cm", "2.4cm", "1.3cm", "1.5cm", "1.0cm", "1.5cm", "3.4cm")
 
 #: (file stem, kind, caption) of the simulation figures, in report order.
 FIGURE_KINDS = (
-    ("fig-norm", "norm", "Norm |X(t)| + ||u(t)|| (log scale) with the switching signal "
-                         "mu(t) M Mbar; t0 and the switches of mu marked."),
-    ("fig-mu", "mu", "The zoom variable mu(t) (log scale): zoom out until t0, then zoom in."),
-    ("fig-states", "states", "States X_i(t) and the delayed input U(t) = u(D, t)."),
+    ("fig-norm", "norm", Trusted(
+        r"The norm $|X(t)|+\|u(t)\|_\infty$ (log scale) with the switching signal "
+        r"$\mu(t) M \overline{M}$; $t_0$ and the switches of $\mu$ marked.")),
+    ("fig-mu", "mu", Trusted(
+        r"The zoom variable $\mu(t)$ (log scale): zoom out until $t_0$, then zoom in.")),
+    ("fig-states", "states", Trusted(
+        r"The states $X_i(t)$ and the input $U(t) = u(D, t)$ (symlog when they grow by "
+        r"decades).")),
 )
 
 
