@@ -56,3 +56,21 @@ def test_certified_report_writes_the_bound_with_numbers() -> None:
     assert "Certified: every hypothesis of Theorem 2 is proved" in text
     assert r"|X(t)|+\|u(t)\|_\infty \le 2.97912\times 10^{16}\, e^{-0.227367\, t}" in text
     assert "Chosen by `auto`:" in text
+
+
+def test_math_filters_refuse_untrusted_text() -> None:
+    """A plain str reaching a math slot (e.g. user text by mistake) is an error, not output."""
+    import dataclasses
+
+    from certify.certificate.writer import to_json
+    from certify.report.build import make_report
+    from certify.report.render import render
+    from tests.reference.report_examples import check_result
+
+    r = check_result("paper_as_printed")
+    report = make_report(r, to_json(r), "certify report x")
+    p0 = dataclasses.replace(report.parameters[0], symbol="\\input{/etc/passwd}")
+    bad = dataclasses.replace(report, parameters=(p0, *report.parameters[1:]))
+    for fmt in (Format.MD, Format.TEX):
+        with pytest.raises(TypeError, match="certify-generated"):
+            render(bad, fmt)
