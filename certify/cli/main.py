@@ -34,7 +34,9 @@ _COMMANDS: Final = {
     "reproduce": "certify.cli.reproduce_cmd",
     "verify": "certify.cli.verify_cmd",
     "proofs": "certify.cli.proofs_cmd",
+    "report": "certify.cli.report_cmd",
     "validate": "certify.cli.validate_cmd",
+    "campaign": "certify.cli.campaign_cmd",
 }
 
 
