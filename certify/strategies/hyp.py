@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from certify.spec.plant import Plant
 from certify.strategies import docs as dk
-from certify.strategies.certified import Constructed, draw_certified
+from certify.strategies.certified import Constructed, draw_base_retrying, finish
 from certify.strategies.source import DrawSource
 from certify.strategies.systems import System, draw_system
 
@@ -65,7 +65,11 @@ def plants(n: int | None = None) -> st.SearchStrategy[Plant]:
 
 @st.composite
 def certified_plants(draw: Any, mode: str | None = None, n: int | None = None,
-                     tightness: Fraction | None = None) -> Constructed:
-    """Plants certified by construction (:mod:`certify.strategies.certified`); ``.doc`` is the
-    document, ``.tightness`` the fraction of the allowed Delta that was used."""
-    return draw_certified(DrawSource(draw), mode=mode, n=n, tightness=tightness)
+                     tightness: Fraction | None = None, n_max: int = 6,
+                     D_max: Fraction = Fraction(5)) -> Constructed:
+    """Plants certified by construction (:mod:`certify.strategies.certified`): n states (drawn
+    in 1..n_max if None), D in [1/20, D_max]; ``.doc`` is the document, ``.tightness`` the
+    fraction of the allowed Delta that was used."""
+    src = DrawSource(draw)
+    nn = n if n is not None else src.integer(1, n_max)
+    return finish(draw_base_retrying(src, mode, nn, D_max), src, tightness)
