@@ -37,6 +37,8 @@ _COMMANDS: Final = {
     "report": "certify.cli.report_cmd",
     "validate": "certify.cli.validate_cmd",
     "campaign": "certify.cli.campaign_cmd",
+    "tune": "certify.cli.tune_cmd",
+    "sweep": "certify.cli.sweep_cmd",
 }
 
 
