@@ -1,4 +1,4 @@
-"""AST guard over the decision code: no unsound operation on Arb balls (issue 5, item 5).
+"""AST guard over the decision code: no unsound operation on Arb balls.
 
 Scanned: every module of certify/numeric, certify/constants, certify/hypotheses,
 certify/quantizers, certify/tuning, certify/checker (those that exist) and certify/check.py.
@@ -16,7 +16,7 @@ Rules (each finding names file:line and the rule):
   negation of an uncertain comparison.  An else branch with a conservative fallback (``arb(0)``
   as a lower bound) is sound and not flagged.
 - ``implicit-bool``: a ball used directly as a condition (``if b:``, ``b and c``).
-- ``mpmath-iv``: any use of ``mpmath.iv`` (not sound: DESIGN.md "Numbers and soundness").
+- ``mpmath-iv``: any use of ``mpmath.iv`` (not sound: exp can miss the true value).
 - ``eval``: ``eval``, ``exec``, ``compile``, ``__import__``, ``sympify``, ``parse_expr`` (calls
   or imports).
 
@@ -33,7 +33,7 @@ Heuristics, chosen for few false positives:
 - Display and estimates are exempt: ``float(b.mid())`` (an explicit midpoint is a deliberate
   estimate; ``float(b)`` hides that choice), a ``float`` inside an f-string or passed as
   ``mid=`` (the display field of an enclosure), and anything inside a function whose name
-  starts with ``estimate`` / ``_estimate`` (STYLE.md habit 4: such names decide nothing).
+  starts with ``estimate`` / ``_estimate`` (by convention such names decide nothing).
   Deciding from a midpoint is not detectable syntactically; review catches it.
 - ``ball`` / ``bmax`` / ``bmin`` count as ball helpers only when imported from
   ``certify.numeric.balls`` (the checker's exact intervals have functions of the same names).
@@ -565,17 +565,17 @@ KINDS = ("nan", "+inf", "-inf", "inf-radius")
 def certified_plant():  # noqa: ANN201 - yields (plant, run_check)
     from functools import lru_cache
 
+    from certify import check
     from certify.check import run_check
-    from certify.constants import exp_bound
     from certify.spec.reader import read_plant
 
     plant = read_plant(str(CERTIFIED_EXAMPLE))
-    # The exponential-bound proof takes no constant through the hook; it is proved once and
-    # reused so that the 128 injections stay fast (it dominates run_check's time).
-    real = exp_bound.prove_exp_bound
+    # The exponential-bound decision (with its evidence) takes no constant through the hook; it
+    # is decided once and reused so that the 128 injections stay fast (it dominates run_check).
+    real = check.decide_exp_bound
     cached = lru_cache(maxsize=None)(real)
     mp = pytest.MonkeyPatch()
-    mp.setattr(exp_bound, "prove_exp_bound", lambda *a, **k: cached(*a, **k))
+    mp.setattr(check, "decide_exp_bound", lambda *a, **k: cached(*a, **k))
     yield plant, run_check
     mp.undo()
 
