@@ -36,6 +36,8 @@ def add_parser(sub: Any) -> None:
                    help="add the closed-loop figures of a simulation (float estimate)")
     p.add_argument("--campaign", metavar="DIR", default=None,
                    help="add the summary of a campaign directory (summary.json)")
+    p.add_argument("--tune", action="store_true",
+                   help="add what certify tune finds (rate and coarsest designs, upper bound)")
     p.add_argument("--max-prec", type=int, default=DEFAULT_PREC_CAP, metavar="BITS")
     p.set_defaults(run=run)
 
@@ -43,7 +45,7 @@ def add_parser(sub: Any) -> None:
 def command_line(args: argparse.Namespace) -> str:
     """The command, rebuilt from the parsed options in a fixed order (deterministic)."""
     argv = ["certify", "report", args.file, "--format", args.format]
-    for flag in ("fragment", "pdf", "simulate"):
+    for flag in ("fragment", "pdf", "simulate", "tune"):
         if getattr(args, flag):
             argv.append(f"--{flag}")
     if args.campaign is not None:
@@ -78,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
                          "estimate; the first run compiles the kernel)...\n")
 
     files = assemble(ReportRequest(args.file, fmt, args.max_prec, command_line(args),
-                                   args.simulate, args.campaign))
+                                   args.simulate, args.campaign, args.tune))
     if args.out is None:
         sys.stdout.write(files.document)
         return 0

@@ -19,6 +19,7 @@ class ReportRequest:
     command: str  # the command line quoted in the footer
     simulate: bool = False
     campaign_dir: str | None = None
+    tune: bool = False
 
 
 def assemble(req: ReportRequest) -> ReportFiles:
@@ -43,5 +44,9 @@ def assemble(req: ReportRequest) -> ReportFiles:
         sec, figs = campaign_section(req.campaign_dir, vector=req.fmt is not Format.MD)
         sections.append(sec)
         figures.update(figs)
+    if req.tune:
+        from certify.tuning.report_section import tuning_section
+
+        sections.append(tuning_section(plant))
     report = make_report(result, cert, req.command, tuple(sections))
     return report_files(report, req.fmt, cert, figures)

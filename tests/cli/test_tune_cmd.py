@@ -84,3 +84,16 @@ def test_tune_writes_nothing_when_nothing_certifies(tmp_path: Path,
     captured = capsys.readouterr()
     assert "NOT-CERTIFIED" in captured.out and "not written" in captured.err
     assert not out.exists()
+
+
+def test_report_tune_adds_a_tuning_section(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["report", PAPER, "--tune"]) == 0
+    md = capsys.readouterr().out
+    section = md[md.index("## Tuning"):]
+    section = section[:section.index("\n## ", 5)]
+    rows = [r for r in section.splitlines() if r.startswith("| rate") or r.startswith("| thr")]
+    assert len(rows) == 2
+    for r in rows:
+        cells = [c.strip() for c in r.strip("| ").split("|")]
+        assert cells[1] == "certified" and float(cells[2]) <= float(cells[3])
+        assert float(cells[4]) >= 0.9
