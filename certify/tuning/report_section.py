@@ -26,7 +26,7 @@ def _row(objective: Objective, s: dict[str, object]) -> tuple[str, ...]:
     p = s["parameters"]
     assert isinstance(p, dict)
     design = ", ".join(f"{k} = {p[k]}" for k in ("lambda", "sigma", "epsilon", "nu"))
-    what = "rate |ln Omega|/T" if objective is Objective.RATE else "threshold Delta_P/M"
+    what = "decay rate" if objective is Objective.RATE else "threshold Delta_P/M"
     return (what, str(s["verdict"]), str(s["certified_objective"] or "none"), bound, ratio,
             design + (f", Delta = {p['Delta']}" if objective is Objective.COARSEST else ""))
 

@@ -91,7 +91,7 @@ def test_report_tune_adds_a_tuning_section(capsys: pytest.CaptureFixture[str]) -
     md = capsys.readouterr().out
     section = md[md.index("## Tuning"):]
     section = section[:section.index("\n## ", 5)]
-    rows = [r for r in section.splitlines() if r.startswith("| rate") or r.startswith("| thr")]
+    rows = [r for r in section.splitlines() if r.startswith("| decay") or r.startswith("| thr")]
     assert len(rows) == 2
     for r in rows:
         cells = [c.strip() for c in r.strip("| ").split("|")]
