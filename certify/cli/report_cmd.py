@@ -46,7 +46,7 @@ def command_line(args: argparse.Namespace) -> str:
     """The command, rebuilt from the parsed options in a fixed order (deterministic)."""
     argv = ["certify", "report", args.file, "--format", args.format]
     for flag in ("fragment", "pdf", "simulate", "tune"):
-        if getattr(args, flag):
+        if getattr(args, flag, False):  # callers may build the namespace without --tune
             argv.append(f"--{flag}")
     if args.campaign is not None:
         argv += ["--campaign", args.campaign]
@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
                          "estimate; the first run compiles the kernel)...\n")
 
     files = assemble(ReportRequest(args.file, fmt, args.max_prec, command_line(args),
-                                   args.simulate, args.campaign, args.tune))
+                                   args.simulate, args.campaign, getattr(args, "tune", False)))
     if args.out is None:
         sys.stdout.write(files.document)
         return 0
