@@ -47,11 +47,15 @@ def _skipped(cid: str, ref: str, why: str) -> CheckItem:
 class BallDecisions:
     items: dict[str, CheckItem]
     mmbar_gt_2delta: Truth  # M Mbar > 2 Delta_P (Theorem 1's gamma and t0 need it)
+    #: False when Mbar is not even defined (M0 needs phi < 1 and varphi1 < 1): then more
+    #: precision cannot decide M Mbar > 2 Delta_P, and must not be spent on it
+    mmbar_decidable: bool = True
 
     def unknown(self) -> bool:
         """Some decision would benefit from more precision."""
         return any(i.verdict is Truth.UNKNOWN and i.basis is Basis.BALL
-                   for i in self.items.values()) or self.mmbar_gt_2delta is Truth.UNKNOWN
+                   for i in self.items.values()) or (
+            self.mmbar_decidable and self.mmbar_gt_2delta is Truth.UNKNOWN)
 
 
 def decide_ball_conditions(v: Mapping[str, arb], pair: PairConstants,
@@ -91,4 +95,4 @@ def decide_ball_conditions(v: Mapping[str, arb], pair: PairConstants,
         why = "M0 (eq. M0) needs phi < 1 and varphi1 < 1"
         items["delta_over_M"] = _skipped("delta_over_M", ref_dm, why)
         items["Omega_lt_1"] = _skipped("Omega_lt_1", "eq. (Omega)", why)
-    return BallDecisions(items, mmbar)
+    return BallDecisions(items, mmbar, m0_ok)
