@@ -16,6 +16,7 @@ Run: .venv/bin/python bench/simulate.py [--quick] [--no-jitcdde] [--only quantiz
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import os
@@ -48,6 +49,13 @@ C = SwitchingConstants(Mbar=0.6, Mbar1=2.0, Omega=0.63, T=2.0, norm_A=NA, M3=30.
 RHS = C.M * C.Mbar - C.Delta
 
 
+@functools.lru_cache(maxsize=16)
+def _inputs(N: int, nb: int, u0: float) -> tuple[np.ndarray, np.ndarray]:
+    """X0 and u0 of a batch, built once (outside the timed calls: a random generator costs
+    about as much as a short run)."""
+    return batch_X0(nb), np.full((nb, N + 1), u0)
+
+
 def batch_X0(nb: int) -> np.ndarray:
     rng = np.random.default_rng(1)
     X = np.tile([10.0, 0.0], (nb, 1))
@@ -56,11 +64,16 @@ def batch_X0(nb: int) -> np.ndarray:
 
 
 def run_ours(N: int, nb: int, law: Law = Law.SWITCHED_STATE, horizon: float = H,
-             u0: float = 10.0, X0: np.ndarray | None = None):
-    X = batch_X0(nb) if X0 is None else X0
-    return simulate([FP], law, N=N, horizon=horizon, X0=X, u0_nodes=np.full((nb, N + 1), u0),
-                    constants=[C], mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100,
-                    want_w=False)
+             u0: float = 10.0, X0: np.ndarray | None = None, cpu_time: bool = False):
+    """The whole simulate() call (its set-up is memoised after the first call)."""
+    Xd, ud = _inputs(N, nb, u0)
+    X = Xd if X0 is None else X0
+    if cpu_time:
+        pr = prepare([FP], law, N=N, horizon=horizon, constants=[C], mu0=[1.0], tau=[1.0],
+                     event_rhs=[RHS], samples=100, want_w=False)
+        return pr.run(X, ud, cpu_time=True)
+    return simulate([FP], law, N=N, horizon=horizon, X0=X, u0_nodes=ud, constants=[C],
+                    mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100, want_w=False)
 
 
 def timed(fn, repeat: int = 3) -> float:
@@ -147,12 +160,13 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
     times = np.linspace(0.0, 20.0, samples + 1)[1:]
     out = []
     for rtol in rtols:
-        best = math.inf
+        best = cpu = math.inf
         try:
             for _ in range(3):
                 dde.purge_past(); dde.constant_past([X0[0], X0[1], Z0[0], Z0[1]], time=0.0)
                 dde.set_integration_parameters(rtol=rtol, atol=rtol * 1e-3)
                 t1 = time.perf_counter()
+                c1 = time.process_time()
                 # jitcdde's accurate start: integrate onto the derivative jumps of the
                 # constant past (t = 0, D, 2D, ...); adjust_diff() would smooth the past
                 # instead and cap the accuracy near 4e-5 here
@@ -160,25 +174,36 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
                 for tt in times:
                     s = dde.integrate(tt)
                 best = min(best, time.perf_counter() - t1)
+                cpu = min(cpu, time.process_time() - c1)
         except UnsuccessfulIntegration:
             continue  # rtol below what its minimal step can reach
-        out.append({"rtol": rtol, "seconds": best, "X20": [float(s[0]), float(s[1])]})
+        out.append({"rtol": rtol, "seconds": best, "cpu": cpu,
+                    "X20": [float(s[0]), float(s[1])]})
     print(json.dumps(out))
 ''')
+
+
+def jitcdde_python() -> Path | None:
+    """This interpreter when it has jitcdde (installed into the shared venv for the bench:
+    it is not a project dependency), else None."""
+    probe = subprocess.run([sys.executable, "-c", "import jitcdde, symengine, scipy"],
+                           capture_output=True)
+    return Path(sys.executable) if probe.returncode == 0 else None
 
 
 def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A,
                 samples: int = 100) -> list[dict] | str:
     venv = HERE / ".venv-jitcdde"
-    py = venv / "bin" / "python"
+    here_py = jitcdde_python()
+    py = here_py if here_py is not None else venv / "bin" / "python"
     try:
         if not py.exists():
             subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True,
                            capture_output=True, timeout=300)
             (venv / ".gitignore").write_text("*\n")  # keep the venv out of git
-        probe = "import jitcdde, symengine, sympy, scipy"
+        probe = "import jitcdde, symengine, scipy"
         chk = subprocess.run([str(py), "-c", probe], capture_output=True)
-        if chk.returncode != 0:
+        if chk.returncode != 0 and here_py is None:
             subprocess.run([str(py), "-m", "pip", "install", "-q", "jitcdde", "numpy", "scipy",
                             "sympy"], check=True, capture_output=True, timeout=900)
         # a neutral cwd: jitcdde compiles through setuptools, which would read our
@@ -245,9 +270,11 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             Xb = np.tile(X0u, (nb, 1))
             ub = np.full((nb, N + 1), c)
             t_b = timed(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2) / nb
-            rows.append((err, t_run, t_sim, t_b, scheme, N))
+            # CPU seconds per trajectory (all threads): what a loaded machine cannot distort
+            c_b = min(pr.run(Xb, ub, cpu_time=True).kernel_cpu_seconds for _ in range(2)) / nb
+            rows.append((err, t_run, t_sim, t_b, scheme, N, c_b))
             print(f"{scheme.value:>17} {N:>5} {err:>10.2e} {t_run * 1e6:>7.1f}us"
-                  f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us")
+                  f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us {c_b * 1e6:>9.2f}us CPU")
     if not use_jitcdde:
         print("jitcdde skipped (--no-jitcdde)")
         return
@@ -258,7 +285,8 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
     print(f"\njitcdde (step_on_discontinuities, atol = rtol/1000, {SAMPLES} output times) vs"
           " the cheapest of ours at equal or better accuracy:")
     print(f"{'rtol':>7} {'jitcdde':>9} {'rel. error':>10}   {'ours':>22} {'run()':>7}"
-          f" {'simulate()':>10} {'batch':>7}")
+          f" {'simulate()':>10} {'batch':>7} {'batch CPU':>10}")
+    worst_single = worst_batch = worst_cpu = math.inf
     for d in jr:
         err = float(np.linalg.norm(np.array(d["X20"]) - exact) / np.linalg.norm(exact))
         ok = [r for r in rows if r[0] <= err]
@@ -270,9 +298,18 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             print(f"{head}   ours less accurate at every N tried")
             continue
         best = min(ok, key=lambda r: r[1])
+        worst_single = min(worst_single, d["seconds"] / min(r[2] for r in ok))
+        worst_batch = min(worst_batch, d["seconds"] / min(r[3] for r in ok))
+        r_cpu = d["cpu"] / min(r[6] for r in ok)
+        worst_cpu = min(worst_cpu, r_cpu)
         print(f"{head}   {best[4].value + ' N=' + str(best[5]):>22}"
               f" {d['seconds'] / best[1]:>6.0f}x {d['seconds'] / min(r[2] for r in ok):>9.0f}x"
-              f" {d['seconds'] / min(r[3] for r in ok):>6.0f}x")
+              f" {d['seconds'] / min(r[3] for r in ok):>6.0f}x {r_cpu:>9.0f}x")
+    if worst_batch < math.inf:
+        print(f"smallest ratio over the tolerances: {worst_single:.0f}x for a single simulate()"
+              f" call (target >= 100x), {worst_batch:.0f}x per trajectory in a batch, wall"
+              f" (target >= 300x), {worst_cpu:.0f}x in CPU seconds per trajectory (jitcdde's"
+              " CPU time against ours summed over both threads)")
 
 
 def main() -> None:
@@ -290,6 +327,7 @@ def main() -> None:
     run_ours(20, 2)  # JIT warm-up (cached compile) outside the timed region
     run_ours(20, 1)  # the serial kernel too
     if a.only != "unquantized":
+        targets_section(a.quick)
         quantized_section(a.quick, nb_batch)
     if a.only != "quantized":
         print("\njitcdde needs a discrete-delay DDE: the predictor integral becomes Z' = AZ + BU"
@@ -315,7 +353,7 @@ def quantized_section(quick: bool, nb_batch: int) -> None:
         for nb in (1, nb_batch):
             tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if quick else 3)
             rate = steps * nb / sec
-            cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb))
+            cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb, cpu_time=True))
             ours_err = float(np.linalg.norm(run_ours(N, 1).X_end[0] - ref))
             nsteps = steps if nb == 1 else max(20, int(2e6 / (N * nb)))
             X0 = batch_X0(nb)
@@ -329,6 +367,37 @@ def quantized_section(quick: bool, nb_batch: int) -> None:
             print(f"{N:>6} {nb:>6} {rate:>14.3e} {cpu:>11.3e} {steps * nb / tot:>13.3e}"
                   f" {nrate:>14.3e} {rate / nrate:>8.1f}"
                   f" {ours_err:>18.2e} {nerr:>10}")
+
+
+def targets_section(quick: bool) -> None:
+    """The speed targets, each a ratio or rate measured in this run (best of repeats)."""
+    import numba
+
+    print("\n== targets (quantized switched law, paper's plant, horizon 20) ==")
+    reps = 10 if quick else 40
+    # per-call overhead: the whole simulate() call against its own compiled loop, N = 100
+    run_ours(100, 1)
+    tot, ker = timed_kernel(lambda: run_ours(100, 1), reps)
+    print(f"N = 100, one trajectory: whole simulate() call {tot * 1e6:.1f} us, compiled loop"
+          f" {ker * 1e6:.1f} us: ratio {tot / ker:.2f} (target <= 1.5)")
+    steps = int(H * 1000 / D)
+    _, ker1 = timed_kernel(lambda: run_ours(1000, 1), 5 if quick else 10)
+    cpu1 = cpu_kernel(lambda: run_ours(1000, 1, cpu_time=True), 5)
+    print(f"N = 1000, one trajectory: {steps / ker1:.3e} trajectory-steps/s wall,"
+          f" {steps / cpu1:.3e} per CPU-second (target >= 3e7 on an idle core)")
+    nb = 100 if quick else 1000
+    nthreads = numba.get_num_threads()
+    walls = {}
+    for th in (1, nthreads):
+        numba.set_num_threads(th)
+        run_ours(1000, nb)
+        walls[th] = min(run_ours(1000, nb).kernel_seconds for _ in range(2))
+    numba.set_num_threads(nthreads)
+    print(f"N = 1000, batch of {nb}: {steps * nb / walls[1]:.3e} steps/s on 1 thread,"
+          f" {steps * nb / walls[nthreads]:.3e} on {nthreads}: x{walls[1] / walls[nthreads]:.2f}"
+          f" (target >= 1.8 on 2 cores; other jobs on the machine take their share)")
+    load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
+    print(f"load average after: {load}")
 
 
 if __name__ == "__main__":

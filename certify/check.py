@@ -30,7 +30,15 @@ from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
 from certify.evidence import CheckEvidence, ExpBoundEvidence, NormEvidence, U0SupEvidence
 from certify.hypotheses.conditions import BallDecisions, decide_ball_conditions
 from certify.hypotheses.structural import decide_hurwitz, decide_stabilizable
-from certify.numeric.balls import decimal_down, decimal_up, is_finite, lower_q, upper_q, workprec
+from certify.numeric.balls import (
+    decimal_down,
+    decimal_up,
+    is_finite,
+    lower_q,
+    unrecorded_reason,
+    upper_q,
+    workprec,
+)
 from certify.numeric.exact import closed_loop
 from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
@@ -223,8 +231,8 @@ def _enclosure(name: str, value: arb, reason: str, exact: Fraction | None,
     ref = BY_NAME[name].paper_ref
     if reason:
         return Enclosure(name, ref, None, None, None, reason)
-    if not is_finite(value):
-        return Enclosure(name, ref, None, None, None, "not finite at this precision")
+    if unrecorded_reason(value):  # not finite, or beyond the Fractions a certificate records
+        return Enclosure(name, ref, None, None, None, unrecorded_reason(value))
     lo, hi = lower_q(value), upper_q(value)
     if exact is not None and not lo <= exact <= hi:
         raise ArithmeticError(f"{name}: exact value {exact} outside its ball")  # a bug
@@ -284,7 +292,7 @@ def _verdict(plant: Plant, checks: tuple[CheckItem, ...], constants: dict[str, E
             # every hypothesis holds, yet a constant of the conclusion (gamma, T, ...) has no
             # finite enclosure: never certify a theorem whose numbers we cannot state
             return Verdict.INCONCLUSIVE, ("every hypothesis holds but these constants have no "
-                                          "finite enclosure: " + ", ".join(missing))
+                                          "recorded enclosure: " + ", ".join(missing))
         return Verdict.CERTIFIED, f"every hypothesis of Theorem {plant.theorem} holds"
     und = [c.id for c in checks if c.verdict is Truth.UNKNOWN]
     why = "; exp_bound: see its detail" if "exp_bound" in und else ""
