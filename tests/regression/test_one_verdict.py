@@ -32,7 +32,14 @@ from certify.spec.reader import parse_plant_bytes
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = json.loads((ROOT / "examples" / "paper_theorem1_holds.json").read_text())
-_VERDICT = re.compile(r"Verdict:\**\s*([A-Za-z-]+)")
+_VERDICT = re.compile(r"Verdict:\**\s*([A-Za-z-]+)|^\*\*(Certified|Not certified|Inconclusive):",
+                      re.MULTILINE)
+
+
+def rendered_verdicts(text: str) -> list[str]:
+    """The verdicts a report states (text: "Verdict: X"; Markdown: its bold headline)."""
+    return [(a or b).lower().replace(" ", "-") for a, b in _VERDICT.findall(text)]
+
 SCHEMA = json.loads((ROOT / "proofs" / "certificate.schema.json").read_text())
 
 
@@ -65,8 +72,8 @@ def assert_one_verdict(result: CheckResult) -> dict[str, Any]:
     assert cert["verdict"] == v
     assert {"certified": 0, "not-certified": 1, "inconclusive": 3}[v] == result.verdict.exit_code
     for rendered in (render_text(result), render_markdown(result)):
-        found = _VERDICT.findall(rendered)
-        assert [x.lower() for x in found] == [v], found
+        found = rendered_verdicts(rendered)
+        assert found and set(found) == {v}, found
     claims = {c["id"]: c["verdict"] for c in cert["checks"]}
     assert claims == {c.id: c.verdict.value for c in result.checks}
     out = verify_bytes(cert_text.encode())
@@ -166,8 +173,8 @@ def test_cli_out_directory_agrees_with_stdout(fmt: str, tmp_path: Path,
     if fmt == "json":
         assert out.out == cert
     for name in ("report.txt", "report.md"):
-        found = _VERDICT.findall((tmp_path / "d" / name).read_text())
-        assert [x.lower() for x in found] == ["inconclusive"]
+        found = rendered_verdicts((tmp_path / "d" / name).read_text())
+        assert found and set(found) == {"inconclusive"}, (name, found)
 
 
 def test_sigma_just_below_the_decay_rate_is_not_called_unbounded() -> None:
