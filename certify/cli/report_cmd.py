@@ -15,7 +15,7 @@ import shlex
 import sys
 from typing import Any
 
-from certify.check import DEFAULT_PREC_CAP
+from certify.cli.check_cmd import DEFAULT_PREC_CAP  # light: certify --help loads no numerics
 from certify.spec.limits import validate_precision_bits
 
 __all__ = ["add_parser", "run", "command_line", "EXIT_PDF"]

@@ -17,10 +17,11 @@ from typing import Any
 
 from certify.errors import SpecError
 from certify.spec.numbers import parse_exact
-from certify.spec.reader import read_plant
-from certify.tuning.plantdoc import plain_document
-from certify.tuning.sweep import ALIASES, SweepOptions, resolve_pointer, sweep_rows, sweep_values
-from certify.tuning.sweep_output import csv_text, figure_png, sweep_document, table_text
+
+#: the keys of certify.tuning.sweep.ALIASES, repeated so that ``certify --help`` imports no
+#: numerics (tests/cli/test_startup.py pins them)
+_ALIASES = ("D", "Delta", "M", "M_hat", "lambda", "sigma", "M_sigma", "epsilon", "nu", "mu0",
+            "tau")
 
 __all__ = ["add_parser", "run"]
 
@@ -30,7 +31,7 @@ def add_parser(sub: Any) -> None:
                        description=__doc__.splitlines()[0] if __doc__ else None)
     p.add_argument("file", help="plant file (certify/plant@1 JSON)")
     p.add_argument("--param", required=True,
-                   help=f"a JSON pointer (/D, /A/0/1, /K/1) or one of {', '.join(ALIASES)}")
+                   help=f"a JSON pointer (/D, /A/0/1, /K/1) or one of {', '.join(_ALIASES)}")
     p.add_argument("--from", dest="start", required=True, help="first value (exact text)")
     p.add_argument("--to", dest="stop", required=True, help="last value (exact text)")
     p.add_argument("--steps", type=int, default=10, help="number of values (default 10)")
@@ -56,6 +57,11 @@ def _number(option: str, text: str) -> Fraction:
 
 
 def run(args: argparse.Namespace) -> int:
+    from certify.spec.reader import read_plant
+    from certify.tuning.plantdoc import plain_document
+    from certify.tuning.sweep import SweepOptions, resolve_pointer, sweep_rows, sweep_values
+    from certify.tuning.sweep_output import csv_text, figure_png, sweep_document, table_text
+
     if args.workers < 1:
         raise SpecError("--workers", "", str(args.workers), "at least 1")
     plant = read_plant(args.file)

@@ -15,10 +15,9 @@ import os
 import sys
 from typing import Any
 
-from certify.spec.reader import read_plant
-from certify.tuning.problem import Objective
-from certify.tuning.report import tune_summary, tune_text
-from certify.tuning.tune import TuneOptions, tune_plant
+#: the values of certify.tuning.problem.Objective, repeated so that ``certify --help`` imports
+#: no numerics (tests/cli/test_startup.py pins them)
+_OBJECTIVES = ("rate", "coarsest")
 
 __all__ = ["add_parser", "run"]
 
@@ -27,7 +26,7 @@ def add_parser(sub: Any) -> None:
     p = sub.add_parser("tune", help="search lambda, sigma, M_sigma, epsilon, nu (and K); certify",
                        description=__doc__.splitlines()[0] if __doc__ else None)
     p.add_argument("file", help="plant file (certify/plant@1 JSON)")
-    p.add_argument("--objective", choices=[o.value for o in Objective], default="rate",
+    p.add_argument("--objective", choices=_OBJECTIVES, default="rate",
                    help="rate: largest |ln Omega|/T for the plant's quantizer (default); "
                         "coarsest: largest Delta/M the theorem certifies (sets Delta)")
     p.add_argument("--tune-gain", action="store_true",
@@ -44,6 +43,11 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from certify.spec.reader import read_plant
+    from certify.tuning.problem import Objective
+    from certify.tuning.report import tune_summary, tune_text
+    from certify.tuning.tune import TuneOptions, tune_plant
+
     plant = read_plant(args.file)
     show = args.progress or sys.stderr.isatty()
     bar = None

@@ -16,7 +16,6 @@ import sys
 from typing import Any
 
 from certify.render.escape import text_safe
-from certify.spec.reader import read_plant
 
 __all__ = ["add_parser", "run", "render_table"]
 
@@ -78,6 +77,8 @@ def run(args: argparse.Namespace) -> int:
             return _fail(f"--{name} = {v}: must be a positive number")
     if args.plot and args.out is None:
         return _fail("--plot needs --out DIR")
+    from certify.spec.reader import read_plant  # here: certify --help loads no numerics
+
     plant = read_plant(args.file)
     from certify.validate import ValidationOptions, validate_plant
     from certify.validate.run import ValidationInputError

@@ -68,3 +68,21 @@ def test_simulate_scheme_choices_are_the_schemes() -> None:
 
     assert simulate_cmd._SCHEMES == tuple(s.value for s in Scheme)
     assert simulate_cmd._SCHEMES[0] == Scheme.CHARACTERISTICS.value  # the default
+
+
+def test_tune_and_sweep_choices_are_the_library_ones() -> None:
+    from certify.cli import sweep_cmd, tune_cmd
+    from certify.tuning.problem import Objective
+    from certify.tuning.sweep import ALIASES
+
+    assert tune_cmd._OBJECTIVES == tuple(o.value for o in Objective)
+    assert sweep_cmd._ALIASES == tuple(ALIASES)
+
+
+def test_every_command_has_a_light_help() -> None:
+    from certify.cli.main import _COMMANDS
+
+    for name in _COMMANDS:
+        rc, mods = _modules(name, "--help")
+        assert rc == 0, name
+        assert not mods & {"numpy", "flint", *HEAVY}, (name, mods & {"numpy", "flint", *HEAVY})
