@@ -86,8 +86,7 @@ def run_case(shard: Shard, index: int) -> Outcome:
     if not bad:
         return Outcome(row)
     claim = bad[0]
-    s = shrink(ci.doc, claim, budget=shard.shrink_budget,
-               evaluate=lambda d, o: evaluate_doc(d, options=o))
+    s = shrink(ci.doc, claim, budget=shard.shrink_budget, options=validation_options)
     name = f"findings/case-{index:06d}-{claim}.json"
     row["finding"] = {"file": name, "claim": claim, "violated": bad,
                       "horizon": s.horizon, "shrink_steps": list(s.steps)}

@@ -37,7 +37,7 @@ DEFAULT_BUDGET = 24
 @dataclass(frozen=True)
 class Shrunk:
     doc: dk.Doc
-    horizon: float | None  # the horizon to pass to certify validate (None: its default)
+    horizon: float | None  # the horizon that reproduces it (certify validate --horizon)
     evaluations: int
     steps: tuple[str, ...]  # the reductions that were accepted
 
@@ -125,22 +125,28 @@ def _candidates(doc: dk.Doc) -> Iterator[tuple[str, dk.Doc]]:
 
 
 def shrink(doc: dk.Doc, claim_id: str, *, budget: int = DEFAULT_BUDGET,
+           options: Callable[[float | None], Any] | None = None,
            evaluate: Callable[[dk.Doc, Any], Evaluation] | None = None) -> Shrunk:
     """The smallest document found (within ``budget`` evaluations) that still violates
-    ``claim_id``; ``doc`` itself must violate it."""
+    ``claim_id``; ``doc`` itself must violate it.  ``options(horizon)`` gives the validation
+    options of an evaluation (default: validate's defaults with that horizon)."""
     from certify.validate import ValidationOptions
 
     ev_fn = evaluate if evaluate is not None else (lambda d, o: evaluate_doc(d, options=o))
+    opts = options if options is not None else (lambda h: ValidationOptions(horizon=h))
     used = 0
     steps: list[str] = []
+    last_horizon: list[float] = []  # horizon of the last evaluation that violated
 
     def violates(d: dk.Doc, horizon: float | None) -> Evaluation | None:
         nonlocal used
         used += 1
-        ev = ev_fn(d, ValidationOptions(horizon=horizon))
+        ev = ev_fn(d, opts(horizon))
         if ev.report is None:
             return None
         hit = any(c.id == claim_id and c.status.value == "violated" for c in ev.report.claims)
+        if hit:
+            last_horizon.append(float(ev.report.horizon))
         return ev if hit else None
 
     best, horizon = doc, None
@@ -165,4 +171,5 @@ def shrink(doc: dk.Doc, claim_id: str, *, budget: int = DEFAULT_BUDGET,
             break
         horizon, ev = target, nxt
         steps.append(f"horizon {target:.6g}")
-    return Shrunk(best, horizon, used, tuple(steps))
+    used_h = horizon if horizon is not None else (last_horizon[-1] if last_horizon else None)
+    return Shrunk(best, used_h, used, tuple(steps))
