@@ -16,7 +16,6 @@ called violated there.  ``violated`` iff some time has gap > err.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -122,7 +121,8 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
     if sides.extra_source:
         source += " + " + sides.extra_source
     if not np.any(f.ok):
-        why = covered or sides.premise_reason or "no recorded time where the claim applies"
+        why = "; ".join(r for r in (covered, sides.premise_reason) if r) or \
+            "no recorded time where the claim applies"
         return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, None, None, None,
                            None, None, source, why)
     idx = np.flatnonzero(f.ok)
@@ -146,13 +146,10 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
             f"{float(f.t[k]):.6g}"
     else:
         status, reason = ClaimStatus.HOLDS, ""
-    if sides.premise_reason and status is not ClaimStatus.NOT_APPLICABLE:
-        reason = (reason + "; " if reason else "") + sides.premise_reason
+    extra = [r for r in (sides.premise_reason, *sides.notes) if r]
+    if extra and status is not ClaimStatus.NOT_APPLICABLE:
+        reason = "; ".join([reason, *extra] if reason else extra)
     return ClaimResult(claim_id, paper_ref, status, max_ratio, float(f.t[k]), float(f.lhs[k]),
                        float(f.rhs[k]), err_k if math.isfinite(err_k) else None, source,
                        reason)
 
-
-def count_applicable(pieces: Sequence[Piece]) -> int:
-    return sum(int(np.count_nonzero(p.premise)) if p.premise is not None else p.t.size
-               for p in pieces)
