@@ -9,9 +9,10 @@ Targets: paper example under 1 s whole process; n = 32 under 10 s (under 2 s on 
 machine since the evidence is produced by the check); in-process ``run_check`` + certificate on
 examples/paper_theorem1_holds.json under 50 ms; whole processes as ratios against
 ``python -c "import numpy, flint"`` timed in the same run (``certify --help`` <= 0.5x,
-``certify check ... --format json`` <= 1.5x).
+``certify check ... --format json`` <= 1.5x; first table, best of max(R, 3), the text output
+beside them).  Every process runs this checkout's code (PYTHONPATH = the repository root).
 
-Usage: .venv/bin/python bench/check.py [--repeat R]
+Usage: .venv/bin/python bench/check.py [--repeat R] [--startup-only]
 """
 
 from __future__ import annotations
@@ -83,33 +84,39 @@ def float_constants(plant) -> float:
     return time.perf_counter() - t
 
 
-def _timed(cmd: list[str]) -> float:
+#: what the ``certify`` console script runs, with this checkout first on the path
+CERTIFY = [sys.executable, "-c", "from certify.cli.main import entry; entry()"]
+
+
+def timed(cmd: list[str]) -> float:
+    """Wall time of one whole process (its output discarded)."""
+    env = {**os.environ, "PYTHONPATH": ROOT}
     t = time.perf_counter()
-    subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    subprocess.run(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                    check=False)
     return time.perf_counter() - t
 
 
-def _certify() -> list[str]:
-    exe = os.path.join(ROOT, ".venv", "bin", "certify")
-    return [exe] if os.path.exists(exe) else [sys.executable, "-m", "certify.cli.main"]
+def whole_process(path: str) -> float:
+    return timed(CERTIFY + ["check", path])
 
 
-def whole_process(path: str, *extra: str) -> float:
-    return _timed(_certify() + ["check", path, *extra])
-
-
-def start_up(repeat: int) -> None:
-    """Whole-process ratios against importing numpy and flint, timed in this run."""
-    base = min(_timed([sys.executable, "-c", "import numpy, flint"]) for _ in range(repeat))
+def startup(repeat: int) -> None:
+    """Start-up ratios against importing numpy and flint in a bare interpreter."""
     paper = os.path.join(ROOT, "examples", "paper_theorem1_holds.json")
-    rows = [("certify --help", [*_certify(), "--help"]),
-            ("check (text)", [*_certify(), "check", paper]),
-            ("check --format json", [*_certify(), "check", paper, "--format", "json"])]
-    print(f"baseline python -c 'import numpy, flint': {base:.3f} s")
-    for name, cmd in rows:
-        t = min(_timed(cmd) for _ in range(repeat))
-        print(f"  {name:<22} {t:>7.3f} s  {t / base:>5.2f}x baseline")
+    cases = [
+        ("certify --help", CERTIFY + ["--help"], 0.5),
+        ("certify check (text)", CERTIFY + ["check", paper], None),
+        ("certify check --format json", CERTIFY + ["check", paper, "--format", "json"], 1.5),
+    ]
+    base = min(timed([sys.executable, "-c", "import numpy, flint"]) for _ in range(repeat))
+    print(f"{'start-up':<28} {'process s':>10} {'ratio':>7}  target")
+    print(f"{'import numpy, flint':<28} {base:>10.3f} {1.0:>7.2f}  (baseline)")
+    for name, cmd, target in cases:
+        best = min(timed(cmd) for _ in range(repeat))
+        goal = f"<= {target}x" + ("" if best / base <= target else "  MISSED") if target else ""
+        print(f"{name:<28} {best:>10.3f} {best / base:>7.2f}  {goal}")
+    print()
 
 
 def in_process(repeat: int) -> None:
@@ -133,7 +140,12 @@ def in_process(repeat: int) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--startup-only", action="store_true")
     args = ap.parse_args()
+    startup(max(args.repeat, 3))
+    in_process(args.repeat)
+    if args.startup_only:
+        return
     cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]
     tmp = tempfile.mkdtemp(prefix="certify-bench-")
     for n in (2, 8, 32):
@@ -141,8 +153,6 @@ def main() -> None:
         with open(path, "w") as fh:
             json.dump(random_plant(n, seed=n), fh)
         cases.append((f"random n={n}", path))
-    start_up(args.repeat)
-    in_process(args.repeat)
     print(f"{'case':<16} {'process s':>10} {'rigorous s':>11} {'float s':>9} {'ratio':>8}  verdict")
     for name, path in cases:
         plant = read_plant(path)

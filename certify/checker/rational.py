@@ -18,6 +18,9 @@ import math
 from fractions import Fraction
 
 BITS = 330  # significant bits kept by outward rounding (~99 decimal digits)
+#: exp refuses |x| above this (a ValueError, i.e. "cannot re-derive"): e^(2^20) ~ 2^1512775 is
+#: still cheap, and certify records no value beyond 2^65536 anyway (docs/conventions.md).
+MAX_EXP_ARG = Fraction(1 << 20)
 _W = BITS + 40  # fixed-point bits inside the series
 
 Iv = tuple[Fraction, Fraction]
@@ -97,6 +100,8 @@ def exp_pt(x: Fraction) -> Iv:
     """Enclosure of e^x for a rational x."""
     if x == 0:
         return iv(1)
+    if abs(x) > MAX_EXP_ARG:
+        raise ValueError("exp of an argument beyond 2^20")
     if x < 0:
         lo, hi = exp_pt(-x)
         return (rdn(1 / hi), rup(1 / lo))
@@ -155,19 +160,30 @@ class I:  # noqa: E742 - the interval type reads best as a single letter in the 
     def __init__(self, lo: Fraction | int, hi: Fraction | int | None = None) -> None:
         self.v: Iv = (Fraction(lo), Fraction(lo if hi is None else hi))
 
+    def _points(self, o: I) -> bool:
+        """Exact operands stay exact under + - * / (what certify records exactly, e.g. |X0| +
+        |u0| = 1e399 + 10 or delta = sigma eps / (1 + eps), is re-derived exactly, not rounded)."""
+        return self.v[0] == self.v[1] and o.v[0] == o.v[1]
+
     def __add__(self, o: I) -> I:
+        if self._points(o):
+            return I(self.v[0] + o.v[0])
         return I(rdn(self.v[0] + o.v[0]), rup(self.v[1] + o.v[1]))
 
     def __sub__(self, o: I) -> I:
+        if self._points(o):
+            return I(self.v[0] - o.v[0])
         return I(rdn(self.v[0] - o.v[1]), rup(self.v[1] - o.v[0]))
 
     def __mul__(self, o: I) -> I:
         p = [x * y for x in self.v for y in o.v]
-        return I(rdn(min(p)), rup(max(p)))
+        return I(p[0]) if self._points(o) else I(rdn(min(p)), rup(max(p)))
 
     def __truediv__(self, o: I) -> I:
         if o.v[0] <= 0 <= o.v[1]:
             raise ZeroDivisionError("interval division by an interval containing 0")
+        if self._points(o):
+            return I(self.v[0] / o.v[0])
         return self * I(rdn(1 / o.v[1]), rup(1 / o.v[0]))
 
     def __neg__(self) -> I:

@@ -26,6 +26,8 @@ CHECK_IDS = ("stabilizable", "hurwitz", "norm_A_positive", "norm_K_positive", "e
              "small_gain", "phi_lt_1", "varphi1_lt_1", "small_gain2", "quantizer_P1",
              "quantizer_P2", "quantizer_P3", "M_gt_Delta", "delta_over_M", "Omega_lt_1")
 PARAMS = ("lambda", "sigma", "M_sigma", "epsilon", "nu", "mu0", "tau", "M", "Delta", "M_hat", "D")
+#: Largest |decimal exponent| read: certify records values up to 2^65536 ~ 1e19729 in magnitude.
+MAX_DECIMAL_EXPONENT = 19800
 _DEC = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]+))?(?:[eE]([+-]?[0-9]+))?", re.ASCII)
 _RAT = re.compile(r"([+-]?[0-9]+) */ *([+-]?[0-9]+)", re.ASCII)
 
@@ -57,13 +59,13 @@ class _Num(str):
 
 def num(v: Any, where: str) -> Fraction:
     """An exact rational from a JSON number literal or a string "1/3", "0.5", "5e-1"."""
-    if not isinstance(v, str) or len(v) > 400:
+    if not isinstance(v, str) or len(v) > 2100:  # plant numbers: up to 2000 characters
         raise Malformed(f"{where}: expected a number, got {str(v)[:40]!r}")
     m = _RAT.fullmatch(v)
     if m and int(m[2]) != 0:
         return Fraction(int(m[1]), int(m[2]))
     m = _DEC.fullmatch(v)
-    if not m or abs(int(m[4] or 0)) > 400:
+    if not m or abs(int(m[4] or 0)) > MAX_DECIMAL_EXPONENT:
         raise Malformed(f"{where}: expected a number, got {v[:40]!r}")
     frac = m[3] or ""
     q = int(m[2] + frac) * Fraction(10) ** (int(m[4] or 0) - len(frac))
@@ -175,19 +177,21 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
         (sqrt(I(p.n)) + one) * half if mode == "state" else half)
     put("norm_initial", lambda: sqrt(I(sum((x * x for x in p.X0), Fraction(0))))
         + _u0_sup(p.u0, u0_hint, D))
-    eAD, mx = exp(nA * D), bmax(one, D * nB)
-    ms, ope, eD = Ms / sig * nB, one + eps, exp(D)
-    put("M1", lambda: nK * eAD * mx + one)
+    mx, ms, ope = bmax(one, D * nB), Ms / sig * nB, one + eps
+    put("_eAD", lambda: exp(nA * D))  # "_" names: intermediates, None when exp refuses
+    put("_eD", lambda: exp(D))
+    put("_e2", lambda: exp(two * nA * tau))
+    put("M1", lambda: nK * g("_eAD") * mx + one)
     put("M2", lambda: one / (nK * exp(nAcl * D) * mx + one))
-    put("M3", lambda: nK * eAD * (one + nB * D))
+    put("M3", lambda: nK * g("_eAD") * (one + nB * D))
     put("Mbar1", lambda: one + D * nB)
-    put("small_gain_lhs", lambda: eD / (one + lam) * (ms + one))
+    put("small_gain_lhs", lambda: g("_eD") / (one + lam) * (ms + one))
     put("phi", lambda: ope / (one + lam) * exp(D * (nu + one)))
     put("varphi1", lambda: ope / (one - g("phi")) * g("phi") * ms)
     put("small_gain2_lhs", lambda: g("phi") * (ms * ope + one))
     put("inv", lambda: one / ((one - g("phi")) * (one - g("varphi1"))))
-    put("C0", lambda: bmax(g("inv") * eD, g("inv") * g("phi") * Ms))
-    put("C1", lambda: bmax(Ms / (one - g("varphi1")), ope * g("inv") * eD * ms))
+    put("C0", lambda: bmax(g("inv") * g("_eD"), g("inv") * g("phi") * Ms))
+    put("C1", lambda: bmax(Ms / (one - g("varphi1")), ope * g("inv") * g("_eD") * ms))
     put("M0", lambda: g("C0") + g("C1"))
     put("Mbar", lambda: g("M2") / (g("M1") * (one + g("M0"))))
     put("Omega", lambda: (one + lam) * (one + g("M0")) * (one + g("M0")) * g("Delta_P")
@@ -199,18 +203,17 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("rate", lambda: log(g("Omega")) / g("T"))
     put("expo", lambda: one - g("rate") / nA)
     put("p", lambda: one + g("expo"))
-    e2 = exp(two * nA * tau)
     if theorem == 1:
         put("threshold", lambda: g("M2") / ((one + g("M0")) * bmax(
             g("M3") * (one + lam) * (one + g("M0")), two * g("M1"))))
-        put("Mbar2", lambda: g("Mbar1") / g("M2") * bmax(g("M2") * M / g("Omega") * e2 * mu0,
-                                                         g("M1")))
+        put("Mbar2", lambda: g("Mbar1") / g("M2") * bmax(
+            g("M2") * M / g("Omega") * g("_e2") * mu0, g("M1")))
         put("Mbar3", lambda: one / (mu0 * (M * g("Mbar") - two * g("Delta_P"))))
     else:
         put("threshold", lambda: g("M2") / (g("M3") * (one + lam) * (one + g("M0"))
                                             * (one + g("M0"))))
         put("Mbar2", lambda: g("Mbar1") / g("M2") * bmax(
-            g("M2") * M / (g("Omega") * g("M3")) * e2 * mu0, g("M1")))
+            g("M2") * M / (g("Omega") * g("M3")) * g("_e2") * mu0, g("M1")))
         put("Mbar3", lambda: g("M3") / (mu0 * M * g("Mbar")))
     put("gamma", lambda: g("Mbar2") * bmax(g("Mbar3"), one) * exp(g("expo") * log(g("Mbar3"))))
     # t0 = max(0, ln(Mbar3 N0)/|A|) = ln(E)/|A| with E = max(1, Mbar3 N0): finite at N0 = 0
@@ -273,9 +276,14 @@ def _contains(rec: I, mine: I | None, where: str) -> None:
     if mine is None:
         raise Rejected(where, "the checker cannot re-derive this value")
     if not (rec.v[0] <= mine.v[0] and mine.v[1] <= rec.v[1]):
-        raise Rejected(where, f"recorded [{float(rec.v[0]):.17g}, {float(rec.v[1]):.17g}] does "
-                              f"not contain the checker's [{float(mine.v[0]):.17g}, "
-                              f"{float(mine.v[1]):.17g}]")
+        raise Rejected(where, f"recorded [{_show(rec.v[0])}, {_show(rec.v[1])}] does not "
+                              f"contain the checker's [{_show(mine.v[0])}, {_show(mine.v[1])}]")
+
+
+def _show(q: Fraction) -> str:
+    """``q`` to 17 digits for a message; ~2^k beyond a float's range (float() would raise)."""
+    k = q.numerator.bit_length() - q.denominator.bit_length()
+    return f"{float(q):.17g}" if k < 1000 else f"{'-' if q < 0 else ''}~2^{k}"
 
 
 def _truth(m: I | None) -> bool | None:
@@ -392,7 +400,7 @@ def _check(cert: dict[str, Any]) -> None:
     k = _constants(p, prm, nA, nAcl, theorem, hints.get("u0_sup"))
     consts = _get(cert, "constants", dict, "")
     for name, rec in sorted(consts.items()):
-        if name not in k or name in ("inv", "expo", "E"):
+        if name not in k or name in ("inv", "expo", "E") or name.startswith("_"):
             raise Malformed(f"/constants/{name}: unknown constant")
         r = _interval(rec, f"constants/{name}") if rec.get("lower") is not None else None
         if r is not None:
