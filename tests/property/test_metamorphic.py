@@ -48,6 +48,7 @@ PLANTS = certified_plants(n_max=4, D_max=Fraction(1))
 #: few ulp per step, amplified at most by the closed loop's transient over <= 4000 steps
 #: (observed <= 2e-13 for the unquantized law, 8 seeds; 1e-9 leaves a 5000x margin).
 RTOL_PERMUTED = 1e-9
+W_CLAIMS = frozenset({"lemma2_interval", "bound_i2", "equivalence"})
 
 
 def _intersect(a, b) -> bool:
@@ -93,13 +94,15 @@ def test_signed_permutation_carries_trajectories_and_claims(c, data) -> None:
     if ta is None:
         return
     if np.allclose(tb.norm[0], ta.norm[0], rtol=RTOL_PERMUTED, atol=0.0):  # pointwise
-        # no rounding flip: the same trajectory, so the same tightness of every claim.  1e-3:
-        # lemma2_interval and bound_i2 measure ||w||, which validate computes through the
-        # backstepping kernel on the grid, its own float path (observed deviations <= 3e-5
-        # with |X| + ||u|| equal to 1e-9)
+        # no rounding flip: the same trajectory, so the same tightness of every claim that
+        # reads (X, u).  Not of those that read w (lemma2_interval, bound_i2, equivalence):
+        # w(D, t) = U(t) - K P(t) is the quantization error itself, discontinuous in X, so one
+        # ulp can move it by a whole cell without moving the trajectory (observed: 1e-2).
+        # 1e-6: the rounding differences above, relative, with a 1000x margin.
         for ca, cb in zip(a.claims, b.claims, strict=True):
-            if ca.max_ratio is not None and cb.max_ratio is not None:
-                assert abs(cb.max_ratio - ca.max_ratio) <= 1e-3 * abs(ca.max_ratio), (ca, cb)
+            if ca.id in W_CLAIMS or ca.max_ratio is None or cb.max_ratio is None:
+                continue
+            assert abs(cb.max_ratio - ca.max_ratio) <= 1e-6 * abs(ca.max_ratio), (ca, cb)
 
 
 @given(PLANTS, st.integers(-30, 30))
