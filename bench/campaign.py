@@ -1,6 +1,6 @@
 """Benchmark of ``certify campaign`` (not a test: prints rates measured in one run).
 
-For the default case profile (plants certified by construction, n <= 4, D <= 1; each case =
+For the default case profile (plants certified by construction, n <= 2, D <= 1; each case =
 generation + check + validation with its half-step error run):
 - cases/s with 1 local worker (in-process), 2 local worker processes, and a dask LocalCluster
   of 2 worker processes (start-up included, the rates a user sees);

@@ -16,7 +16,7 @@ import pytest
 from certify.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
-CASES = 8  # one generation group (seed 1: n = 4, D = 1/20): cheap, and slow enough to kill
+CASES = 16  # two generation groups: cheap, and slow enough to kill after the first row
 SEED = "1"
 
 

@@ -42,7 +42,8 @@ from certify.strategies import (
 )
 from certify.validate import ValidationOptions, validate_plant
 
-PLANTS = certified_plants(n_max=4, D_max=Fraction(1))
+# n <= 2: run_check's certified M_sigma costs ~1 s at n = 3 and far more at n = 4
+PLANTS = certified_plants(n_max=2, D_max=Fraction(1))
 #: relative tolerance under a signed permutation without a rounding flip.  The permuted plant's
 #: step matrices (expm, quadrature) are computed with sums in another order: differences of a
 #: few ulp per step, amplified at most by the closed loop's transient over <= 4000 steps
