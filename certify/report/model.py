@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from certify.constants.registry import BY_NAME
 from certify.numeric.truth import Truth
 from certify.report.errata import Erratum, applicable_errata
 from certify.report.escape import Trusted
@@ -151,8 +152,12 @@ def _interval(e: Enclosure | None) -> Interval | None:
 
 
 def _constant(e: Enclosure) -> Constant:
+    """The paper's symbol (LaTeX, :mod:`certify.report.symbols`); where it is defined and how
+    it is computed from the constants registry."""
     sym = constant_symbol(e.name)
-    return Constant(e.name, Trusted(sym.tex), sym.ref, _interval(e), e.reason)
+    reg = BY_NAME.get(e.name)
+    ref = f"{reg.paper_ref}: {reg.formula}" if reg is not None else sym.ref
+    return Constant(e.name, Trusted(sym.tex), ref, _interval(e), e.reason)
 
 
 def _hypothesis(r: CheckResult, i: int) -> Hypothesis:

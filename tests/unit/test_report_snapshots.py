@@ -74,3 +74,10 @@ def test_math_filters_refuse_untrusted_text() -> None:
     for fmt in (Format.MD, Format.TEX):
         with pytest.raises(TypeError, match="certify-generated"):
             render(bad, fmt)
+
+
+def test_every_registered_constant_has_a_latex_symbol() -> None:
+    from certify.constants.registry import CONSTANTS
+    from certify.report.symbols import CONSTANTS as SYMBOLS
+
+    assert [c.name for c in CONSTANTS if c.name not in SYMBOLS] == []
