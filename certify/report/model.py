@@ -136,12 +136,12 @@ def _verdict_sentence(r: CheckResult) -> str:
     failed = [c.id for c in r.checks if c.verdict is Truth.FALSE]
     open_ = [c.id for c in r.checks if c.verdict is Truth.UNKNOWN]
     if r.verdict is Verdict.CERTIFIED:
-        return (f"Certified: every hypothesis of Theorem {r.theorem} is proved for this plant "
+        return (f"every hypothesis of Theorem {r.theorem} is proved for this plant "
                 "in rigorous arithmetic, so its exponential bound holds.")
     if r.verdict is Verdict.NOT_CERTIFIED:
-        return (f"Not certified: Theorem {r.theorem} does not cover this plant, since "
+        return (f"Theorem {r.theorem} does not cover this plant, since "
                 f"{', '.join(failed)} {'is' if len(failed) == 1 else 'are'} refuted.")
-    return (f"Inconclusive: {', '.join(open_) or 'a hypothesis'} could not be decided at the "
+    return (f"{', '.join(open_) or 'a hypothesis'} could not be decided at the "
             f"precision cap ({r.precision_bits} bits); {r.reason}.")
 
 

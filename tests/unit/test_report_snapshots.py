@@ -53,7 +53,7 @@ def test_report_content_in_order() -> None:
 
 def test_certified_report_writes_the_bound_with_numbers() -> None:
     text = rendered("input_theorem2_holds", Format.MD)
-    assert "Certified: every hypothesis of Theorem 2 is proved" in text
+    assert "**Verdict: certified** — every hypothesis of Theorem 2 is proved" in text
     assert r"|X(t)|+\|u(t)\|_\infty \le 2.97912\times 10^{16}\, e^{-0.227367\, t}" in text
     assert "Chosen by `auto`:" in text
 
