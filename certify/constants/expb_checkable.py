@@ -20,7 +20,6 @@ import warnings
 from fractions import Fraction
 
 import numpy as np
-import scipy.linalg
 from flint import fmpq, fmpq_mat, fmpq_poly
 
 from certify.checker import expbound
@@ -30,6 +29,7 @@ from certify.constants.expb_numbers import frac
 from certify.constants.expb_spectrum import nullspace
 from certify.evidence import JordanChain, LyapunovProof, PartitionProof, Witness
 from certify.numeric.float_expm import estimate_expm
+from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norm_evidence import prove_norm2
 
 __all__ = ["MAX_PIECES", "rational_matrix", "jordan_chain", "witness", "partition_proof",
@@ -195,7 +195,7 @@ def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
     try:
         with warnings.catch_warnings():  # a float guess only
             warnings.simplefilter("ignore", RuntimeWarning)
-            Pf = scipy.linalg.solve_continuous_lyapunov(Gh.T, -np.eye(n))
+            Pf = estimate_lyapunov(Gh.T, -np.eye(n))
     except (np.linalg.LinAlgError, ValueError):
         return None
     Pf = (Pf + Pf.T) / 2
