@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from certify.constants.registry import BY_NAME
 from certify.numeric.truth import Truth
 from certify.report.errata import Erratum, applicable_errata
 from certify.report.escape import Trusted
@@ -135,12 +136,12 @@ def _verdict_sentence(r: CheckResult) -> str:
     failed = [c.id for c in r.checks if c.verdict is Truth.FALSE]
     open_ = [c.id for c in r.checks if c.verdict is Truth.UNKNOWN]
     if r.verdict is Verdict.CERTIFIED:
-        return (f"Certified: every hypothesis of Theorem {r.theorem} is proved for this plant "
+        return (f"every hypothesis of Theorem {r.theorem} is proved for this plant "
                 "in rigorous arithmetic, so its exponential bound holds.")
     if r.verdict is Verdict.NOT_CERTIFIED:
-        return (f"Not certified: Theorem {r.theorem} does not cover this plant, since "
+        return (f"Theorem {r.theorem} does not cover this plant, since "
                 f"{', '.join(failed)} {'is' if len(failed) == 1 else 'are'} refuted.")
-    return (f"Inconclusive: {', '.join(open_) or 'a hypothesis'} could not be decided at the "
+    return (f"{', '.join(open_) or 'a hypothesis'} could not be decided at the "
             f"precision cap ({r.precision_bits} bits); {r.reason}.")
 
 
@@ -151,8 +152,12 @@ def _interval(e: Enclosure | None) -> Interval | None:
 
 
 def _constant(e: Enclosure) -> Constant:
+    """The paper's symbol (LaTeX, :mod:`certify.report.symbols`); where it is defined and how
+    it is computed from the constants registry."""
     sym = constant_symbol(e.name)
-    return Constant(e.name, Trusted(sym.tex), sym.ref, _interval(e), e.reason)
+    reg = BY_NAME.get(e.name)
+    ref = f"{reg.paper_ref}: {reg.formula}" if reg is not None else sym.ref
+    return Constant(e.name, Trusted(sym.tex), ref, _interval(e), e.reason)
 
 
 def _hypothesis(r: CheckResult, i: int) -> Hypothesis:

@@ -53,7 +53,7 @@ def test_report_content_in_order() -> None:
 
 def test_certified_report_writes_the_bound_with_numbers() -> None:
     text = rendered("input_theorem2_holds", Format.MD)
-    assert "Certified: every hypothesis of Theorem 2 is proved" in text
+    assert "**Verdict: certified** — every hypothesis of Theorem 2 is proved" in text
     assert r"|X(t)|+\|u(t)\|_\infty \le 2.97912\times 10^{16}\, e^{-0.227367\, t}" in text
     assert "Chosen by `auto`:" in text
 
@@ -74,3 +74,10 @@ def test_math_filters_refuse_untrusted_text() -> None:
     for fmt in (Format.MD, Format.TEX):
         with pytest.raises(TypeError, match="certify-generated"):
             render(bad, fmt)
+
+
+def test_every_registered_constant_has_a_latex_symbol() -> None:
+    from certify.constants.registry import CONSTANTS
+    from certify.report.symbols import CONSTANTS as SYMBOLS
+
+    assert [c.name for c in CONSTANTS if c.name not in SYMBOLS] == []
