@@ -19,6 +19,8 @@ from flint import arb
 from certify.advice import suggestions_for
 from certify.constants import exp_bound as eb
 from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose_norm_initial
+from certify.design_help.notes import practical_notes
+from certify.design_help.tau import choose_auto_tau
 from certify.hypotheses.conditions import (
     BallDecisions,
     decide_ball_conditions,
@@ -109,7 +111,8 @@ def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
     return {
         "norm_A": float(np.linalg.norm(A, 2)), "norm_B": float(np.linalg.norm(B)),
         "norm_K": float(np.linalg.norm(K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
-        "D": float(plant.D), "mu0": float(plant.design.mu0), "tau": float(plant.design.tau),
+        "D": float(plant.D), "mu0": float(plant.design.mu0),
+        "tau": 1.0 if plant.design.tau == AUTO else float(plant.design.tau),
         "M": float(pair.M), "Delta_P": delta_p, "norm_initial": n0,
     }
 
@@ -131,7 +134,23 @@ class _Resolved:
 
 def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
                     notes: list[str]) -> _Resolved:
+    r = _resolve_search(plant, pair, hurwitz, notes)
+    if plant.design.tau != AUTO:
+        return r
+    r.sources["tau"] = "auto"
+    d = r.design
+    tau = choose_auto_tau(plant.theorem, _float_inputs(plant, pair), {
+        "lam": float(d.lam), "sigma": float(d.sigma), "M_sigma": float(d.M_sigma),
+        "epsilon": float(d.epsilon), "nu": float(d.nu)})
+    notes.append(f"tau = auto: {tau} (the largest tau whose zoom-out term of gamma does not "
+                 "exceed its M1 term; estimate, then enclosed like every constant)")
+    return dataclasses.replace(r, design=dataclasses.replace(d, tau=tau))
+
+
+def _resolve_search(plant: Plant, pair: PairConstants, hurwitz: Truth,
+                    notes: list[str]) -> _Resolved:
     d = plant.design
+    tau0 = Fraction(1) if d.tau == AUTO else d.tau
     Acl = closed_loop(plant.A, plant.B, plant.K)
     sources = {"mu0": "user", "tau": "user"}
     free = [k for k, v in (("lambda", d.lam), ("sigma", d.sigma), ("epsilon", d.epsilon),
@@ -142,7 +161,7 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
         assert not isinstance(d.lam, str) and not isinstance(d.sigma, str)  # all Fractions here
         assert not isinstance(d.epsilon, str) and not isinstance(d.nu, str)
         assert not isinstance(d.M_sigma, str)
-        return _Resolved(ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau),
+        return _Resolved(ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, tau0),
                          sources, None, None)
     decay = _decay_rate_estimate(Acl) if hurwitz is Truth.TRUE else 1.0
     space = SearchSpace(
@@ -174,7 +193,7 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
             M_sigma, sup = auto
     else:
         M_sigma = d.M_sigma
-    return _Resolved(ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, d.tau),
+    return _Resolved(ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, tau0),
                      sources, res, sup)
 
 
@@ -286,4 +305,5 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
         constants=constants, checks=checks, verdict=verdict, reason=reason,
         precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
     )
-    return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)))
+    return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)),
+                               practical=practical_notes(result))

@@ -10,6 +10,7 @@ import enum
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from certify.design_help.note import PracticalNote
 from certify.numeric.truth import Truth
 from certify.spec.plant import Plant
 
@@ -83,6 +84,8 @@ class CheckResult:
     evidence: dict[str, object] = field(default_factory=dict)
     suggestions: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    #: practicality notes (float estimates; they never change the verdict)
+    practical: tuple[PracticalNote, ...] = ()
 
     def check(self, check_id: str) -> CheckItem:
         for c in self.checks:

@@ -78,7 +78,7 @@ class Design:
     epsilon: Param
     nu: Param
     mu0: Fraction
-    tau: Fraction
+    tau: Param  # "auto": certify.design_help.tau
 
 
 @dataclass(frozen=True)

@@ -205,7 +205,7 @@ class _Reader:
         def prm(key: str, what: str) -> Param:
             return self.param(d[key], _ptr(p, key), what) if key in d else AUTO
         mu0 = self.positive(d.get("mu0", NumberText("1")), _ptr(p, "mu0"), "mu0")
-        tau = self.positive(d.get("tau", NumberText("1")), _ptr(p, "tau"), "tau")
+        tau = self.param(d.get("tau", NumberText("1")), _ptr(p, "tau"), "tau")
         return Design(
             lam=prm("lambda", "lambda"),
             sigma=prm("sigma", "sigma"),

@@ -1,0 +1,111 @@
+"""Float inputs of the theorem's formulas for "what if" estimates (levers, tau, gains).
+
+Estimates only: numpy norms of the plant's data, with any of K, D, M, the step or tau replaced,
+and the design's search run again (:func:`estimate_design`) to say what a change would give.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from fractions import Fraction
+
+import numpy as np
+
+from certify.constants import exp_bound as eb
+from certify.constants.formulas import FloatContext, Inputs, theorem_constants
+from certify.design_help.numbers import safe_float
+from certify.spec.plant import AUTO, Plant
+from certify.tuning.search import SearchResult, SearchSpace, estimate_best_parameters
+
+__all__ = ["WhatIf", "estimate_design", "estimate_constants", "float_matrix", "decay_margin"]
+
+
+@dataclass(frozen=True)
+class WhatIf:
+    """The plant's data as floats, with the lever under study changed."""
+
+    A: np.ndarray
+    B: np.ndarray
+    K: np.ndarray
+    D: float
+    M: float
+    Delta_P: float
+    mu0: float
+    tau: float
+    norm_initial: float
+
+    @classmethod
+    def of(cls, plant: Plant, Delta_P: float, norm_initial: float, tau: float) -> WhatIf:
+        return cls(float_matrix(plant.A), np.array([safe_float(x) for x in plant.B]),
+                   np.array([safe_float(x) for x in plant.K]), safe_float(plant.D),
+                   safe_float(plant.quantizer.M), Delta_P, safe_float(plant.design.mu0),
+                   tau, norm_initial)
+
+    def but(self, **changes: object) -> WhatIf:
+        return replace(self, **changes)  # type: ignore[arg-type]
+
+    def fixed(self) -> dict[str, float]:
+        Acl = self.A + np.outer(self.B, self.K)
+        return {"norm_A": float(np.linalg.norm(self.A, 2)), "norm_B": float(np.linalg.norm(self.B)),
+                "norm_K": float(np.linalg.norm(self.K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
+                "D": self.D, "mu0": self.mu0, "tau": self.tau, "M": self.M,
+                "Delta_P": self.Delta_P, "norm_initial": self.norm_initial}
+
+
+def float_matrix(m: tuple[tuple[Fraction, ...], ...]) -> np.ndarray:
+    return np.array([[safe_float(x) for x in row] for row in m], dtype=float)
+
+
+def decay_margin(A: np.ndarray, B: np.ndarray, K: np.ndarray) -> float:
+    """-max Re eig(A + BK) (estimate): > 0 when A + BK looks Hurwitz."""
+    with np.errstate(all="ignore"):
+        ev = np.linalg.eigvals(A + np.outer(B, K))
+    return float(-np.max(ev.real))
+
+
+def _exact_Acl(w: WhatIf) -> tuple[tuple[Fraction, ...], ...]:
+    Acl = w.A + np.outer(w.B, w.K)
+    return tuple(tuple(Fraction(float(x)) for x in row) for row in Acl)
+
+
+def estimate_design(plant: Plant, w: WhatIf,
+                    sigma_ratio: float | None = None) -> SearchResult | None:
+    """The design search of ``check`` for the changed data (user-fixed parameters kept).
+
+    With ``sigma_ratio`` an "auto" sigma is not searched but set to that fraction of the
+    decay margin of A + BK (a faster search for comparisons).  None when A + BK is not
+    (estimated) Hurwitz or an estimate leaves float range.
+    """
+    d = plant.design
+    margin = decay_margin(w.A, w.B, w.K)
+    if not (margin > 0 and math.isfinite(margin)):
+        return None
+    sigma: Fraction | None = None if d.sigma == AUTO else d.sigma
+    if sigma is None and sigma_ratio is not None and 0 < sigma_ratio * margin < math.inf:
+        sigma = Fraction(float(f"{sigma_ratio * margin:.4e}"))
+    space = SearchSpace(
+        lam=None if d.lam == AUTO else d.lam, sigma=sigma,
+        epsilon=None if d.epsilon == AUTO else d.epsilon, nu=None if d.nu == AUTO else d.nu,
+        sigma_max=0.95 * margin)
+    Acl = _exact_Acl(w)
+    ms_fixed = None if d.M_sigma == AUTO else safe_float(d.M_sigma)
+
+    def est(sig: float) -> float:
+        return float(eb.estimate_exp_sup(Acl, Fraction(sig)))
+
+    with np.errstate(all="ignore"):
+        return estimate_best_parameters(plant.theorem, space, w.fixed(), est, ms_fixed)
+
+
+def estimate_constants(plant: Plant, w: WhatIf, s: SearchResult,
+                       M_sigma: float | None = None) -> dict[str, float]:
+    """Float constants of the theorem at the search's choice (``M_sigma`` re-estimated)."""
+    if M_sigma is None:
+        d = plant.design
+        M_sigma = (safe_float(d.M_sigma) if d.M_sigma != AUTO
+                   else float(eb.estimate_exp_sup(_exact_Acl(w), s.sigma)))
+    x = Inputs(theorem=plant.theorem, lam=safe_float(s.lam), sigma=safe_float(s.sigma),
+               M_sigma=M_sigma, epsilon=safe_float(s.epsilon), nu=safe_float(s.nu), **w.fixed())
+    with np.errstate(all="ignore"):
+        return {k: float(v) for k, v in theorem_constants(FloatContext(), x).items()}

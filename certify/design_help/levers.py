@@ -1,0 +1,259 @@
+"""Advice on every lever: what to change, and by how much (float estimates, labelled so).
+
+Two parts.  :func:`suggestions_for` (cheap, part of every check) reads the failed hypotheses:
+a sign-flipped K, an "auto" that could not help, the lambda small_gain needs.  It never advises
+setting a value that is already "auto".  :func:`lever_advice` (the CLI and :func:`certify.check`
+add it) re-runs the design search with one lever changed at a time -- the quantizer step, the
+range M, the gain K (LQR and pole placement computed here), the delay D, and tau -- and ranks
+the levers by their estimated effect: the factor on the failing Delta_P/M margin (threshold /
+(Delta_P/M)) when the design is not certified, else the factor on the decay rate; tau, which
+changes neither, by its factor on gamma, after them.  Anything out of float range degrades to a
+plain statement, never an exception.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from certify.design_help.floats import WhatIf, decay_margin, estimate_design
+from certify.design_help.gains import (
+    estimate_lqr_gain,
+    estimate_place_gain,
+    format_gain,
+    sign_flip_gain,
+)
+from certify.design_help.numbers import const_mid, fmt_g, safe_float
+from certify.design_help.tau import estimate_auto_tau
+from certify.numeric.truth import Truth
+from certify.result import CheckResult
+from certify.spec.plant import QuantType
+from certify.tuning.search import SearchResult
+
+__all__ = ["suggestions_for", "lever_advice", "sign_flip_hint"]
+
+
+def _user(r: CheckResult, name: str) -> bool:
+    return r.param_sources.get(name) == "user"
+
+
+def sign_flip_hint(r: CheckResult) -> str | None:
+    """The hint for scipy's u = -K X convention, when -K would make the loop Hurwitz."""
+    w = WhatIf.of(r.plant, 0.0, 1.0, 1.0)
+    flip = sign_flip_gain(w.A, w.B, w.K)
+    if flip is None:
+        return None
+    return (f"did you mean K = {format_gain(flip)}? (certify uses u = K X, the paper's A + BK; "
+            "A - BK is Hurwitz for the K given)")
+
+
+def _small_gain_hint(r: CheckResult) -> str:
+    p = r.params
+    try:
+        ratio = safe_float(p["M_sigma"]) * (const_mid(r, "norm_B") or math.nan) / safe_float(
+            p["sigma"])
+        log_need = safe_float(p["D"]) + math.log1p(ratio)  # ln(1 + lambda) must exceed this
+        need = math.expm1(log_need) if log_need < 700 else math.inf
+    except (ArithmeticError, ValueError):
+        need = math.nan
+    if not math.isfinite(need):
+        what = "lambda must exceed e^D (M_sigma|B|/sigma + 1) - 1, beyond float range here"
+    else:
+        what = f"small_gain needs lambda > {fmt_g(need, 6)} (estimate)"
+    if _user(r, "lambda"):
+        return f"{what}; now {fmt_g(safe_float(p['lambda']), 6)}"
+    return (f"{what}; the auto search found none: shorten D, or lower M_sigma|B|/sigma "
+            "(a K with more margin)")
+
+
+def _search_hints(r: CheckResult, search: SearchResult | None) -> list[str]:
+    out: list[str] = []
+    thr, dp = const_mid(r, "threshold"), const_mid(r, "Delta_P")
+    M = safe_float(r.params["M"])
+    if (r.check("delta_over_M").verdict is Truth.FALSE and thr is not None and dp is not None
+            and math.isfinite(thr) and math.isfinite(dp) and thr > 0 and M > 0):
+        ratio = dp / M
+        out.append(f"Delta_P/M = {fmt_g(ratio, 6)} must be below the threshold {fmt_g(thr, 6)}: "
+                   f"shrink the quantizer step by a factor of at least {fmt_g(ratio / thr, 6)} "
+                   "(estimate)")
+    if (search is not None and not search.feasible and math.isfinite(search.shrink_factor)
+            and search.best_threshold > 0):
+        out.append(f"with the auto search, the best threshold found is "
+                   f"{fmt_g(search.best_threshold, 6)}; Delta_P/M must shrink by a factor of "
+                   f"{fmt_g(search.shrink_factor, 6)} (estimate)")
+    return out
+
+
+def _structural(r: CheckResult) -> list[str]:
+    out: list[str] = []
+    if r.check("hurwitz").verdict is Truth.FALSE:
+        out.append(sign_flip_hint(r) or "choose K so that A + BK is Hurwitz (the advice below "
+                   "computes an LQR gain)")
+    if r.check("stabilizable").verdict is Truth.FALSE:
+        out.append("(A, B) is not stabilizable: no K can work; the theorems do not apply")
+    if r.check("norm_A_positive").verdict is Truth.FALSE:
+        out.append("A = 0: the zoom-out of eq. (switching_parameter) never grows; the paper's "
+                   "Lemma 1 does not cover this plant")
+    if r.check("norm_K_positive").verdict is Truth.FALSE:
+        out.append("K = 0: no feedback (A must then be Hurwitz and the open loop is stable), but "
+                   "the theorems' constants degenerate (Omega = 0, T infinite); nothing to certify")
+    return out
+
+
+def suggestions_for(r: CheckResult, search: SearchResult | None) -> list[str]:
+    """What would make a failing check pass, from its failed hypotheses (cheap; no search)."""
+    out = _structural(r)
+    if r.check("exp_bound").verdict is Truth.FALSE:
+        if _user(r, "M_sigma"):
+            out.append('set "M_sigma": "auto" (certify computes the smallest certified M_sigma '
+                       "for this sigma), or a value at least the supremum stated in the "
+                       "exp_bound line")
+        elif _user(r, "sigma"):
+            out.append("no certified M_sigma for this sigma: choose a smaller sigma (below the "
+                       'decay rate of A + BK) or set "sigma": "auto"')
+        else:
+            out.append("no certified M_sigma was found for the auto sigma (see the exp_bound line)")
+    if r.check("small_gain").verdict is Truth.FALSE:
+        out.append(_small_gain_hint(r))
+    if (r.check("phi_lt_1").verdict is Truth.FALSE
+            or r.check("small_gain2").verdict is Truth.FALSE):
+        dec = [k for k in ("epsilon", "nu") if _user(r, k)]
+        inc = ["lambda"] if _user(r, "lambda") else []
+        if dec or inc:
+            parts = ([f"decrease {' and '.join(dec)}"] if dec else []) + (
+                ["increase lambda"] if inc else [])
+            free = [k for k in ("lambda", "epsilon", "nu") if _user(r, k)]
+            out.append(f"{', or '.join(parts)} (or set {', '.join(free)} to \"auto\")")
+        else:
+            out.append("phi < 1 / small_gain2 fail for every choice of the auto parameters: "
+                       "the delay D is too long for this e^D M_sigma|B|/sigma (shorten D or "
+                       "use a K with more margin)")
+    try:
+        out += _search_hints(r, search)
+    except (ArithmeticError, ValueError):
+        out.append("shrink the quantizer step (its factor is beyond float range here)")
+    return out
+
+
+@dataclass(frozen=True)
+class _Effect:
+    feasible: bool
+    rate: float  # estimated |ln Omega| / T (0 when infeasible)
+    margin: float  # best threshold / (Delta_P / M): >= 1 passes
+
+    def text(self) -> str:
+        if self.feasible:
+            return (f"rate -{fmt_g(self.rate)}/s, threshold margin {fmt_g(self.margin)} x")
+        return f"threshold margin {fmt_g(self.margin)} x (needs > 1)"
+
+
+def _effect(r: CheckResult, w: WhatIf, ratio: float | None) -> _Effect | None:
+    s = estimate_design(r.plant, w, ratio)
+    if s is None:
+        return None
+    m = s.best_threshold / (w.Delta_P / w.M) if w.Delta_P > 0 and w.M > 0 else math.inf
+    return _Effect(s.feasible, s.rate, m)
+
+
+def _score(base: _Effect, new: _Effect) -> float:
+    """log of the improvement: of the margin when the base is not feasible, else of the rate."""
+    if not base.feasible:
+        if new.feasible and new.margin >= 1 and not base.margin > 0:
+            return math.inf
+        return math.log(new.margin / base.margin) if base.margin > 0 < new.margin else -math.inf
+    if not new.feasible or not new.rate > 0:
+        return -math.inf
+    return math.log(new.rate / base.rate) if base.rate > 0 else math.inf
+
+
+def _gain_levers(r: CheckResult, w: WhatIf, ratio: float | None) -> list[tuple[str, WhatIf]]:
+    out: list[tuple[str, WhatIf]] = []
+    best_lqr: tuple[float, np.ndarray, float] | None = None
+    base = _effect(r, w, ratio)
+    for rr in (0.1, 1.0, 10.0):
+        K = estimate_lqr_gain(w.A, w.B, rr)
+        if K is not None and not np.array_equal(K, w.K):
+            e = _effect(r, w.but(K=K), ratio)
+            sc = _score(base, e) if base is not None and e is not None else -math.inf
+            if e is not None and (best_lqr is None or sc > best_lqr[0]):
+                best_lqr = (sc, K, rr)
+    if best_lqr is not None:
+        out.append((f"K: the LQR gain K = {format_gain(best_lqr[1])} (Q = I, R = "
+                    f"{best_lqr[2]:g})", w.but(K=best_lqr[1])))
+    K = estimate_place_gain(w.A, w.B, w.K)
+    if K is not None and not np.array_equal(K, w.K):
+        out.append((f"K: the pole-placement gain K = {format_gain(K)} (slow poles of A + BK "
+                    "moved to twice their decay rate)", w.but(K=K)))
+    return out
+
+
+def _tau_line(r: CheckResult) -> str | None:
+    if not _user(r, "tau"):
+        return None
+    auto = estimate_auto_tau(r)
+    m1, m2 = const_mid(r, "M1"), const_mid(r, "M2")
+    om, nA = const_mid(r, "Omega"), const_mid(r, "norm_A")
+    if auto is None or None in (m1, m2, om, nA):
+        return None
+    assert m1 is not None and m2 is not None and om is not None and nA is not None
+    M, mu0 = safe_float(r.params["M"]), safe_float(r.params["mu0"])
+    tau = safe_float(r.params["tau"])
+    scale = m2 * M * mu0 / om / (const_mid(r, "M3") or math.nan if r.theorem == 2 else 1.0)
+
+    def log_mbar2(t: float) -> float:  # ln of Mbar2 up to the common factor Mbar1/M2
+        return max(math.log(scale) + 2 * nA * t, math.log(m1))
+
+    factor = (log_mbar2(tau) - log_mbar2(auto)) / math.log(10)
+    if abs(factor) < 0.01:
+        return None
+    return (f'tau: set "tau": "auto" (tau = {fmt_g(auto, 4)}, now {fmt_g(tau, 4)}): gamma '
+            f"x 1e{-factor:+.1f} (estimate; rate and threshold do not depend on tau)")
+
+
+def lever_advice(r: CheckResult) -> list[str]:
+    """Every lever with its estimated effect, ranked (see the module docstring)."""
+    try:
+        return _lever_advice(r)
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+        return ["the levers' effects could not be estimated (values beyond float range); "
+                "the hypotheses above say what fails"]
+
+
+def _lever_advice(r: CheckResult) -> list[str]:
+    if r.check("stabilizable").verdict is not Truth.TRUE:
+        return []
+    dp, n0 = const_mid(r, "Delta_P"), const_mid(r, "norm_initial")
+    if dp is None:
+        return []
+    w = WhatIf.of(r.plant, dp, n0 if n0 is not None and math.isfinite(n0) else 1.0,
+                  safe_float(r.params["tau"]))
+    alpha = decay_margin(w.A, w.B, w.K)
+    sig = safe_float(r.params["sigma"])
+    ratio = sig / alpha if alpha > 0 and not _user(r, "sigma") else None
+    base = _effect(r, w, ratio)
+    step = "quantizer step" if r.plant.quantizer.type is QuantType.UNIFORM else "Delta"
+    cands: list[tuple[str, WhatIf]] = [
+        (f"{step}: Delta / 10 = {fmt_g(safe_float(r.params['Delta']) / 10)}",
+         w.but(Delta_P=dp / 10)),
+        (f"range M: M x 10 = {fmt_g(w.M * 10)} (same step)", w.but(M=w.M * 10)),
+        (f"delay D: D / 2 = {fmt_g(w.D / 2)} (if the delay can be shortened)", w.but(D=w.D / 2)),
+    ]
+    cands += _gain_levers(r, w, ratio)
+    ranked: list[tuple[float, str]] = []
+    for label, changed in cands:
+        e = _effect(r, changed, ratio)
+        if e is None or base is None:
+            continue
+        ranked.append((_score(base, e), f"{label} gives {e.text()} (now {base.text()})"))
+    ranked.sort(key=lambda x: -x[0] if not math.isnan(x[0]) else math.inf)
+    out = [f"estimate: {t}" for _, t in ranked]
+    if base is None and r.check("hurwitz").verdict is Truth.FALSE:
+        out = [f"estimate: {label}" for label, _ in _gain_levers(r, w, None)] + out
+    tl = _tau_line(r)
+    if tl is not None:
+        out.append(f"estimate: {tl}")
+    return out
+
+
