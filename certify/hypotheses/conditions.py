@@ -33,8 +33,13 @@ def margin_of(value: arb) -> tuple[Fraction | None, Fraction | None]:
 def _item(cid: str, ref: str, left: arb, right: arb, what: str) -> CheckItem:
     t = lt(left, right)
     lo, hi = margin_of(right - left)
-    word = {Truth.TRUE: "holds", Truth.FALSE: "fails", Truth.UNKNOWN: "is undecided"}[t]
-    detail = f"{what} {word}: {left.str(8, radius=False)} < {right.str(8, radius=False)}"
+    a, b = left.str(8, radius=False), right.str(8, radius=False)
+    if t is Truth.TRUE:
+        detail = f"{what} holds: {a} < {b}"
+    elif t is Truth.FALSE:  # say what was found, and what was needed: never a false "a < b"
+        detail = f"{what} fails: {a} \u2265 {b} (needs <)"
+    else:
+        detail = f"{what} is undecided: {a} vs {b} (needs <; the enclosures overlap)"
     return CheckItem(cid, ref, t, Basis.BALL, detail, lo, hi)
 
 

@@ -7,16 +7,55 @@ from fractions import Fraction
 from certify.numeric.balls import decimal_down, decimal_up
 from certify.numeric.truth import Truth
 from certify.render.escape import text_safe
-from certify.result import Basis, CheckResult, Enclosure
+from certify.result import Basis, CheckResult, Enclosure, Verdict
 
-__all__ = ["render_text", "fmt_interval", "fmt_q", "MARK"]
+__all__ = ["render_text", "fmt_interval", "fmt_q", "exact_decimal", "MARK"]
 
 MARK = {Truth.TRUE: "✓", Truth.FALSE: "✗", Truth.UNKNOWN: "?"}
 
 
-def fmt_q(q: Fraction) -> str:
-    """An exact rational, short: integers and small fractions as such, else a decimal."""
-    if q.denominator == 1 or (len(str(q.numerator)) + len(str(q.denominator)) <= 12):
+def exact_decimal(q: Fraction) -> str | None:
+    """The exact decimal of ``q`` when it has one (denominator 2^a 5^b), shortest form
+    (``2.5e-16``, ``0.01``, ``1e+399``), else None."""
+    d, a, b = q.denominator, 0, 0
+    while d % 2 == 0:
+        d, a = d // 2, a + 1
+    while d % 5 == 0:
+        d, b = d // 5, b + 1
+    if d != 1:
+        return None
+    k = max(a, b)
+    m = abs(q.numerator) * (q.denominator and (10**k // q.denominator))
+    e = -k
+    if m == 0:
+        return "0"
+    while m % 10 == 0:
+        m, e = m // 10, e + 1
+    digits = str(m)
+    sign = "-" if q < 0 else ""
+    adjusted = len(digits) - 1 + e
+    if -6 <= adjusted < 16:
+        if e >= 0:
+            return sign + digits + "0" * e
+        point = len(digits) + e
+        if point > 0:
+            return f"{sign}{digits[:point]}.{digits[point:]}"
+        return f"{sign}0.{'0' * -point}{digits}"
+    mant = digits[0] + (f".{digits[1:]}" if len(digits) > 1 else "")
+    return f"{sign}{mant}e{adjusted:+d}"
+
+
+def fmt_q(q: Fraction, exact: bool = False) -> str:
+    """A rational for display: an integer or a short fraction as such, a terminating decimal
+    exactly; otherwise the full rational when ``exact`` (a user's value), else 12 digits
+    followed by "..." (a computed value; the certificate has it exactly)."""
+    if q.denominator == 1 and abs(q.numerator) < 10**16:
+        return str(q)
+    dec = exact_decimal(q)
+    short = len(str(q.numerator)) + len(str(q.denominator)) <= 12
+    if dec is not None and (len(dec) <= len(str(q)) or not short):
+        return dec
+    if short or exact:
         return str(q)
     return f"{decimal_down(q, 12)}..."
 
@@ -47,7 +86,7 @@ def render_text(r: CheckResult) -> str:
     ]
     for k, v in r.params.items():
         src = r.param_sources.get(k, "")
-        lines.append(f"  {k:<8} = {fmt_q(v):<24} ({src})")
+        lines.append(f"  {k:<8} = {fmt_q(v, exact=src == 'user'):<24} ({src})")
     dp = r.constants.get("Delta_P")
     lines.append(f"  quantizer: {q.type.value}, floor {q.floor.value}; Delta_P (P1-P3 constant "
                  f"of the pair) = {dp.mid:.10g}" if dp is not None and dp.mid is not None else "")
@@ -79,7 +118,12 @@ def render_text(r: CheckResult) -> str:
     lines += ["", f"Verdict: {r.verdict.value.upper()} — {r.reason}"]
     for n in r.notes:
         lines.append(f"  note: {n}")
+    if r.practical:
+        lines += ["", "Practicality (float estimates; they never change the verdict):"]
+        lines += [f"  - [{n.id}] {n.message}" for n in r.practical]
     if r.suggestions:
-        lines.append("What would make it pass:")
+        title = ("What would make it pass:" if r.verdict is not Verdict.CERTIFIED
+                 else "Advice (each lever's estimated effect):")
+        lines += ["", title]
         lines += [f"  - {s}" for s in r.suggestions]
     return "\n".join(x for x in lines) + "\n"

@@ -49,8 +49,10 @@ class SwitchingConstants:
         return self.M * self.Mbar / self.M3
 
     def as_dict(self) -> dict[str, float | str]:
+        # the theorem's event uses Delta_P (the pair's P1 constant); as printed, the step Delta
+        key = "Delta_P" if self.source == "theorem" else "Delta"
         return {"Mbar": self.Mbar, "Mbar1": self.Mbar1, "Omega": self.Omega, "T": self.T,
-                "norm_A": self.norm_A, "M3": self.M3, "M": self.M, "Delta": self.Delta,
+                "norm_A": self.norm_A, "M3": self.M3, "M": self.M, key: self.Delta,
                 "source": self.source}
 
 

@@ -48,7 +48,7 @@ def readme_text(figs: list[Figure], facts: dict[str, Any]) -> str:
             ("Mbar1 (eq. Mbar)", "2", est["Mbar1"], thv.get("Mbar1")),
             ("Omega (eq. Omega)", "0.63", None, thv.get("Omega")),
             ("T (eq. T)", "2", None, thv.get("T")),
-            ("Delta of event first_time_t0", "0.02 (= M/100)", None, thv.get("Delta")),
+            ("Delta of event first_time_t0", "0.02 (= M/100)", None, thv.get("Delta_P")),
             ("\\|A\\|", "-", est["norm_A"], thv.get("norm_A"))]
     for name, p, e, t in rows:
         L.append(f"| {name} | {p} | {_g(e) if e is not None else '-'} | "
@@ -124,7 +124,7 @@ def readme_text(figs: list[Figure], facts: dict[str, Any]) -> str:
     L.append("- Fig. 4 (mu = 100): bounded, no convergence (quantization error Delta mu = 2:"
              " the input is 0 near the origin), as the paper says.")
     if th is not None:
-        rhs = th["M"] * th["Mbar"] - th["Delta"]
+        rhs = th["M"] * th["Mbar"] - th["Delta_P"]
         msg = (f"- With the theorem's constants: M Mbar - Delta_P = {_g(rhs)}"
                f" and Omega = {_g(th['Omega'])}.")
         if rhs < 0:
