@@ -12,7 +12,7 @@ import hashlib
 import json
 import os
 import stat
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from fractions import Fraction
 from typing import Any, Final
 
@@ -73,6 +73,19 @@ _NUMBER_HINT: Final = "a number (JSON number or exact string such as \"1/3\")"
 _ptr = ptr
 
 
+def _did_you_mean(v: str, allowed: tuple[str, ...]) -> str | None:
+    """The allowed value ``v`` was probably meant as: equal ignoring case and surrounding
+    blanks, or a close spelling (difflib)."""
+    key = v.strip().casefold()
+    for a in allowed:
+        if a.casefold() == key:
+            return a
+    close = difflib.get_close_matches(key, [a.casefold() for a in allowed], n=1, cutoff=0.75)
+    if close:
+        return next(a for a in allowed if a.casefold() == close[0])
+    return None
+
+
 class _Reader:
     def __init__(self, source: str) -> None:
         self.source = source
@@ -115,8 +128,11 @@ class _Reader:
         return q
 
     def param(self, v: Any, p: str, what: str) -> Param:
-        if isinstance(v, str) and not isinstance(v, NumberText) and v == AUTO:
-            return AUTO
+        if isinstance(v, str) and not isinstance(v, NumberText):
+            if v == AUTO:
+                return AUTO
+            if _did_you_mean(v, (AUTO,)) and isinstance(parse_exact(v), str):
+                raise self.fail(p, v, f'{what}: a number > 0 or "auto"; did you mean "auto"?')
         return self.positive(v, p, what)
 
     def vector(self, v: Any, p: str, n: int | None, what: str) -> Vector:
@@ -169,7 +185,9 @@ class _Reader:
 
     def text(self, v: Any, p: str, allowed: tuple[str, ...]) -> str:
         if not isinstance(v, str) or isinstance(v, NumberText) or v not in allowed:
-            raise self.fail(p, v, "one of " + ", ".join(json.dumps(a) for a in allowed))
+            hint = _did_you_mean(v, allowed) if isinstance(v, str) else None
+            more = f"; did you mean {json.dumps(hint)}?" if hint else ""
+            raise self.fail(p, v, "one of " + ", ".join(json.dumps(a) for a in allowed) + more)
         return v
 
     # -- sections ----------------------------------------------------------------------------
@@ -248,7 +266,10 @@ class _Reader:
                                 "the horizon")
         dt = self.positive(s["dt"], _ptr(p, "dt"), "dt") if "dt" in s else D / 100
         if horizon / dt > MAX_SIMULATION_STEPS:
-            key = "dt" if "dt" in s else "horizon"
+            # the field at fault: the horizon when it is stated and longer than the default
+            # (20), else the step dt
+            key = ("horizon" if "horizon" in s and (horizon > 20 or "dt" not in s)
+                   else "dt" if "dt" in s else "horizon")
             raise self.fail(_ptr(p, key), s.get(key, NumberText(str(horizon))),
                             f"at most {MAX_SIMULATION_STEPS} time steps (horizon / dt = "
                             f"{horizon // dt}{'' if 'dt' in s else ', dt = D/100'})")
@@ -297,12 +318,23 @@ def _refuse(path: str, value: str, expected: str) -> SpecError:
     return SpecError(escape(path), "", value, expected)
 
 
-def read_plant(path: str, *, opener: Callable[[str], bytes] | None = None) -> Plant:
-    """Read a plant file from ``path``; directories, FIFOs and devices are refused at once.
+def read_plant(path: str | os.PathLike[str] | Mapping[str, Any], *,
+               opener: Callable[[str], bytes] | None = None, source: str = "<dict>") -> Plant:
+    """Read a plant file from ``path`` -- or take a dict of Python values (validated exactly
+    like a file; ``source`` names it in messages); directories, FIFOs and devices are refused.
 
     The file is opened without blocking (a FIFO would otherwise wait for a writer) and checked
     with ``fstat`` on the open descriptor, so a swap after the check cannot smuggle one in.
     """
+    if isinstance(path, Mapping):
+        from certify.spec.pyvalues import to_json_text
+
+        return parse_plant_bytes(to_json_text(path, source).encode("utf-8"), escape(source))
+    if isinstance(path, os.PathLike):
+        path = os.fspath(path)
+    if not isinstance(path, str):
+        raise TypeError(f"read_plant: a path (str or os.PathLike) or a dict, not "
+                        f"{type(path).__name__}")
     if opener is not None:
         try:
             data = opener(path)
