@@ -2,14 +2,15 @@
 
 Implements the hypotheses and constants of Theorems 1 and 2 of Koudohode & Bekiaris-Liberis,
 *Simultaneous compensation of input delay and state/input quantization for linear systems via
-switched predictor feedback*.
+switched predictor feedback*.  The Python API (docs/api.md): :class:`Plant`, :func:`check`,
+:func:`simulate`; :func:`read_plant` and :func:`run_check` are the lower-level steps.
 """
 
 from typing import Any
 
+from certify.api.plant import Plant
 from certify.errors import CertifyError, OutputError, SpecError
 from certify.numeric.truth import Truth
-from certify.spec.plant import Plant
 from certify.spec.reader import read_plant
 
 __version__ = "0.1.0"
@@ -23,13 +24,23 @@ __all__ = [
     "Truth",
     "Verdict",
     "__version__",
+    "check",
     "read_plant",
     "run_check",
+    "simulate",
 ]
 
 
 def __getattr__(name: str) -> Any:
     """Lazy public names: ``import certify`` stays light (no scipy) until they are used."""
+    if name == "check":
+        from certify.api.check import check
+
+        return check
+    if name == "simulate":
+        from certify.api.simulate import simulate
+
+        return simulate
     if name == "run_check":
         from certify.check import run_check
 

@@ -97,7 +97,10 @@ def run(args: argparse.Namespace) -> int:
     steps = load_steps(d)
     results = None
     if not args.no_run:
-        results = _run_pytest(d, [w for _, _, s, w in steps if s in _PYTEST_STATUSES])
+        from certify.cli.feedback import status
+
+        with status("certify proofs: running the proof obligations"):
+            results = _run_pytest(d, [w for _, _, s, w in steps if s in _PYTEST_STATUSES])
     sys.stdout.write(render(steps, results, args.format))
     if results is None:
         return 0

@@ -13,13 +13,10 @@ import sys
 from typing import Any
 
 from certify.errors import CertifyError
-from certify.laws.registry import Law
 from certify.simulate.constants import SwitchingConstants, from_overrides, from_theorem
 from certify.simulate.discretize import float_plant
-from certify.simulate.from_plant import simulate_plant, switched_law_for
-from certify.simulate.output import figure_png, npz_bytes, summary_dict, summary_json
-from certify.simulate.run import Scheme, Trajectories, summarize
-from certify.spec.limits import MAX_SIMULATION_STEPS
+from certify.simulate.output import figure_png, npz_bytes, summary_json
+from certify.simulate.run import Scheme
 from certify.spec.plant import Plant
 from certify.spec.reader import read_plant
 
@@ -45,7 +42,8 @@ def add_parser(sub: Any) -> None:
                    help="characteristics (2nd order, default), characteristics4 (4th order, "
                         "--law unquantized only), lax-friedrichs (the paper's, 1st order)")
     p.add_argument("--N", type=int, default=None, help="space cells on [0, D]")
-    p.add_argument("--horizon", type=float, default=None)
+    p.add_argument("--horizon", type=float, default=None,
+                   help="default: the file's, else t0_bound + 3 T (three zoom-ins), capped")
     p.add_argument("--out", default=None, help="directory for summary, data, figure")
     p.add_argument("--plot", action="store_true", help="write figure.png into --out")
     p.add_argument("--progress", action="store_true", help="progress bar even without a TTY")
@@ -65,14 +63,6 @@ def resolve_constants(plant: Plant, as_printed: bool) -> SwitchingConstants:
     return from_theorem(plant)
 
 
-def _law(plant: Plant, name: str) -> Law:
-    if name == "switched":
-        return switched_law_for(plant)
-    if name in ("fixed", "nominal"):
-        return Law.FIXED
-    return Law.UNQUANTIZED
-
-
 def _text(d: dict[str, Any]) -> str:
     lines = [f"law        {d['law']}  (scheme {d['scheme']}, N = {d['N']}, dt = {d['dt']:g})"]
     if d.get("constants_source"):
@@ -85,10 +75,15 @@ def _text(d: dict[str, Any]) -> str:
     lines.append(f"norm_max   {d['norm_max']:.6g}")
     lines.append(f"norm_final {d['norm_final']:.6g}  at t = {d['horizon']:g}")
     lines.append(f"converged  {'yes' if d['converged'] else 'no'} (heuristic, float estimate)")
+    lines.append(f"horizon    {d['horizon']:g} ({d.get('horizon_source', 'given')}), tau = "
+                 f"{d['tau']:g}")
     return "\n".join(lines) + "\n"
 
 
 def run(args: argparse.Namespace) -> int:
+    from certify.api.simulate import SimOptions, run_simulation
+    from certify.cli.feedback import status
+
     if args.N is not None and args.N < 2:
         return _fail(f"--N = {args.N}: needs at least 2 cells")
     if args.horizon is not None and not (args.horizon > 0 and math.isfinite(args.horizon)):
@@ -97,59 +92,34 @@ def run(args: argparse.Namespace) -> int:
         return _fail(f"--tau = {args.tau}: must be a positive number")
     if args.plot and args.out is None:
         return _fail("--plot needs --out DIR")
-    plant = read_plant(args.file)
-    law = _law(plant, args.law)
-    mu: float | None = None
-    constants: SwitchingConstants | None = None
-    if law is Law.FIXED:
+    if args.law in ("fixed", "nominal"):
         if args.mu is None or not (args.mu > 0 and math.isfinite(args.mu)):
             return _fail(f"--law {args.law} needs --mu > 0 (got {args.mu})")
-        mu = args.mu
     elif args.mu is not None:
         return _fail("--mu applies only to --law fixed / nominal")
-    if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
-        try:
-            constants = resolve_constants(plant, args.as_printed)
-        except CertifyError as exc:
-            return _fail(str(exc))
-    scheme = Scheme(args.scheme)
-    horizon = args.horizon if args.horizon is not None else float(plant.simulation.horizon)
-    if args.N is not None:
-        step = float(plant.D) / args.N if scheme is not Scheme.LAX_FRIEDRICHS else float(
-            plant.simulation.dt)
-    else:
-        step = float(plant.simulation.dt)
-    if horizon / step > MAX_SIMULATION_STEPS:
-        return _fail(f"horizon / dt = {horizon / step:.3g}: at most {MAX_SIMULATION_STEPS} time "
-                     "steps (shorten --horizon or coarsen --N)")
-    if (scheme is Scheme.LAX_FRIEDRICHS and args.N is not None
-            and float(plant.simulation.dt) > float(plant.D) / args.N):
-        return _fail(f"--N = {args.N}: Lax-Friedrichs needs dt <= dx = D/N (CFL)")
-    show = args.progress or sys.stderr.isatty()
-    if show:
-        sys.stderr.write("certify simulate: running (first run compiles the kernel)...\n")
+    plant = read_plant(args.file)
+    opts = SimOptions(law=args.law, mu=args.mu, horizon=args.horizon, tau=args.tau,
+                      scheme=args.scheme, N=args.N, as_printed=args.as_printed)
     try:
-        tr: Trajectories = simulate_plant(plant, law, constants=constants, mu=mu, N=args.N,
-                                          scheme=scheme, horizon=args.horizon, tau=args.tau)
-    except ValueError as exc:
+        with status("certify simulate: running (the first run compiles the kernel)",
+                    force=args.progress):
+            sim = run_simulation(plant, opts)
+    except (CertifyError, ValueError) as exc:
         return _fail(str(exc))
-    name = {Law.SWITCHED_STATE: "switched-state", Law.SWITCHED_INPUT: "switched-input",
-            Law.FIXED: "fixed", Law.UNQUANTIZED: "unquantized"}[law]
-    summ = summarize(tr, 0, name)
-    d = summary_dict(summ, tr, {"plant": plant.name, "plant_sha256": plant.sha256,
-                                "tau": args.tau if args.tau is not None
-                                else float(plant.design.tau)})
+    for m in sim.messages:
+        sys.stderr.write(f"certify simulate: {m}\n")
+    d = sim.summary
     if args.out is not None:
         from certify.io.output import OutputDir
 
         with OutputDir(args.out) as out:
             out.write_text("summary.json", summary_json(d))
-            out.write_bytes("trajectory.npz", npz_bytes(tr))
+            out.write_bytes("trajectory.npz", npz_bytes(sim.trajectories))
             if args.plot:
-                line = None
-                if constants is not None:
-                    line = constants.M * constants.Mbar
-                title = f"{plant.name}: {name} law" + (f", mu = {mu:g}" if mu else "")
-                out.write_bytes("figure.png", figure_png(tr, title, 0, line))
+                c = sim.constants
+                line = c.M * c.Mbar if c is not None else None
+                title = f"{plant.name}: {d['law']} law" + (f", mu = {args.mu:g}" if args.mu
+                                                           else "")
+                out.write_bytes("figure.png", figure_png(sim.trajectories, title, 0, line))
     sys.stdout.write(summary_json(d) if args.format == "json" else _text(d))
     return 0

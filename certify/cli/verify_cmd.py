@@ -38,7 +38,10 @@ def _read(path: str) -> bytes | Outcome:
 
 def run(args: argparse.Namespace) -> int:
     data = _read(args.cert)
-    out = data if isinstance(data, Outcome) else verify_bytes(data)
+    from certify.cli.feedback import status
+
+    with status("certify verify: re-checking the certificate"):
+        out = data if isinstance(data, Outcome) else verify_bytes(data)
     if out.status == "accepted":
         sys.stdout.write(f"accepted: {args.cert}: {out.message}\n")
     elif out.status == "rejected":

@@ -190,26 +190,31 @@ def _gain_levers(r: CheckResult, w: WhatIf, ratio: float | None) -> list[tuple[s
 
 
 def _tau_line(r: CheckResult) -> str | None:
-    if not _user(r, "tau"):
-        return None
+    """tau changes gamma only (through Mbar2's zoom-out term): its factor on gamma."""
     auto = estimate_auto_tau(r)
     m1, m2 = const_mid(r, "M1"), const_mid(r, "M2")
     om, nA = const_mid(r, "Omega"), const_mid(r, "norm_A")
-    if auto is None or None in (m1, m2, om, nA):
+    if auto is None or m1 is None or m2 is None or om is None or nA is None:
         return None
-    assert m1 is not None and m2 is not None and om is not None and nA is not None
     M, mu0 = safe_float(r.params["M"]), safe_float(r.params["mu0"])
     tau = safe_float(r.params["tau"])
-    scale = m2 * M * mu0 / om / (const_mid(r, "M3") or math.nan if r.theorem == 2 else 1.0)
+    m3 = const_mid(r, "M3") if r.theorem == 2 else 1.0
+    if m3 is None or not m3 > 0:
+        return None
+    scale = m2 * M * mu0 / om / m3
 
-    def log_mbar2(t: float) -> float:  # ln of Mbar2 up to the common factor Mbar1/M2
+    def log_mbar2(t: float) -> float:  # ln Mbar2 up to the common factor Mbar1 / M2
         return max(math.log(scale) + 2 * nA * t, math.log(m1))
 
+    if not _user(r, "tau"):  # never advise setting it: say what the auto choice bought
+        gain = (log_mbar2(1.0) - log_mbar2(tau)) / math.log(10)
+        return (f"tau (auto) = {fmt_g(tau, 4)}: gamma is 1e{-gain:+.1f} x what tau = 1 gives "
+                "(rate and threshold do not depend on tau)")
     factor = (log_mbar2(tau) - log_mbar2(auto)) / math.log(10)
     if abs(factor) < 0.01:
         return None
     return (f'tau: set "tau": "auto" (tau = {fmt_g(auto, 4)}, now {fmt_g(tau, 4)}): gamma '
-            f"x 1e{-factor:+.1f} (estimate; rate and threshold do not depend on tau)")
+            f"x 1e{-factor:+.1f} (rate and threshold do not depend on tau)")
 
 
 def lever_advice(r: CheckResult) -> list[str]:

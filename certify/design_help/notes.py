@@ -18,10 +18,10 @@ from certify.design_help.note import PracticalNote
 from certify.design_help.numbers import const_log10, const_mid, fmt_g, safe_float, sci
 from certify.design_help.tau import estimate_auto_tau
 from certify.result import CheckResult
-from certify.spec.plant import QuantType
+from certify.spec.plant import Plant, QuantType
 
-__all__ = ["practical_notes", "stated_horizon", "binary64_spacing", "PracticalNote",
-           "SLOW_FACTOR", "MU_LIMIT_LOG10", "GAMMA_LIMIT_LOG10", "ZOOM_INS_SHOWN"]
+__all__ = ["practical_notes", "stated_horizon", "stated_horizon_of", "binary64_spacing",
+           "PracticalNote", "SLOW_FACTOR", "MU_LIMIT_LOG10", "GAMMA_LIMIT_LOG10", "ZOOM_INS_SHOWN"]
 
 #: a time beyond SLOW_FACTOR x the plant's time scale 1/|A| is called slow
 SLOW_FACTOR: Final = 100.0
@@ -42,13 +42,17 @@ def binary64_spacing(M: Fraction) -> float:
     return math.ldexp(1.0, e - 53)
 
 
-def stated_horizon(r: CheckResult) -> float | None:
+def stated_horizon_of(plant: Plant) -> float | None:
     """The simulation horizon the plant file states, or None when it states none."""
-    doc = r.plant.document
+    doc = plant.document
     sim = doc.get("simulation") if isinstance(doc, dict) else None
     if isinstance(sim, dict) and "horizon" in sim:
-        return safe_float(r.plant.simulation.horizon)
+        return safe_float(plant.simulation.horizon)
     return None
+
+
+def stated_horizon(r: CheckResult) -> float | None:
+    return stated_horizon_of(r.plant)
 
 
 def _step_note(r: CheckResult) -> PracticalNote | None:

@@ -14,11 +14,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from certify.errors import CertifyError
 from certify.simulate.discretize import FloatPlant, estimate_norm2
 from certify.spec.plant import Plant, QuantMode
+
+if TYPE_CHECKING:
+    from certify.result import CheckResult
 
 __all__ = ["SwitchingConstants", "from_overrides", "from_theorem", "ConstantsUnavailableError"]
 
@@ -82,13 +85,16 @@ def from_overrides(plant: Plant, fp: FloatPlant) -> SwitchingConstants:
                               M=fp.M, Delta=fp.step, source="overrides")
 
 
-def from_theorem(plant: Plant, *, allow_no_zoom_in: bool = False) -> SwitchingConstants:
+def from_theorem(plant: Plant, *, allow_no_zoom_in: bool = False,
+                 result: CheckResult | None = None) -> SwitchingConstants:
     """The constants ``certify check`` computes (mid values of their enclosures).
 
     With ``allow_no_zoom_in`` a meaningless Omega or T (Omega < 1 not proved) gives T = inf:
     mu is then held after t0 (no zoom in), which ``certify reproduce`` uses to show what the
     theorem's own Mbar, Mbar1 and Delta_P do; ``certify simulate`` refuses instead (exit 2).
     """
+    if result is not None:
+        return _from_result(plant, result, allow_no_zoom_in)
     try:
         from certify.check import run_check
     except ImportError as exc:
@@ -101,6 +107,11 @@ def from_theorem(plant: Plant, *, allow_no_zoom_in: bool = False) -> SwitchingCo
         raise ConstantsUnavailableError(
             f"the theorem's constants are not available in this build ({exc}): "
             "use --as-printed with simulation.overrides") from exc
+    return _from_result(plant, result, allow_no_zoom_in)
+
+
+def _from_result(plant: Plant, result: CheckResult,
+                 allow_no_zoom_in: bool) -> SwitchingConstants:
     need = {"Mbar": "Mbar", "Mbar1": "Mbar1", "Omega": "Omega", "T": "T", "norm_A": "norm_A",
             "M3": "M3", "Delta_P": "Delta"}
     vals: dict[str, float] = {}

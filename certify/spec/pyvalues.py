@@ -69,7 +69,8 @@ def _dump(v: Any, p: str, source: str, depth: int) -> str:
             if not isinstance(k, str):
                 raise SpecError(source, escape(ptr(p, str(k))), repr(k)[:60],
                                 "a string key")
-            parts.append(f"{json.dumps(k, ensure_ascii=True)}: {_dump(x, ptr(p, k), source, depth + 1)}")
+            value = _dump(x, ptr(p, k), source, depth + 1)
+            parts.append(f"{json.dumps(k, ensure_ascii=True)}: {value}")
         return "{" + ", ".join(parts) + "}"
     if hasattr(v, "tolist") and not isinstance(v, (list, tuple)):  # numpy arrays
         return _dump(v.tolist(), p, source, depth)

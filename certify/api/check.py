@@ -1,0 +1,65 @@
+"""``certify.check(plant)``: the verdict of Theorem 1 or 2, with notes and advice."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from certify.api.plant import as_spec_plant
+from certify.result import CheckResult
+
+__all__ = ["check"]
+
+
+def check(plant: Any, *, max_prec: int = 4096, advice: bool = True) -> CheckResult:
+    """Decide every hypothesis of Theorem 1 (state) or 2 (input quantization) for ``plant``.
+
+    Parameters
+    ----------
+    plant : str, os.PathLike, dict or certify.Plant
+        A plant file's path, its content as a dict, or a :class:`certify.Plant`.
+    max_prec : int
+        Precision cap in bits (64 ... 65536).
+    advice : bool
+        Also estimate each lever's effect (quantizer step, M, K, D, tau); adds the lines to
+        ``suggestions`` (float estimates, marked so).
+
+    Returns
+    -------
+    CheckResult
+        ``verdict`` (:class:`certify.Verdict`), ``checks``, ``constants`` (rigorous
+        enclosures), ``params`` (exact, after the "auto" choices), ``practical`` (notes),
+        ``suggestions``.
+
+    Raises
+    ------
+    certify.SpecError
+        The plant is malformed (the message names the field).
+    TypeError
+        ``plant`` is not one of the accepted types.
+
+    Examples
+    --------
+    >>> import certify
+    >>> r = certify.check("examples/paper_theorem1_holds.json", advice=False)
+    >>> r.verdict
+    <Verdict.CERTIFIED: 'certified'>
+    """
+    from certify.check import run_check
+    from certify.spec.limits import validate_precision_bits
+
+    if isinstance(max_prec, bool) or not isinstance(max_prec, int):
+        raise TypeError(f"check: max_prec must be an int, not {type(max_prec).__name__}")
+    validate_precision_bits(max_prec, "max_prec")
+    result = run_check(as_spec_plant(plant, "check"), prec_cap=max_prec)
+    if advice:
+        result = with_advice(result)
+    return result
+
+
+def with_advice(result: CheckResult) -> CheckResult:
+    """``result`` with each lever's estimated effect appended to its suggestions."""
+    from certify.advice import lever_advice
+
+    extra = tuple(s for s in lever_advice(result) if s not in result.suggestions)
+    return dataclasses.replace(result, suggestions=result.suggestions + extra)
