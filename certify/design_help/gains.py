@@ -23,7 +23,7 @@ def round_gain(K: np.ndarray, digits: int = 4) -> np.ndarray:
 
 
 def format_gain(K: np.ndarray) -> str:
-    return "[" + ", ".join(f"{float(k):.4g}" for k in K) + "]"
+    return "[" + ", ".join(f"{float(k) + 0.0:.4g}" for k in K) + "]"  # no "-0"
 
 
 def estimate_lqr_gain(A: np.ndarray, B: np.ndarray, r: float = 1.0) -> np.ndarray | None:

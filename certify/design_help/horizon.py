@@ -2,7 +2,7 @@
 
 A certified design converges through its zoom-ins, at t0 + T, t0 + 2T, ...; a horizon shorter
 than the first zoom-in shows nothing of it.  Without a horizon (on the command line, in the API
-call or in the plant file), certify simulates to t0_bound + ZOOM_INS_SHOWN T, capped at
+call or in the plant file), certify simulates to t0_bound + (ZOOM_INS_SHOWN + 1/2) T, capped at
 MAX_DEFAULT_STEPS time steps (with a message saying so); a horizon that ends before the first
 zoom-in gets a warning.  Float estimates only.
 """
@@ -51,15 +51,15 @@ def choose_horizon(given: float | None, stated: float | None, t0_bound: float | 
     if first is None or t0_bound is None or T is None:
         return HorizonChoice(FALLBACK_HORIZON, "default", (
             f"no zoom-in period T (a hypothesis fails): horizon {fmt_g(FALLBACK_HORIZON)} s",))
-    want = t0_bound + ZOOM_INS_SHOWN * T
+    want = t0_bound + (ZOOM_INS_SHOWN + 0.5) * T  # half a period more: the last one shows
     cap = MAX_DEFAULT_STEPS * dt
     if want <= cap:
         return HorizonChoice(want, "theorem", (
-            f"horizon t0_bound + {ZOOM_INS_SHOWN} T = {fmt_g(want)} s "
+            f"horizon t0_bound + {ZOOM_INS_SHOWN + 0.5:g} T = {fmt_g(want)} s "
             f"({ZOOM_INS_SHOWN} zoom-ins; pass --horizon to change it)",))
     k = math.floor((cap - t0_bound) / T) if cap > t0_bound else 0
     msg = (f"horizon capped at {fmt_g(cap)} s ({MAX_DEFAULT_STEPS} steps of dt = {fmt_g(dt)}): "
-           f"t0_bound + {ZOOM_INS_SHOWN} T = {fmt_g(want)} s would take "
+           f"t0_bound + {ZOOM_INS_SHOWN + 0.5:g} T = {fmt_g(want)} s would take "
            f"{fmt_g(want / dt)} steps; ")
     msg += (f"it shows {k} zoom-in(s)" if k >= 1 else
             f"it ends before the first zoom-in (t0 + T <= {fmt_g(first)} s)")

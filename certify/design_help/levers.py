@@ -25,7 +25,8 @@ from certify.design_help.gains import (
     format_gain,
     sign_flip_gain,
 )
-from certify.design_help.numbers import const_mid, fmt_g, safe_float
+from certify.design_help.numbers import const_mid, fmt_g, log10_q, safe_float, sci
+from certify.render.text import fmt_q
 from certify.design_help.tau import estimate_auto_tau
 from certify.numeric.truth import Truth
 from certify.result import CheckResult
@@ -50,20 +51,24 @@ def sign_flip_hint(r: CheckResult) -> str | None:
 
 
 def _small_gain_hint(r: CheckResult) -> str:
+    """lambda > e^D (M_sigma|B|/sigma + 1) - 1 (eq. small_gain), in logs: any magnitude."""
     p = r.params
+    nb = const_mid(r, "norm_B")
     try:
-        ratio = safe_float(p["M_sigma"]) * (const_mid(r, "norm_B") or math.nan) / safe_float(
-            p["sigma"])
-        log_need = safe_float(p["D"]) + math.log1p(ratio)  # ln(1 + lambda) must exceed this
-        need = math.expm1(log_need) if log_need < 700 else math.inf
+        if nb is None or not nb > 0:
+            raise ValueError("no |B|")
+        log10_ratio = log10_q(p["M_sigma"]) + math.log10(nb) - log10_q(p["sigma"])
+        ln_ratio1 = (math.log1p(10.0**log10_ratio) if log10_ratio < 300
+                     else log10_ratio * math.log(10))  # ln(1 + x) = ln x to float precision
+        log10_need = (log10_q(p["D"]) if p["D"] > 10**300 else
+                      (safe_float(p["D"]) + ln_ratio1) / math.log(10))
+        need = sci(log10_need) if log10_need > 300 else fmt_g(math.expm1(log10_need
+                                                                          * math.log(10)), 6)
+        what = f"small_gain needs lambda > {need} (estimate)"
     except (ArithmeticError, ValueError):
-        need = math.nan
-    if not math.isfinite(need):
-        what = "lambda must exceed e^D (M_sigma|B|/sigma + 1) - 1, beyond float range here"
-    else:
-        what = f"small_gain needs lambda > {fmt_g(need, 6)} (estimate)"
+        what = "small_gain needs lambda > e^D (M_sigma|B|/sigma + 1) - 1"
     if _user(r, "lambda"):
-        return f"{what}; now {fmt_g(safe_float(p['lambda']), 6)}"
+        return f"{what}; now {fmt_q(p['lambda'], exact=True)}"
     return (f"{what}; the auto search found none: shorten D, or lower M_sigma|B|/sigma "
             "(a K with more margin)")
 
@@ -105,6 +110,8 @@ def _structural(r: CheckResult) -> list[str]:
 def suggestions_for(r: CheckResult, search: SearchResult | None) -> list[str]:
     """What would make a failing check pass, from its failed hypotheses (cheap; no search)."""
     out = _structural(r)
+    if Truth.FALSE in (r.check("hurwitz").verdict, r.check("stabilizable").verdict):
+        return out  # the rest depends on a Hurwitz A + BK: fix that first
     if r.check("exp_bound").verdict is Truth.FALSE:
         if _user(r, "M_sigma"):
             out.append('set "M_sigma": "auto" (certify computes the smallest certified M_sigma '
@@ -251,7 +258,10 @@ def _lever_advice(r: CheckResult) -> list[str]:
         e = _effect(r, changed, ratio)
         if e is None or base is None:
             continue
-        ranked.append((_score(base, e), f"{label} gives {e.text()} (now {base.text()})"))
+        sc = _score(base, e)
+        if sc == 0 or (math.isnan(sc) or (math.isinf(sc) and sc < 0 and not e.margin > 0)):
+            continue  # no estimated effect (or nothing measurable): not worth a line
+        ranked.append((sc, f"{label} gives {e.text()} (now {base.text()})"))
     ranked.sort(key=lambda x: -x[0] if not math.isnan(x[0]) else math.inf)
     out = [f"estimate: {t}" for _, t in ranked]
     if base is None and r.check("hurwitz").verdict is Truth.FALSE:

@@ -34,12 +34,12 @@ ZOOM_INS_SHOWN: Final = 3
 
 
 def binary64_spacing(M: Fraction) -> float:
-    """The spacing of binary64 numbers just below ``M`` (the ulp at the quantizer's range)."""
+    """The spacing of binary64 numbers at the quantizer's range M (``math.ulp(M)``): a step
+    below it cannot be told apart from float rounding near the top of the range."""
     m = safe_float(M)
     if not math.isfinite(m) or m <= 0:
         return math.inf if m > 0 else 0.0
-    _, e = math.frexp(m)
-    return math.ldexp(1.0, e - 53)
+    return math.ulp(m)
 
 
 def stated_horizon_of(plant: Plant) -> float | None:

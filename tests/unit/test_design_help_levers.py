@@ -1,0 +1,124 @@
+"""Advice: every lever with its estimated effect, the sign-flip hint, never advising "auto" for
+a value already "auto", and plain statements where floats overflow."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from certify.api.check import with_advice
+from certify.check import run_check
+from certify.design_help.gains import estimate_lqr_gain, estimate_place_gain, sign_flip_gain
+from certify.design_help.levers import lever_advice
+from certify.design_help.tau import round_down
+from certify.spec.reader import read_plant
+
+ROOT = Path(__file__).resolve().parents[2]
+MOTOR = ROOT / "examples" / "dc_motor_lqr.json"
+PAPER = ROOT / "examples" / "paper_theorem1_holds.json"
+
+
+def _doc(path: Path) -> dict:
+    return json.loads(path.read_text())
+
+
+def test_sign_flip_hint_exact_text() -> None:
+    doc = _doc(PAPER)
+    doc["K"] = [0, 3]  # scipy's convention u = -K X: A - BK is Hurwitz, A + BK is not
+    r = run_check(read_plant(doc))
+    assert r.check("hurwitz").verdict.value == "false"
+    hint = ("did you mean K = [0, -3]? (certify uses u = K X, the paper's A + BK")
+    assert any(s.startswith(hint) for s in r.suggestions)
+    assert not any("M_sigma" in s for s in r.suggestions)  # Hurwitz first
+
+
+def test_no_sign_flip_hint_when_neither_sign_works() -> None:
+    A = np.array([[1.0, 0.0], [0.0, 1.0]])
+    B = np.array([0.0, 1.0])
+    assert sign_flip_gain(A, B, np.array([0.0, 1.0])) is None  # mode 1 is uncontrollable
+
+
+def test_lqr_and_pole_placement_gains_are_hurwitz_in_certify_convention() -> None:
+    A = np.array([[0.0, 1.0, 0.0], [0.0, -10.0, 1.0], [0.0, -0.02, -2.0]])
+    B = np.array([0.0, 0.0, 2.0])
+    K = estimate_lqr_gain(A, B, 1.0)
+    assert K is not None and np.allclose(K, [-1, -0.1069, -0.4515], rtol=1e-3)
+    P = estimate_place_gain(A, B, K)
+    assert P is not None
+    ev = np.linalg.eigvals(A + np.outer(B, P))
+    alpha = -np.max(np.linalg.eigvals(A + np.outer(B, K)).real)
+    # the slow pole moved to 2 alpha (Ackermann in floats: 1e-6 relative is ample)
+    assert -np.max(ev.real) == pytest.approx(2 * alpha, rel=1e-3)
+
+
+def test_motor_advice_names_every_lever_with_its_effect() -> None:
+    r = run_check(read_plant(str(MOTOR)))
+    lines = lever_advice(r)
+    joined = "\n".join(lines)
+    for lever in ("quantizer step:", "range M:", "delay D:", "K: the LQR gain K = [",
+                  "K: the pole-placement gain K = [", "tau (auto) = 0.2533"):
+        assert lever in joined, lever
+    assert all(s.startswith("estimate: ") for s in lines)
+    assert all(re.search(r"rate -[0-9.e+-]+/s", s) for s in lines if "tau" not in s)
+    # ranked: the first lever improves the rate the most
+    rates = [float(m.group(1)) for s in lines if (m := re.search(r"gives rate -([0-9.e+-]+)/s", s))]
+    assert rates == sorted(rates, reverse=True)
+    # tau is auto: it is reported, never advised
+    assert not any('set "tau"' in s for s in lines)
+
+
+def test_user_tau_is_advised_with_its_effect_on_gamma() -> None:
+    doc = _doc(MOTOR)
+    doc["design"]["tau"] = 1
+    r = with_advice(run_check(read_plant(doc)))
+    line = next(s for s in r.suggestions if 'set "tau": "auto"' in s)
+    assert "tau = 0.2533, now 1" in line and "gamma x 1e-" in line
+
+
+def test_never_advise_auto_for_a_value_already_auto() -> None:
+    doc = _doc(PAPER)
+    doc["quantizer"]["Delta"] = "0.02"  # fails delta_over_M for every choice
+    doc["design"] = {"mu0": 1, "tau": 1}  # everything else auto
+    r = with_advice(run_check(read_plant(doc)))
+    assert r.verdict.value == "not-certified"
+    text = "\n".join(r.suggestions)
+    for name in ("lambda", "sigma", "M_sigma", "epsilon", "nu"):
+        assert f'"{name}": "auto"' not in text
+        assert f"set {name}" not in text
+
+
+def test_user_lambda_gets_the_lambda_small_gain_needs() -> None:
+    doc = _doc(PAPER)
+    doc["design"]["lambda"] = 2
+    r = run_check(read_plant(doc))
+    line = next(s for s in r.suggestions if s.startswith("small_gain needs lambda > "))
+    need = float(line.split("> ")[1].split(" ")[0])
+    # e^D (M_sigma |B| / sigma + 1) - 1 with D = 1, M_sigma = 3/2, |B| = 1, sigma = 1
+    assert need == pytest.approx(np.e * 2.5 - 1, rel=1e-5)
+    assert line.endswith("now 2")
+
+
+@pytest.mark.parametrize("where,value", [(("D",), "710"), (("design", "sigma"), "1e-399"),
+                                         (("design", "M_sigma"), "1e399")])
+def test_advice_degrades_to_a_plain_statement(where: tuple[str, ...], value: str) -> None:
+    doc = _doc(PAPER)
+    if len(where) == 1:
+        doc[where[0]] = value
+    else:
+        doc[where[0]][where[1]] = value
+    r = with_advice(run_check(read_plant(doc)))  # no OverflowError / ZeroDivisionError
+    assert r.verdict.value == "not-certified"
+    line = next(s for s in r.suggestions if s.startswith("small_gain needs lambda > "))
+    assert "e+3" in line  # a magnitude beyond binary64, written out
+
+
+def test_round_down_never_rounds_up() -> None:
+    from fractions import Fraction
+
+    for x in (0.2533789, 1.0, 9.99999, 1234.5678, 3e-7):
+        q = round_down(x)
+        assert q <= Fraction(x) and len(str(q.numerator).rstrip("0")) <= 4
