@@ -6,6 +6,9 @@ switched predictor feedback*.  The Python API (docs/api.md): :class:`Plant`, :fu
 :func:`simulate`; :func:`read_plant` and :func:`run_check` are the lower-level steps.
 """
 
+import sys
+import types
+from collections.abc import Callable
 from typing import Any
 
 from certify.api.plant import Plant
@@ -33,14 +36,6 @@ __all__ = [
 
 def __getattr__(name: str) -> Any:
     """Lazy public names: ``import certify`` stays light (no scipy) until they are used."""
-    if name == "check":
-        from certify.api.check import check
-
-        return check
-    if name == "simulate":
-        from certify.api.simulate import simulate
-
-        return simulate
     if name == "run_check":
         from certify.check import run_check
 
@@ -50,3 +45,36 @@ def __getattr__(name: str) -> Any:
 
         return getattr(result, name)
     raise AttributeError(f"module 'certify' has no attribute {name!r}")
+
+
+class _Package(types.ModuleType):
+    """``certify.check`` and ``certify.simulate`` are the API functions (docs/api.md), although
+    the package also has submodules of those names (``certify/check.py``, ``certify/simulate/``).
+
+    The functions win on attribute access (a property on the module's class is looked up before
+    the module's ``__dict__``); importing a submodule stores it aside instead of replacing the
+    function.  The submodules stay importable by name (``from certify.check import run_check``).
+    """
+
+    @property
+    def check(self) -> Callable[..., Any]:
+        from certify.api.check import check
+
+        return check
+
+    @check.setter
+    def check(self, submodule: object) -> None:
+        self.__dict__["_submodule_check"] = submodule
+
+    @property
+    def simulate(self) -> Callable[..., Any]:
+        from certify.api.simulate import simulate
+
+        return simulate
+
+    @simulate.setter
+    def simulate(self, submodule: object) -> None:
+        self.__dict__["_submodule_simulate"] = submodule
+
+
+sys.modules[__name__].__class__ = _Package

@@ -38,7 +38,7 @@ def _number(v: Any) -> str | None:
                                              ("Infinity" if v > 0 else "-Infinity"))
     if isinstance(v, float):
         if math.isfinite(v):
-            return repr(v)
+            return repr(float(v))  # numpy 2 float64 subclasses float, with its own repr
         return "NaN" if math.isnan(v) else ("Infinity" if v > 0 else "-Infinity")
     try:
         import numpy as np

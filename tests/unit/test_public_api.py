@@ -1,4 +1,6 @@
-"""The public API of certify is pinned (STYLE.md habit 10)."""
+"""The public API of certify is pinned, and each public name is what it claims to be."""
+
+import inspect
 
 import certify
 
@@ -6,10 +8,20 @@ import certify
 def test_public_names_are_pinned() -> None:
     assert certify.__all__ == [
         "CertifyError", "CheckResult", "OutputError", "Plant", "SpecError", "Truth", "Verdict",
-        "__version__", "read_plant", "run_check",
+        "__version__", "check", "read_plant", "run_check", "simulate",
     ]
-    for name in certify.__all__:
-        assert getattr(certify, name) is not None, name
+    assert issubclass(certify.SpecError, certify.CertifyError)
+    assert issubclass(certify.SpecError, ValueError)
+    assert inspect.isclass(certify.Plant) and hasattr(certify.Plant, "from_statespace")
+
+
+def test_check_and_simulate_are_the_functions_despite_submodules() -> None:
+    import certify.check as _submodule  # noqa: F401 - importing must not replace the function
+    from certify.check import run_check
+
+    assert inspect.isfunction(certify.check) and certify.check.__module__ == "certify.api.check"
+    assert inspect.isfunction(certify.simulate)
+    assert certify.run_check is run_check
 
 
 def test_run_check_is_reachable_from_the_root() -> None:
