@@ -106,8 +106,6 @@ def run(args: argparse.Namespace) -> int:
             sim = run_simulation(plant, opts)
     except (CertifyError, ValueError) as exc:
         return _fail(str(exc))
-    for m in sim.messages:
-        sys.stderr.write(f"certify simulate: {m}\n")
     d = sim.summary
     if args.out is not None:
         from certify.io.output import OutputDir
@@ -122,4 +120,6 @@ def run(args: argparse.Namespace) -> int:
                                                            else "")
                 out.write_bytes("figure.png", figure_png(sim.trajectories, title, 0, line))
     sys.stdout.write(summary_json(d) if args.format == "json" else _text(d))
+    for m in sim.messages:  # after the outputs: diagnostics on stderr
+        sys.stderr.write(f"certify simulate: {m}\n")
     return 0

@@ -26,9 +26,9 @@ from certify.design_help.gains import (
     sign_flip_gain,
 )
 from certify.design_help.numbers import const_mid, fmt_g, log10_q, safe_float, sci
-from certify.render.text import fmt_q
 from certify.design_help.tau import estimate_auto_tau
 from certify.numeric.truth import Truth
+from certify.render.text import fmt_q
 from certify.result import CheckResult
 from certify.spec.plant import QuantType
 from certify.tuning.search import SearchResult

@@ -266,10 +266,10 @@ class _Reader:
                                 "the horizon")
         dt = self.positive(s["dt"], _ptr(p, "dt"), "dt") if "dt" in s else D / 100
         if horizon / dt > MAX_SIMULATION_STEPS:
-            # the field at fault: the horizon when it is stated and longer than the default
-            # (20), else the step dt
-            key = ("horizon" if "horizon" in s and (horizon > 20 or "dt" not in s)
-                   else "dt" if "dt" in s else "horizon")
+            # the field at fault: dt when it alone (with the default horizon 20) breaks the
+            # limit, else the horizon
+            key = ("dt" if "dt" in s and 20 / dt > MAX_SIMULATION_STEPS
+                   else "horizon" if "horizon" in s else "dt")
             raise self.fail(_ptr(p, key), s.get(key, NumberText(str(horizon))),
                             f"at most {MAX_SIMULATION_STEPS} time steps (horizon / dt = "
                             f"{horizon // dt}{'' if 'dt' in s else ', dt = D/100'})")

@@ -111,7 +111,7 @@ def test_u0_kinds(u0: Any, kind: type) -> None:
     (lambda d: d["initial"].__setitem__("u0", "log(x)"), "/initial/u0", "bounded"),
     (lambda d: d.__setitem__("a/b~c", 1), "/a~1b~0c", "a known key"),
     (lambda d: d.__setitem__("simulation", None), "/simulation", "an object"),
-    (lambda d: d["design"].__setitem__("sigma", "Auto"), "/design/sigma", "a decimal"),
+    (lambda d: d["design"].__setitem__("sigma", "Auto"), "/design/sigma", "did you mean \"auto\""),
     (lambda d: d["quantizer"].__setitem__("M_hat", 3), "/quantizer/M_hat", "M_hat must be < M"),
 ])
 def test_pointers(mutate: Callable[[dict[str, Any]], None], pointer: str,
@@ -203,3 +203,43 @@ def test_odd_path_is_escaped(tmp_path: Path) -> None:
     with pytest.raises(SpecError) as info:
         read_plant(str(tmp_path / "new\nline\x1b.json"))
     assert "\n" not in str(info.value) and "\x1b" not in str(info.value)
+
+
+@pytest.mark.parametrize("pointer,value,hint", [
+    ("/quantizer/mode", "State", "state"), ("/quantizer/type", "unifrom", "uniform"),
+    ("/quantizer/floor", "PAPER", "paper"), ("/design/lambda", "AUTO", "auto"),
+    ("/design/tau", " auto", "auto"),
+])
+def test_did_you_mean_for_enum_values_in_any_case(pointer: str, value: str, hint: str) -> None:
+    from certify.spec.reader import read_plant
+
+    d = json.loads(Path("examples/paper_theorem1_holds.json").read_text())
+    section, key = pointer.strip("/").split("/")
+    d[section][key] = value
+    with pytest.raises(SpecError) as exc:
+        read_plant(d)
+    assert exc.value.pointer == pointer and f'did you mean "{hint}"?' in str(exc.value)
+
+
+def test_huge_horizon_is_blamed_on_the_horizon_tiny_dt_on_dt() -> None:
+    from certify.spec.reader import read_plant
+
+    d = json.loads(Path("examples/paper_theorem1_holds.json").read_text())
+    d["simulation"] = {"horizon": "1e9", "dt": "0.01"}
+    with pytest.raises(SpecError) as exc:
+        read_plant(d)
+    assert exc.value.pointer == "/simulation/horizon"
+    d["simulation"] = {"horizon": 60, "dt": "1e-9"}
+    with pytest.raises(SpecError) as exc:
+        read_plant(d)
+    assert exc.value.pointer == "/simulation/dt"
+
+
+def test_read_plant_from_a_dict_matches_the_file() -> None:
+    from certify.spec.reader import read_plant
+
+    f = read_plant("examples/paper_theorem1_holds.json")
+    d = read_plant(json.loads(Path("examples/paper_theorem1_holds.json").read_text()))
+    assert (d.A, d.B, d.K, d.D, d.quantizer, d.design, d.initial) == (
+        f.A, f.B, f.K, f.D, f.quantizer, f.design, f.initial)
+    assert d.source == "<dict>"
