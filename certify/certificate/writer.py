@@ -225,8 +225,18 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
         "libraries": _versions(),
         "hints": hints,
         "notes": list(result.notes),
+        "practical": [{"id": n.id, "message": n.message,
+                       "numbers": {k: _finite(v) for k, v in sorted(n.numbers.items())}}
+                      for n in result.practical],
         "suggestions": list(result.suggestions),
     }
+
+
+def _finite(v: float) -> float | str:
+    """A practicality number for JSON (informational): 12 digits, or "inf" / "-inf"."""
+    if v != v or v in (float("inf"), float("-inf")):
+        return "nan" if v != v else ("inf" if v > 0 else "-inf")
+    return float(f"{v:.12g}")
 
 
 def to_json(result: CheckResult) -> str:

@@ -41,6 +41,9 @@ def render_markdown(r: CheckResult) -> str:
                          f"{md_safe(e.paper_ref)} |")
     if r.notes:
         lines += ["", "## Notes", ""] + [f"- {md_safe(n)}" for n in r.notes]
+    if r.practical:
+        lines += ["", "## Practicality (float estimates; they never change the verdict)", ""]
+        lines += [f"- `{n.id}`: {md_safe(n.message)}" for n in r.practical]
     if r.suggestions:
         lines += ["", "## What would make it pass", ""] + [f"- {md_safe(s)}" for s in r.suggestions]
     return "\n".join(lines) + "\n"
