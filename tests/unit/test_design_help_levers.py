@@ -122,3 +122,23 @@ def test_round_down_never_rounds_up() -> None:
     for x in (0.2533789, 1.0, 9.99999, 1234.5678, 3e-7):
         q = round_down(x)
         assert q <= Fraction(x) and len(str(q.numerator).rstrip("0")) <= 4
+
+
+def test_exp_bound_advice_depends_on_what_is_user_set() -> None:
+    doc = _doc(PAPER)
+    doc["design"]["M_sigma"] = "1/2"  # below 1: refuted at t = 0
+    r = run_check(read_plant(doc))
+    assert any(s.startswith('set "M_sigma": "auto"') for s in r.suggestions)
+    doc["design"]["M_sigma"] = "auto"
+    r = run_check(read_plant(doc))
+    assert not any('"M_sigma": "auto"' in s for s in r.suggestions)
+
+
+def test_phi_advice_names_only_user_set_parameters() -> None:
+    doc = _doc(PAPER)
+    doc["design"].update({"epsilon": 50, "nu": "auto", "lambda": 2})
+    r = run_check(read_plant(doc))
+    assert r.check("phi_lt_1").verdict.value == "false"
+    line = next(s for s in r.suggestions if s.startswith("decrease"))
+    assert line == 'decrease epsilon, or increase lambda (or set lambda, epsilon to "auto")'
+    assert "nu" not in line  # nu is already auto

@@ -80,3 +80,15 @@ def test_cli_warns_when_the_horizon_ends_before_the_first_zoom_in(
     out = capsys.readouterr()
     assert "ends before the first zoom-in" in out.err
     assert json.loads(out.out)["notes"]
+
+
+@pytest.mark.slow
+def test_motor_example_converges_through_zoom_ins_without_a_horizon(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["simulate", str(ROOT / "examples" / "dc_motor_lqr.json"), "--format",
+                 "json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["horizon_source"] == "theorem" and d["tau"] == 0.2533
+    zoom_ins = [t for t in d["switch_times"] if t > 1.0]
+    assert len(zoom_ins) >= ZOOM_INS_SHOWN and d["converged"] is True
+    assert d["norm_final"] < 1e-3 * d["norm_max"]
