@@ -86,6 +86,9 @@ class CheckResult:
     notes: tuple[str, ...] = ()
     #: practicality notes (float estimates; they never change the verdict)
     practical: tuple[PracticalNote, ...] = ()
+    #: each lever's estimated effect (certify.design_help.levers; filled by the CLI's reports
+    #: and certify.check, not by run_check; not part of the certificate)
+    advice: tuple[str, ...] = ()
 
     def check(self, check_id: str) -> CheckItem:
         for c in self.checks:

@@ -21,15 +21,15 @@ def check(plant: Any, *, max_prec: int = 4096, advice: bool = True) -> CheckResu
     max_prec : int
         Precision cap in bits (64 ... 65536).
     advice : bool
-        Also estimate each lever's effect (quantizer step, M, K, D, tau); adds the lines to
-        ``suggestions`` (float estimates, marked so).
+        Also estimate each lever's effect (quantizer step, M, K, D, tau) into ``advice``
+        (float estimates, marked so; about a second).
 
     Returns
     -------
     CheckResult
         ``verdict`` (:class:`certify.Verdict`), ``checks``, ``constants`` (rigorous
         enclosures), ``params`` (exact, after the "auto" choices), ``practical`` (notes),
-        ``suggestions``.
+        ``suggestions`` (from the failed hypotheses), ``advice`` (each lever's effect).
 
     Raises
     ------
@@ -58,8 +58,7 @@ def check(plant: Any, *, max_prec: int = 4096, advice: bool = True) -> CheckResu
 
 
 def with_advice(result: CheckResult) -> CheckResult:
-    """``result`` with each lever's estimated effect appended to its suggestions."""
+    """``result`` with each lever's estimated effect in ``advice``."""
     from certify.advice import lever_advice
 
-    extra = tuple(s for s in lever_advice(result) if s not in result.suggestions)
-    return dataclasses.replace(result, suggestions=result.suggestions + extra)
+    return dataclasses.replace(result, advice=tuple(lever_advice(result)))

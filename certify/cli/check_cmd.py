@@ -37,7 +37,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="check N files in parallel (processes; default 1)")
     p.add_argument("--no-advice", action="store_true",
-                   help="skip the estimated effect of each lever (faster)")
+                   help="skip the estimated effect of each lever in the reports (faster; "
+                        "--format json never computes it)")
     p.set_defaults(run=run)
 
 
@@ -82,7 +83,7 @@ def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) ->
     except SpecError as exc:
         return _One(file, 2, error=f"certify: {exc}")
     result = run_check(plant, prec_cap=prec)
-    if advice:
+    if advice and (fmt != "json" or want_files):  # for the reports, not the certificate
         result = with_advice(result)
     cert = ""
     if fmt == "json" or want_files:

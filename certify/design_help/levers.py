@@ -2,13 +2,14 @@
 
 Two parts.  :func:`suggestions_for` (cheap, part of every check) reads the failed hypotheses:
 a sign-flipped K, an "auto" that could not help, the lambda small_gain needs.  It never advises
-setting a value that is already "auto".  :func:`lever_advice` (the CLI and :func:`certify.check`
-add it) re-runs the design search with one lever changed at a time -- the quantizer step, the
-range M, the gain K (LQR and pole placement computed here), the delay D, and tau -- and ranks
-the levers by their estimated effect: the factor on the failing Delta_P/M margin (threshold /
-(Delta_P/M)) when the design is not certified, else the factor on the decay rate; tau, which
-changes neither, by its factor on gamma, after them.  Anything out of float range degrades to a
-plain statement, never an exception.
+setting a value that is already "auto".  :func:`lever_advice` (``CheckResult.advice``, added
+by the CLI's reports and :func:`certify.check`; the certificate does not carry it) re-runs the
+design search with one lever changed at a time -- the quantizer step, the range M, the gain K
+(LQR and pole placement computed here), the delay D, and tau -- and ranks the levers by their
+estimated effect: the factor on the failing Delta_P/M margin (threshold / (Delta_P/M)) when
+the design is not certified, else the factor on the decay rate; tau, which changes neither, by
+its factor on gamma, after them.  Anything out of float range degrades to a plain statement,
+never an exception.
 """
 
 from __future__ import annotations
@@ -175,10 +176,10 @@ def _score(base: _Effect, new: _Effect) -> float:
     return math.log(new.rate / base.rate) if base.rate > 0 else math.inf
 
 
-def _gain_levers(r: CheckResult, w: WhatIf, ratio: float | None) -> list[tuple[str, WhatIf]]:
+def _gain_levers(r: CheckResult, w: WhatIf, ratio: float | None,
+                 base: _Effect | None) -> list[tuple[str, WhatIf]]:
     out: list[tuple[str, WhatIf]] = []
     best_lqr: tuple[float, np.ndarray, float] | None = None
-    base = _effect(r, w, ratio)
     for rr in (0.1, 1.0, 10.0):
         K = estimate_lqr_gain(w.A, w.B, rr)
         if K is not None and not np.array_equal(K, w.K):
@@ -252,7 +253,7 @@ def _lever_advice(r: CheckResult) -> list[str]:
         (f"range M: M x 10 = {fmt_g(w.M * 10)} (same step)", w.but(M=w.M * 10)),
         (f"delay D: D / 2 = {fmt_g(w.D / 2)} (if the delay can be shortened)", w.but(D=w.D / 2)),
     ]
-    cands += _gain_levers(r, w, ratio)
+    cands += _gain_levers(r, w, ratio, base)
     ranked: list[tuple[float, str]] = []
     for label, changed in cands:
         e = _effect(r, changed, ratio)
@@ -265,7 +266,7 @@ def _lever_advice(r: CheckResult) -> list[str]:
     ranked.sort(key=lambda x: -x[0] if not math.isnan(x[0]) else math.inf)
     out = [f"estimate: {t}" for _, t in ranked]
     if base is None and r.check("hurwitz").verdict is Truth.FALSE:
-        out = [f"estimate: {label}" for label, _ in _gain_levers(r, w, None)] + out
+        out = [f"estimate: {label}" for label, _ in _gain_levers(r, w, None, None)] + out
     tl = _tau_line(r)
     if tl is not None:
         out.append(f"estimate: {tl}")

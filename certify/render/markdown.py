@@ -46,4 +46,7 @@ def render_markdown(r: CheckResult) -> str:
         lines += [f"- `{n.id}`: {md_safe(n.message)}" for n in r.practical]
     if r.suggestions:
         lines += ["", "## What would make it pass", ""] + [f"- {md_safe(s)}" for s in r.suggestions]
+    if r.advice:
+        lines += ["", "## Advice on each lever (float estimates, ranked by effect)", ""]
+        lines += [f"- {md_safe(s)}" for s in r.advice]
     return "\n".join(lines) + "\n"

@@ -7,7 +7,7 @@ from fractions import Fraction
 from certify.numeric.balls import decimal_down, decimal_up
 from certify.numeric.truth import Truth
 from certify.render.escape import text_safe
-from certify.result import Basis, CheckResult, Enclosure, Verdict
+from certify.result import Basis, CheckResult, Enclosure
 
 __all__ = ["render_text", "fmt_interval", "fmt_q", "exact_decimal", "MARK"]
 
@@ -122,8 +122,9 @@ def render_text(r: CheckResult) -> str:
         lines += ["", "Practicality (float estimates; they never change the verdict):"]
         lines += [f"  - [{n.id}] {n.message}" for n in r.practical]
     if r.suggestions:
-        title = ("What would make it pass:" if r.verdict is not Verdict.CERTIFIED
-                 else "Advice (each lever's estimated effect):")
-        lines += ["", title]
+        lines += ["", "What would make it pass:"]
         lines += [f"  - {s}" for s in r.suggestions]
+    if r.advice:
+        lines += ["", "Advice on each lever (float estimates, ranked by effect):"]
+        lines += [f"  - {s}" for s in r.advice]
     return "\n".join(x for x in lines) + "\n"

@@ -26,6 +26,13 @@ def _doc(path: Path) -> dict:
     return json.loads(path.read_text())
 
 
+def test_advice_is_not_in_the_certificate() -> None:
+    from certify.certificate.writer import to_json
+
+    r = with_advice(run_check(read_plant(str(MOTOR))))
+    assert r.advice and "estimate:" not in to_json(r)
+
+
 def test_sign_flip_hint_exact_text() -> None:
     doc = _doc(PAPER)
     doc["K"] = [0, 3]  # scipy's convention u = -K X: A - BK is Hurwitz, A + BK is not
@@ -75,7 +82,7 @@ def test_user_tau_is_advised_with_its_effect_on_gamma() -> None:
     doc = _doc(MOTOR)
     doc["design"]["tau"] = 1
     r = with_advice(run_check(read_plant(doc)))
-    line = next(s for s in r.suggestions if 'set "tau": "auto"' in s)
+    line = next(s for s in r.advice if 'set "tau": "auto"' in s)
     assert "tau = 0.2533, now 1" in line and "gamma x 1e-" in line
 
 
@@ -85,7 +92,8 @@ def test_never_advise_auto_for_a_value_already_auto() -> None:
     doc["design"] = {"mu0": 1, "tau": 1}  # everything else auto
     r = with_advice(run_check(read_plant(doc)))
     assert r.verdict.value == "not-certified"
-    text = "\n".join(r.suggestions)
+    text = "\n".join(r.suggestions + r.advice)
+    assert r.advice  # the levers were estimated
     for name in ("lambda", "sigma", "M_sigma", "epsilon", "nu"):
         assert f'"{name}": "auto"' not in text
         assert f"set {name}" not in text
