@@ -296,6 +296,22 @@ def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
                     qpar=qpar, zpar=zpar, constants=cs[0], mu_fixed=mu, want_w=want_w)
 
 
+def _check_arguments(fps: Sequence[FloatPlant], law: object,
+                     constants: Sequence[SwitchingConstants | None] | None,
+                     mu0: Sequence[float], tau: Sequence[float],
+                     event_rhs: Sequence[float]) -> None:
+    """Refuse wrong arguments here, with their names, rather than deep in the kernel."""
+    if not isinstance(law, Law):
+        raise TypeError(f"simulate: law must be a certify.laws.registry.Law (a LawInfo's "
+                        f".law), not {type(law).__name__}")
+    if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
+        given = {"constants": constants or (), "mu0": mu0, "tau": tau, "event_rhs": event_rhs}
+        for name, seq in given.items():
+            if len(seq) < len(fps):
+                raise ValueError(f"simulate: the switched law needs {name} for each of the "
+                                 f"{len(fps)} plant(s), got {len(seq)}")
+
+
 def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
              X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
              constants: Sequence[SwitchingConstants | None] | None = None,
@@ -312,6 +328,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     maxima and the event use every grid time.  ``progress``: a tqdm bar on stderr over chunks
     of trajectories (a single trajectory is one compiled call of a few ms).
     """
+    _check_arguments(fps, law, constants, mu0, tau, event_rhs)
     return prepare(fps, law, N=N, horizon=horizon, constants=constants, mu0=mu0, tau=tau,
                    event_rhs=event_rhs, mu=mu, scheme=scheme, dt=dt, samples=samples,
                    want_w=want_w).run(X0, u0_nodes, plant_of, progress)

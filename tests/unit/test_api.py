@@ -119,3 +119,21 @@ def test_simulate_api_validates_and_runs() -> None:
         certify.simulate(str(PAPER), horizon="10")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="needs mu"):
         certify.simulate(str(PAPER), law="fixed")
+
+
+def test_low_level_simulate_refuses_a_lawinfo_and_missing_event_rhs() -> None:
+    from certify.laws.registry import LAWS, Law
+    from certify.simulate.constants import from_theorem
+    from certify.simulate.discretize import float_plant
+    from certify.simulate.run import simulate
+
+    plant = certify.read_plant(str(PAPER))
+    fp = float_plant(plant)
+    X0 = np.array([[1.0, 0.0]])
+    u0 = np.zeros((1, 11))
+    with pytest.raises(TypeError, match="law must be a certify.laws.registry.Law"):
+        simulate([fp], LAWS[0], N=10, horizon=0.1, X0=X0, u0_nodes=u0)  # type: ignore[arg-type]
+    c = from_theorem(plant)
+    with pytest.raises(ValueError, match="needs event_rhs"):
+        simulate([fp], Law.SWITCHED_STATE, N=10, horizon=0.1, X0=X0, u0_nodes=u0,
+                 constants=[c], mu0=[1.0], tau=[1.0])
