@@ -69,7 +69,7 @@ def test_examples_contain_reference(path: str) -> None:
         return default if v == "auto" else v
     design = ExactDesign(pick(d.lam, Fraction(12)), pick(d.sigma, Fraction(1, 2)),
                          pick(d.M_sigma, Fraction(3, 2)), pick(d.epsilon, Fraction(1, 10)),
-                         pick(d.nu, Fraction(1, 10)), d.mu0, d.tau)
+                         pick(d.nu, Fraction(1, 10)), d.mu0, pick(d.tau, Fraction(1)))
     assert _check(plant, design) >= 20
 
 
