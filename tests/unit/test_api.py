@@ -37,7 +37,8 @@ def test_numbers_stay_exact_from_python_values() -> None:
     p = certify.Plant(A=[[-1, "1/3"], [0, 1]], B=[0, 1], K=[0, -3], D=0.1,
                       quantizer=QUANT, initial={"X0": [np.float64(0.5), 0], "u0": 0})
     assert p.spec.A[0][1] == Fraction(1, 3)
-    assert p.spec.D == Fraction(1, 10)  # the float 0.1 by its decimal text, as in a file
+    tenth = Fraction(1, 10)
+    assert p.spec.D == tenth  # the float 0.1 by its decimal text, as in a file
     assert p.spec.initial.X0[0] == Fraction(1, 2)
 
 
