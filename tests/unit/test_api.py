@@ -38,7 +38,7 @@ def test_numbers_stay_exact_from_python_values() -> None:
                       quantizer=QUANT, initial={"X0": [np.float64(0.5), 0], "u0": 0})
     assert p.spec.A[0][1] == Fraction(1, 3)
     tenth = Fraction(1, 10)
-    assert p.spec.D == tenth  # the float 0.1 by its decimal text, as in a file
+    assert tenth == p.spec.D  # the float 0.1 by its decimal text, as in a file
     assert p.spec.initial.X0[0] == Fraction(1, 2)
 
 
