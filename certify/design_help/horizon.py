@@ -46,7 +46,7 @@ def choose_horizon(given: float | None, stated: float | None, t0_bound: float | 
                 msgs = (f"the horizon {fmt_g(h)} s ends before the first zoom-in "
                         f"(t0 + T <= {fmt_g(first)} s): it cannot show the theorem's "
                         f"convergence; omit the horizon to simulate to t0_bound + "
-                        f"{ZOOM_INS_SHOWN} T",)
+                        f"{ZOOM_INS_SHOWN + 0.5:g} T",)
             return HorizonChoice(h, src, msgs)
     if first is None or t0_bound is None or T is None:
         return HorizonChoice(FALLBACK_HORIZON, "default", (

@@ -100,7 +100,7 @@ def _zoom_in_note(r: CheckResult) -> PracticalNote | None:
     T, t0, nA = const_mid(r, "T"), const_mid(r, "t0_bound"), const_mid(r, "norm_A")
     if T is None or t0 is None or nA is None or not nA > 0:
         return None
-    first, shown = t0 + T, t0 + ZOOM_INS_SHOWN * T
+    first, shown = t0 + T, t0 + (ZOOM_INS_SHOWN + 0.5) * T  # what `simulate` shows
     nums = {"T": T, "t0_bound": t0, "first_zoom_in": first, "time_scale": 1.0 / nA}
     h = stated_horizon(r)
     slow = SLOW_FACTOR / nA < T
@@ -115,7 +115,7 @@ def _zoom_in_note(r: CheckResult) -> PracticalNote | None:
         parts.append(f"and the first zoom-in (t0 + T <= {fmt_g(first)} s) comes after the "
                      f"simulation horizon {fmt_g(h)} s, so a simulation that long shows no "
                      "convergence")
-    msg = " ".join(parts) + (f"; change: simulate to about t0_bound + {ZOOM_INS_SHOWN} T = "
+    msg = " ".join(parts) + (f"; change: simulate to about t0_bound + {ZOOM_INS_SHOWN + 0.5:g} T = "
                              f"{fmt_g(shown)} s (`certify simulate` without a horizon does), "
                              "and raise the threshold margin (advice) to shorten T")
     return PracticalNote("slow_zoom_in", msg, nums)
