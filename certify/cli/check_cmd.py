@@ -104,10 +104,6 @@ def _write(one: _One, directory: str) -> None:
         out.write_text("report.md", one.md)
         out.write_text("report.txt", one.text)
         out.publish_last("certificate.json", one.cert)
-    claims = {c["id"]: c["verdict"] for c in json.loads(one.cert)["checks"]}
-    if one.verdict == "certified" and claims.get("exp_bound") == "unknown":
-        sys.stderr.write("certify check: certificate.json records exp_bound as unknown: its "
-                         "proof does not fit the certificate's evidence (see its detail)\n")
 
 
 def _table(ones: list[_One]) -> str:
