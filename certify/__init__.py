@@ -9,12 +9,16 @@ switched predictor feedback*.  The Python API (docs/api.md): :class:`Plant`, :fu
 import sys
 import types
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from certify.api.plant import Plant
 from certify.errors import CertifyError, OutputError, SpecError
 from certify.numeric.truth import Truth
-from certify.spec.reader import read_plant
+
+if TYPE_CHECKING:
+    from certify.api.plant import Plant
+    from certify.check import run_check
+    from certify.result import CheckResult, Verdict
+    from certify.spec.reader import read_plant
 
 __version__ = "0.1.0"
 
@@ -35,7 +39,16 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    """Lazy public names: ``import certify`` stays light (no scipy) until they are used."""
+    """Lazy public names: ``import certify`` (and so ``certify --help``) loads neither numpy nor
+    flint until one of them is used."""
+    if name == "Plant":
+        from certify.api.plant import Plant
+
+        return Plant
+    if name == "read_plant":
+        from certify.spec.reader import read_plant
+
+        return read_plant
     if name == "run_check":
         from certify.check import run_check
 

@@ -16,13 +16,16 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
-from certify.check import DEFAULT_PREC_CAP
 from certify.spec.limits import validate_precision_bits
 
-__all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY"]
+__all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY", "DEFAULT_PREC_CAP"]
 
 #: exit codes from best to worst (the exit code of a multi-file check is the worst)
 SEVERITY = (0, 3, 1, 2, 4)
+
+#: certify.check.DEFAULT_PREC_CAP, repeated so that ``certify --help`` imports no numerics
+#: (tests/cli/test_startup.py pins the two equal)
+DEFAULT_PREC_CAP = 4096
 
 
 def add_parser(sub: Any) -> None:
@@ -136,6 +139,7 @@ def _run_all(args: argparse.Namespace, want_files: bool) -> list[_One]:
 
 
 def run(args: argparse.Namespace) -> int:
+
     validate_precision_bits(args.max_prec)
     if args.jobs < 1:
         sys.stderr.write(f"certify check: --jobs = {args.jobs}: needs at least 1\n")

@@ -10,19 +10,19 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.errors import CertifyError
-from certify.simulate.constants import SwitchingConstants, from_overrides, from_theorem
-from certify.simulate.discretize import float_plant
-from certify.simulate.output import figure_png, npz_bytes, summary_json
-from certify.simulate.run import Scheme
-from certify.spec.plant import Plant
-from certify.spec.reader import read_plant
+
+if TYPE_CHECKING:  # the simulator (numba) is imported by run(), not by ``certify --help``
+    from certify.simulate.constants import SwitchingConstants
+    from certify.spec.plant import Plant
 
 __all__ = ["add_parser", "run", "resolve_constants"]
 
 _LAWS = ("switched", "fixed", "nominal", "unquantized")
+#: the values of certify.simulate.run.Scheme (pinned by tests/cli/test_simulate_cmd.py)
+_SCHEMES = ("characteristics", "characteristics4", "lax-friedrichs")
 
 
 def add_parser(sub: Any) -> None:
@@ -37,8 +37,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--as-printed", action="store_true",
                    help="switching constants from simulation.overrides, not the theorem")
     p.add_argument("--tau", type=float, default=None, help="override design.tau")
-    p.add_argument("--scheme", choices=[s.value for s in Scheme],
-                   default=Scheme.CHARACTERISTICS.value,
+    p.add_argument("--scheme", choices=_SCHEMES, default=_SCHEMES[0],
                    help="characteristics (2nd order, default), characteristics4 (4th order, "
                         "--law unquantized only), lax-friedrichs (the paper's, 1st order)")
     p.add_argument("--N", type=int, default=None, help="space cells on [0, D]")
@@ -58,6 +57,10 @@ def _fail(msg: str) -> int:
 
 def resolve_constants(plant: Plant, as_printed: bool) -> SwitchingConstants:
     """Overrides when asked, else the theorem's constants (raises ConstantsUnavailableError)."""
+    from certify.simulate.constants import from_overrides, from_theorem
+    from certify.simulate.discretize import float_plant
+
+
     if as_printed:
         return from_overrides(plant, float_plant(plant))
     return from_theorem(plant)
@@ -83,6 +86,8 @@ def _text(d: dict[str, Any]) -> str:
 def run(args: argparse.Namespace) -> int:
     from certify.api.simulate import SimOptions, run_simulation
     from certify.cli.feedback import status
+    from certify.simulate.output import figure_png, npz_bytes, summary_json
+    from certify.spec.reader import read_plant
 
     if args.N is not None and args.N < 2:
         return _fail(f"--N = {args.N}: needs at least 2 cells")

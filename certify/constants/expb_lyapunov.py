@@ -8,12 +8,12 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-import scipy.linalg
 from flint import arb, arb_mat, fmpq, fmpq_mat, fmpq_poly
 
 from certify.constants.expb_numbers import dyadic, float_matrix, frac, identity, mat_str, short_up
 from certify.constants.expb_spectrum import nullspace, pivot_columns, poly_at
 from certify.numeric.balls import ball
+from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.psd import prove_pd, psd_exact
 
@@ -45,7 +45,7 @@ def prove_tail(F: fmpq_mat, Pi: fmpq_mat, infl: Fraction) -> Tail | None:
     try:
         with warnings.catch_warnings():  # a float guess only: the ball Cholesky below decides
             warnings.simplefilter("ignore", RuntimeWarning)
-            Pf = scipy.linalg.solve_continuous_lyapunov(Fhf.T, -np.eye(n))
+            Pf = estimate_lyapunov(Fhf.T, -np.eye(n))
     except (np.linalg.LinAlgError, ValueError):
         return None
     Pf = (Pf + Pf.T) / 2
@@ -129,7 +129,7 @@ def oscillatory_bound(F: fmpq_mat) -> tuple[Fraction, dict[str, object]] | None:
         Pcc[i, j] = Pcc[j, i] = val
     blocks = [Pcc]
     if n > c:
-        Pf = scipy.linalg.solve_continuous_lyapunov(float_matrix(Ass).T, -np.eye(n - c))
+        Pf = estimate_lyapunov(float_matrix(Ass).T, -np.eye(n - c))
         Pss = fmpq_mat(n - c, n - c, [fmpq(*dyadic(float(v), 40).as_integer_ratio())
                                       for v in ((Pf + Pf.T) / 2).ravel()])
         if not prove_pd(arb_mat(-(Ass.transpose() * Pss + Pss * Ass))):
