@@ -39,9 +39,10 @@ def add_parser(sub: Any) -> None:
                    help=f"precision cap in bits (default {DEFAULT_PREC_CAP})")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="check N files in parallel (processes; default 1)")
-    p.add_argument("--no-advice", action="store_true",
-                   help="skip the estimated effect of each lever in the reports (faster; "
-                        "--format json never computes it)")
+    p.add_argument("--advice", action="store_true",
+                   help="also estimate each lever's effect (step, M, K, D, tau) in the reports "
+                        "(loads scipy; about a second)")
+    p.add_argument("--no-advice", action="store_true", help=argparse.SUPPRESS)
     p.set_defaults(run=run)
 
 
@@ -122,7 +123,7 @@ def _table(ones: list[_One]) -> str:
 def _run_all(args: argparse.Namespace, want_files: bool) -> list[_One]:
     from certify.cli.feedback import bar, status
 
-    todo = [(f, args.format, args.max_prec, want_files, not args.no_advice)
+    todo = [(f, args.format, args.max_prec, want_files, args.advice and not args.no_advice)
             for f in args.files]
     if args.jobs > 1 and len(todo) > 1:
         from concurrent.futures import ProcessPoolExecutor
