@@ -27,6 +27,9 @@ from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose
 from certify.constants.exact_values import exact_values
 from certify.constants.exp_bound_proof import decide_exp_bound
 from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
+from certify.design_help.notes import practical_notes
+from certify.design_help.numbers import safe_float
+from certify.design_help.tau import choose_auto_tau
 from certify.evidence import CheckEvidence, ExpBoundEvidence, NormEvidence, U0SupEvidence
 from certify.hypotheses.conditions import BallDecisions, decide_ball_conditions
 from certify.hypotheses.structural import decide_hurwitz, decide_stabilizable
@@ -106,7 +109,8 @@ def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
     return {
         "norm_A": float(np.linalg.norm(A, 2)), "norm_B": float(np.linalg.norm(B)),
         "norm_K": float(np.linalg.norm(K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
-        "D": float(plant.D), "mu0": float(plant.design.mu0), "tau": float(plant.design.tau),
+        "D": float(plant.D), "mu0": float(plant.design.mu0),
+        "tau": 1.0 if plant.design.tau == AUTO else float(plant.design.tau),
         "M": float(pair.M), "Delta_P": delta_p, "norm_initial": n0,
     }
 
@@ -128,7 +132,28 @@ class _Resolved:
 
 def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
                     notes: list[str]) -> _Resolved:
+    r = _resolve_search(plant, pair, hurwitz, notes)
+    if plant.design.tau != AUTO:
+        return r
+    r.sources["tau"] = "auto"
+    d = r.design
+    try:
+        tau = choose_auto_tau(plant.theorem, _float_inputs(plant, pair), {
+            k: safe_float(v) for k, v in (("lam", d.lam), ("sigma", d.sigma),
+                                          ("M_sigma", d.M_sigma), ("epsilon", d.epsilon),
+                                          ("nu", d.nu))})
+        notes.append(f"tau = auto: {tau} (the largest tau whose zoom-out term of gamma does "
+                     "not exceed its M1 term; estimate, then enclosed like every constant)")
+    except (ArithmeticError, ValueError):  # the estimate left float range: a plain choice
+        tau = Fraction(1)
+        notes.append("tau = auto: 1 (the rule's estimate left float range)")
+    return dataclasses.replace(r, design=dataclasses.replace(d, tau=tau))
+
+
+def _resolve_search(plant: Plant, pair: PairConstants, hurwitz: Truth,
+                    notes: list[str]) -> _Resolved:
     d = plant.design
+    tau0 = Fraction(1) if d.tau == AUTO else d.tau
     Acl = closed_loop(plant.A, plant.B, plant.K)
     sources = {"mu0": "user", "tau": "user"}
     free = [k for k, v in (("lambda", d.lam), ("sigma", d.sigma), ("epsilon", d.epsilon),
@@ -139,7 +164,7 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
         assert not isinstance(d.lam, str) and not isinstance(d.sigma, str)  # all Fractions here
         assert not isinstance(d.epsilon, str) and not isinstance(d.nu, str)
         assert not isinstance(d.M_sigma, str)
-        return _Resolved(ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau),
+        return _Resolved(ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, tau0),
                          sources, None, None)
     decay = _decay_rate_estimate(Acl) if hurwitz is Truth.TRUE else 1.0
     space = SearchSpace(
@@ -171,7 +196,7 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
             M_sigma, sup = auto
     else:
         M_sigma = d.M_sigma
-    return _Resolved(ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, d.tau),
+    return _Resolved(ExactDesign(res.lam, sigma, M_sigma, res.epsilon, res.nu, d.mu0, tau0),
                      sources, res, sup)
 
 
@@ -377,4 +402,5 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
         precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
         libraries=_versions(),
     )
-    return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)))
+    return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)),
+                               practical=practical_notes(result))

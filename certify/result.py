@@ -13,6 +13,7 @@ import enum
 from dataclasses import dataclass
 from fractions import Fraction
 
+from certify.design_help.note import PracticalNote
 from certify.evidence import CheckEvidence
 from certify.numeric.truth import Truth
 from certify.spec.plant import Plant
@@ -88,6 +89,11 @@ class CheckResult:
     evidence: CheckEvidence
     suggestions: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    #: practicality notes (float estimates; they never change the verdict)
+    practical: tuple[PracticalNote, ...] = ()
+    #: each lever's estimated effect (certify.design_help.levers; filled by the CLI's reports
+    #: and certify.check, not by run_check; not part of the certificate)
+    advice: tuple[str, ...] = ()
     #: library name -> version, recorded by the check (the certificate's "libraries")
     libraries: tuple[tuple[str, str], ...] = ()
 

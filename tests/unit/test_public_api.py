@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 import pytest
+import inspect
 
 import certify
 
@@ -15,16 +16,30 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_public_names_are_pinned() -> None:
     assert certify.__all__ == [
         "CertifyError", "CheckResult", "OutputError", "Plant", "SpecError", "Truth", "Verdict",
-        "__version__", "read_plant", "run_check",
+        "__version__", "check", "read_plant", "run_check", "simulate",
     ]
+    assert issubclass(certify.SpecError, certify.CertifyError)
+    assert issubclass(certify.SpecError, ValueError)
+    assert inspect.isclass(certify.Plant) and hasattr(certify.Plant, "from_statespace")
+
+
+def test_check_and_simulate_are_the_functions_despite_submodules() -> None:
+    import certify.check as _submodule  # noqa: F401 - importing must not replace the function
+    from certify.check import run_check
+
+    assert inspect.isfunction(certify.check) and certify.check.__module__ == "certify.api.check"
+    assert inspect.isfunction(certify.simulate)
+    assert certify.run_check is run_check
 
 
 def test_each_public_name_is_the_library_object() -> None:
-    from certify import check, errors, result
+    from certify import errors, result
+    from certify.api import plant
+    from certify.check import run_check
     from certify.numeric import truth
-    from certify.spec import plant, reader
+    from certify.spec import reader
 
-    assert certify.run_check is check.run_check
+    assert certify.run_check is run_check
     assert certify.read_plant is reader.read_plant
     assert certify.Plant is plant.Plant
     assert certify.CheckResult is result.CheckResult
