@@ -15,8 +15,6 @@ import shlex
 import sys
 from typing import Any
 
-from certify.check import DEFAULT_PREC_CAP
-from certify.spec.limits import validate_precision_bits
 
 __all__ = ["add_parser", "run", "command_line", "EXIT_PDF"]
 
@@ -36,7 +34,8 @@ def add_parser(sub: Any) -> None:
                    help="add the closed-loop figures of a simulation (float estimate)")
     p.add_argument("--campaign", metavar="DIR", default=None,
                    help="add the summary of a campaign directory (summary.json)")
-    p.add_argument("--max-prec", type=int, default=DEFAULT_PREC_CAP, metavar="BITS")
+    p.add_argument("--max-prec", type=int, default=None, metavar="BITS",
+                   help="precision cap in bits (default: certify check's)")
     p.set_defaults(run=run)
 
 
@@ -48,7 +47,7 @@ def command_line(args: argparse.Namespace) -> str:
             argv.append(f"--{flag}")
     if args.campaign is not None:
         argv += ["--campaign", args.campaign]
-    if args.max_prec != DEFAULT_PREC_CAP:
+    if args.max_prec is not None:
         argv += ["--max-prec", str(args.max_prec)]
     if args.out is not None:
         argv += ["--out", args.out]
@@ -61,9 +60,12 @@ def _fail(msg: str, code: int = 2) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
+    from certify.check import DEFAULT_PREC_CAP
     from certify.report.render import Format
+    from certify.spec.limits import validate_precision_bits
 
-    validate_precision_bits(args.max_prec)
+    max_prec = DEFAULT_PREC_CAP if args.max_prec is None else args.max_prec
+    validate_precision_bits(max_prec)
     if args.fragment and args.format != "tex":
         return _fail("--fragment needs --format tex")
     if args.pdf and (args.format != "tex" or args.fragment):
@@ -77,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write("certify report: simulating and validating the claims (float "
                          "estimate; the first run compiles the kernel)...\n")
 
-    files = assemble(ReportRequest(args.file, fmt, args.max_prec, command_line(args),
+    files = assemble(ReportRequest(args.file, fmt, max_prec, command_line(args),
                                    args.simulate, args.campaign))
     if args.out is None:
         sys.stdout.write(files.document)

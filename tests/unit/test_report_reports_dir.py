@@ -26,7 +26,7 @@ def _args(stem: str, fmt: str) -> argparse.Namespace:
     """The options ``make reports`` passes."""
     return argparse.Namespace(file=f"examples/{stem}.json", format=fmt, fragment=False,
                               pdf=fmt == "tex", simulate=stem in SIMULATED, campaign=None,
-                              max_prec=DEFAULT_PREC_CAP, out=f"reports/{stem}")
+                              max_prec=None, out=f"reports/{stem}")
 
 
 @pytest.mark.parametrize("fmt", ["md", "tex"])
@@ -36,7 +36,7 @@ def test_committed_report_is_current(stem: str, fmt: str, monkeypatch: pytest.Mo
     monkeypatch.chdir(ROOT)
     args = _args(stem, fmt)
     files = assemble(ReportRequest(args.file, Format.MD if fmt == "md" else Format.TEX,
-                                   args.max_prec, command_line(args), args.simulate))
+                                   DEFAULT_PREC_CAP, command_line(args), args.simulate))
     committed = ROOT / "reports" / stem / files.document_name
     assert committed.exists(), f"{committed} missing: run make reports"
     assert mask_versions(files.document) == mask_versions(committed.read_text()), (
