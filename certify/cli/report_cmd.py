@@ -15,7 +15,6 @@ import shlex
 import sys
 from typing import Any
 
-
 __all__ = ["add_parser", "run", "command_line", "EXIT_PDF"]
 
 EXIT_PDF = 5

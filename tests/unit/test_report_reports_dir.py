@@ -17,7 +17,6 @@ from certify.report.assemble import ReportRequest, assemble
 from certify.report.render import Format
 from tests.reference.report_examples import EXAMPLES, ROOT, mask_versions
 
-
 #: The examples ``make reports`` also simulates (Makefile: SIMULATED_REPORTS).
 SIMULATED = ("paper_theorem1_holds", "input_theorem2_holds")
 
