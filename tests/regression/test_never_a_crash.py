@@ -115,12 +115,15 @@ def test_zero_initial_condition(tmp_path: Path, capsys: pytest.CaptureFixture[st
 def test_an_internal_error_exits_70_with_one_line(
         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
         exc: Exception) -> None:
-    import certify.check
+    import importlib
+
+    # the module (the attribute certify.check is the public function of the same name)
+    check_module = importlib.import_module("certify.check")
 
     def boom(*args: object, **kwargs: object) -> None:
         raise copy.copy(exc)
 
-    monkeypatch.setattr(certify.check, "run_check", boom)
+    monkeypatch.setattr(check_module, "run_check", boom)
     rc = main(["check", str(GOOD)])
     out, err = capsys.readouterr()
     assert rc == EXIT_INTERNAL == 70

@@ -563,10 +563,13 @@ KINDS = ("nan", "+inf", "-inf", "inf-radius")
 
 @pytest.fixture(scope="module")
 def certified_plant():  # noqa: ANN201 - yields (plant, run_check)
+    import importlib
     from functools import lru_cache
 
-    from certify import check
     from certify.check import run_check
+
+    # the module, not the public function certify.check that shadows it as an attribute
+    check = importlib.import_module("certify.check")
     from certify.spec.reader import read_plant
 
     plant = read_plant(str(CERTIFIED_EXAMPLE))
