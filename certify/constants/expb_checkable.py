@@ -107,7 +107,9 @@ def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
     n = len(G)
     Gf = np.array([[float(x) for x in r] for r in G])
     Pif = np.array([[float(x) for x in r] for r in proof.Pi])
-    Mf = float(M)
+    # sizing for min(M, 2^64) is safe for a larger M (a smaller bound is harder to prove) and
+    # keeps binary64 finite for a huge user M_sigma (the checker's test uses the exact M)
+    Mf = float(min(M, Fraction(1 << 64)))
     g = float(expbound.norm_bound(G)) * (1 + 1e-12)
     kappa = math.sqrt(float(proof.c_hi / proof.c_lo)) * (1 + 1e-12)
     pin, GG, E = float(proof.pi_norm), Gf + Gf.T, np.eye(n)
@@ -115,7 +117,9 @@ def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
     j, hs = jmin, list[int]()
     cache: dict[int, np.ndarray] = {}
     for _ in range(budget):
-        if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf:
+        # the checker adds its enclosure radius (up to ~1/64 of the margin before it
+        # re-anchors): ask the tail test for a little room below M - |Pi|
+        if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf - (Mf - pin) / 32:
             return hs
         j = max(j - 1, jmin)
         while True:
@@ -148,13 +152,14 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
 
 def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> float:
     """Float estimate of the pieces the checker's test needs: h ~ sqrt(2 (M - S) / (g^2 M))."""
-    gap = float(M - S_upper)
-    if gap <= 0:
+    if M <= S_upper:
         return math.inf
     g = float(expbound.norm_bound(G))
     if g == 0:
         return 1.0
-    return horizon / math.sqrt(2 * gap / (g * g * math.e * float(M)))
+    # gap / M <= 1; computed exactly, then rounded (M may be beyond binary64, e.g. 1e399)
+    ratio = float(max((M - S_upper) / M, Fraction(1, 10**300)))
+    return horizon / math.sqrt(2 * ratio / (g * g * math.e))
 
 
 def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
@@ -192,22 +197,70 @@ def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
     n = F.nrows()
     Piq = _tuple(rational_matrix(Pi))
     Gh = np.array([[float(x) for x in r] for r in rational_matrix(F - Pi)])
-    try:
-        with warnings.catch_warnings():  # a float guess only
-            warnings.simplefilter("ignore", RuntimeWarning)
-            Pf = estimate_lyapunov(Gh.T, -np.eye(n))
-    except (np.linalg.LinAlgError, ValueError):
+    cands = [c for c in (_eigen_lyapunov(Gh), _plain_lyapunov(Gh)) if c is not None]
+    if not cands:
         return None
-    Pf = (Pf + Pf.T) / 2
-    w = np.linalg.eigvalsh(Pf)
-    if not (np.all(np.isfinite(w)) and w[0] > 0):
-        return None
+    Pf, w = min(cands, key=lambda c: float(c[1][-1] / c[1][0]))  # the smallest kappa
     Pf = Pf / w[-1]
     P = tuple(tuple(_dyadic(float(Pf[min(i, j), max(i, j)]), 60) for j in range(n))
               for i in range(n))
     pn = Fraction(0) if not any(x for r in Piq for x in r) else prove_norm2(Piq)[1].upper
     return PartitionProof(Piq, pn, P, _dyadic(float(w[0] / w[-1]) * (1 - 1e-9), 80),
                           _dyadic(1 + 1e-9, 40), ())
+
+
+def _positive(Pf: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    Pf = (Pf + Pf.T) / 2
+    w = np.linalg.eigvalsh(Pf)
+    if not (np.all(np.isfinite(w)) and w[0] > 0):
+        return None
+    return Pf, w
+
+
+def _plain_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """P with Gh^T P + P Gh = -I (float guess)."""
+    try:
+        with warnings.catch_warnings():  # a float guess only
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _positive(estimate_lyapunov(Gh.T, -np.eye(len(Gh))))
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+
+
+def _eigen_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """P = Re(V^-H D V^-1) from the eigenvectors V of Gh and a positive diagonal D chosen by a
+    coordinate search to make sqrt(cond P) small: Gh^T P + P Gh = Re(V^-H 2 Re(Lambda) D V^-1)
+    <= 0.  With -I the slowest mode dominates P (kappa ~ 1/sqrt(decay)), which pushes the
+    checker's tail test far out (e.g. t ~ 1500 instead of ~ 200).  A float guess only: a
+    defective or ill-conditioned Gh just gives None or a poor P, and the checker's test
+    decides."""
+    n = len(Gh)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            _, V = np.linalg.eig(Gh)
+            V = V / np.linalg.norm(V, axis=0)
+            if not np.isfinite(np.linalg.cond(V)) or np.linalg.cond(V) > 1e8:
+                return None
+            Vi = np.linalg.inv(V)
+    except np.linalg.LinAlgError:
+        return None
+
+    def cond(ld: np.ndarray) -> float:
+        p = _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
+        return math.inf if p is None else float(p[1][-1] / p[1][0])
+
+    ld, step = np.zeros(n), 1.0
+    best = cond(ld)
+    while step > 1e-3 and math.isfinite(best):
+        trials = [(cond(t), t) for i in range(n) for s in (step, -step)
+                  for t in [ld + s * np.eye(n)[i]]]
+        c, t = min(trials, key=lambda x: x[0])
+        if c < best:
+            best, ld = c, t
+        else:
+            step /= 2
+    return _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
 
 
 def _dyadic(x: float, bits: int) -> Fraction:

@@ -112,10 +112,7 @@ def test_user_lambda_gets_the_lambda_small_gain_needs() -> None:
 
 @pytest.mark.parametrize("where,value", [
     (("D",), "710"), (("design", "sigma"), "1e-399"),
-    pytest.param(("design", "M_sigma"), "1e399", marks=pytest.mark.xfail(
-        strict=True, raises=OverflowError,
-        reason="run_check itself (not the advice) raises OverflowError for M_sigma = 1e399: "
-               "float(M) / float(M - S) in certify/constants/expb_checkable.py")),
+    (("design", "M_sigma"), "1e399"),
 ])
 def test_advice_degrades_to_a_plain_statement(where: tuple[str, ...], value: str) -> None:
     doc = _doc(PAPER)

@@ -120,8 +120,5 @@ def test_notes_are_a_pure_function_and_survive_huge_values() -> None:
     assert practical_notes(check_doc(doc)) == ()
 
 
-@pytest.mark.xfail(strict=True, reason="since the checker-form exp_bound evidence (merged from "
-                   "main), the auto M_sigma of this example (within 1e-8 of the supremum) is "
-                   "proved by the sweep but left undecided: inconclusive, not certified")
 def test_motor_example_is_certified() -> None:
     assert check_doc(_doc(MOTOR)).verdict is Verdict.CERTIFIED
