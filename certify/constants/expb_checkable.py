@@ -152,7 +152,7 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
 
 def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> float:
     """Float estimate of the pieces the checker's test needs: h ~ sqrt(2 (M - S) / (g^2 M))."""
-    if M <= S_upper:
+    if M - S_upper <= 0:
         return math.inf
     g = float(expbound.norm_bound(G))
     if g == 0:

@@ -88,7 +88,10 @@ def test_long_partition_of_a_non_normal_slow_loop() -> None:
                             float(sup.horizon))
     assert proof is not None
     segs = list(proof.segments)
-    assert sum(float(h) * c for h, c in segs) > 100  # the slow mode needs t > 100
+    # the slow mode needs t > 50 even with the balanced tail P (kappa ~ 2; the plain
+    # P of Gh^T P + P Gh = -I needed t > 100), and over 200 multiplied step enclosures
+    assert sum(float(h) * c for h, c in segs) > 50
+    assert sum(c for _, c in segs) > 200
     parts = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
              "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi}
     assert proved(G, F(27, 10), {**parts, "segments": segs})
