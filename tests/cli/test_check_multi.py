@@ -78,8 +78,7 @@ def test_bad_jobs_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_single_file_prints_practicality_and_advice(capsys: pytest.CaptureFixture[str]) -> None:
-    # 0, or 3 while its auto M_sigma is undecided (xfail test_motor_example_is_certified)
-    assert main(["check", str(ROOT / "examples" / "dc_motor_lqr.json"), "--advice"]) in (0, 3)
+    assert main(["check", str(ROOT / "examples" / "dc_motor_lqr.json"), "--advice"]) == 0
     out = capsys.readouterr().out
     assert "Practicality (float estimates; they never change the verdict):" in out
     assert "[slow_zoom_in]" in out and "[vacuous_bound]" in out
