@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from certify.validate.bounds import ClaimConstants
-from certify.validate.decide import ClaimSides, Piece
+from certify.validate.decide import REL_ROUNDING, ClaimSides, Piece
 from certify.validate.series import Series
 
 __all__ = ["saturation_sides", "equivalence_sides"]
@@ -36,4 +36,11 @@ def equivalence_sides(s: Series, c: ClaimConstants) -> ClaimSides:
         return ClaimSides((), premise_reason="M1 or M2 is meaningless here")
     n_u, n_w = s.norm, s.norm_Xw
     ok = np.isfinite(n_w)
-    return ClaimSides((Piece(s.t, c.M2_hi * n_u, n_w, ok), Piece(s.t, n_w, c.M1_lo * n_u, ok)))
+    # ||w||_inf is a float sum of u_i, the quadrature of K e^{A(x-y)} B u and K e^{Ax} X, whose
+    # terms are bounded by M1 (|X| + ||u||_inf) together (eq. M1): its rounding is below
+    # (N + n) eps M1 (|X| + ||u||) <= REL_ROUNDING M1 (|X| + ||u||) (1e-12 ~ 9000 eps).  Without
+    # this, a tiny M2 (|X| + ||u||), e.g. 4.6e-163, against a ||w|| that cancelled to 0.0 was
+    # called a violation although it is far below what the float evaluation resolves.
+    rnd = REL_ROUNDING * max(1.0, c.M1_lo) * n_u
+    return ClaimSides((Piece(s.t, c.M2_hi * n_u, n_w, ok, rnd),
+                       Piece(s.t, n_w, c.M1_lo * n_u, ok, rnd)))

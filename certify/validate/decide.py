@@ -37,6 +37,9 @@ class Piece:
     lhs: F64
     rhs: F64
     premise: npt.NDArray[np.bool_] | None = None  # None: everywhere
+    # a stated bound on the float rounding of lhs - rhs at each time, added to the error
+    # estimate (None: only the relative REL_ROUNDING (|lhs| + |rhs|))
+    rounding: F64 | None = None
 
     @staticmethod
     def point(t: float, lhs: float, rhs: float) -> Piece:
@@ -100,6 +103,8 @@ def _flatten(sides: ClaimSides, half: ClaimSides | None) -> _Flat:
         else:
             err = np.full(p.t.shape, sides.extra_error)
         err += REL_ROUNDING * (np.abs(p.lhs) + np.abs(p.rhs))
+        if p.rounding is not None:
+            err += p.rounding
         ts.append(p.t)
         ls.append(p.lhs)
         rs.append(p.rhs)
