@@ -10,7 +10,8 @@ the factor 2 because the scheme is first order at the quantizer's jumps (the Ric
 estimate of the coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller
 for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
 for t0).  Where the half-step run has no value (outside its piece) err is infinite: nothing is
-called violated there.  ``violated`` iff some time has gap > err.
+called violated there, nor does the claim "hold" if lhs > rhs there (it is then
+not-applicable, "unresolved").  ``violated`` iff some time has gap > err.
 """
 
 from __future__ import annotations
@@ -149,6 +150,13 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
     elif np.any(bad):
         status, reason = ClaimStatus.VIOLATED, f"lhs - rhs exceeds the error estimate at t = " \
             f"{float(f.t[k]):.6g}"
+    elif np.any(unresolved := (f.lhs[idx] > f.rhs[idx]) & ~np.isfinite(f.err[idx])):
+        # lhs > rhs where no error estimate exists (the half-step run has no sample there):
+        # not a violation by the rule above, but "holds" would claim more than the runs show
+        k = int(idx[unresolved][0])
+        status = ClaimStatus.NOT_APPLICABLE
+        reason = (f"unresolved: lhs > rhs at t = {float(f.t[k]):.6g}, where the half-step run "
+                  "has no sample (no error estimate)")
     else:
         status, reason = ClaimStatus.HOLDS, ""
     extra = [r for r in (sides.premise_reason, *sides.notes) if r]

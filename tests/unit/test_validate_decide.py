@@ -51,7 +51,10 @@ def test_no_half_step_value_means_no_violation_there() -> None:
     full = _sides([1, 5, 2], [4, 4, 4])
     half = ClaimSides(())  # the half-step run has no such piece: err is infinite
     r = decide("x", "eq. (x)", full, half)
-    assert r.status is ClaimStatus.HOLDS and r.error_estimate is None
+    # lhs 5 > rhs 4 with no error estimate there: not violated, but not "holds" either
+    assert r.status is ClaimStatus.NOT_APPLICABLE and "unresolved" in r.reason
+    below = decide("x", "eq. (x)", _sides([1, 3, 2], [4, 4, 4]), half)
+    assert below.status is ClaimStatus.HOLDS and below.error_estimate is None
 
 
 def test_premise_and_coverage() -> None:
