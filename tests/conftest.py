@@ -11,10 +11,12 @@ import os
 
 from hypothesis import HealthCheck, settings
 
+from tests.reference.profile import CI_MAX_EXAMPLES
+
 settings.register_profile(
     "ci",
     derandomize=True,
-    max_examples=50,
+    max_examples=CI_MAX_EXAMPLES,
     deadline=None,
     print_blob=True,
     suppress_health_check=[HealthCheck.too_slow],

@@ -348,12 +348,12 @@ def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     if len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1:
         raise ValueError("one batch holds plants of the same n and D")
     cs = tuple(constants) if constants is not None else (None,) * len(fps)
-    args = (law, N, float(horizon), cs, tuple(mu0), tuple(tau), tuple(event_rhs), mu, scheme,
-            dt, samples, want_w, Signal(signals))
+    req = _PrepareRequest(law, N, float(horizon), cs, tuple(mu0), tuple(tau), tuple(event_rhs),
+                          mu, scheme, dt, samples, want_w, Signal(signals))
     if len(fps) > 4:
-        return _prepare(tuple(fps), *args)
+        return _prepare(tuple(fps), req)
     keys = tuple((plant_key(fp), fp.M, fp.step, fp.paper_floor, fp.layer) for fp in fps)
-    return _prepare_memo(keys, *args)
+    return _prepare_memo(keys, req)
 
 
 @dataclass(frozen=True)
@@ -369,23 +369,41 @@ class _Key:
                           layer=layer)
 
 
+@dataclass(frozen=True)
+class _PrepareRequest:
+    """Everything :func:`prepare` needs besides the plants (hashable: the memo's key)."""
+
+    law: Law
+    N: int
+    horizon: float
+    cs: tuple[SwitchingConstants | None, ...]
+    mu0: tuple[float, ...]
+    tau: tuple[float, ...]
+    event_rhs: tuple[float, ...]
+    mu: float | None
+    scheme: Scheme
+    dt: float | None
+    samples: int
+    want_w: bool
+    signals: Signal
+
+
 @lru_cache(maxsize=32)
 def _prepare_memo(keys: tuple[tuple[PlantKey, float, float, bool, float], ...],
-                  *args: Any) -> Prepared:
-    return _prepare(tuple(_Key(k).plant() for k in keys), *args)
+                  req: _PrepareRequest) -> Prepared:
+    return _prepare(tuple(_Key(k).plant() for k in keys), req)
 
 
-def _prepare(fps: tuple[FloatPlant, ...], law: Law, N: int, horizon: float,
-             cs: tuple[SwitchingConstants | None, ...], mu0: tuple[float, ...],
-             tau: tuple[float, ...], event_rhs: tuple[float, ...], mu: float | None,
-             scheme: Scheme, dt: float | None, samples: int, want_w: bool,
-             signals: Signal) -> Prepared:
+def _prepare(fps: tuple[FloatPlant, ...], req: _PrepareRequest) -> Prepared:
+    law, N, horizon, cs, mu, scheme = req.law, req.N, req.horizon, req.cs, req.mu, req.scheme
+    samples, signals = req.samples, req.signals
+    dt = req.dt
     dx, step_dt = _grid(scheme, law, fps, N, dt)
     steps = int(round(horizon / step_dt))
     rec_every = max(1, math.ceil(steps / samples))
     while steps % rec_every:
         rec_every += 1  # record the final time as well
-    qpar, zpar = _params(fps, cs, law, mu, mu0, tau, event_rhs)
+    qpar, zpar = _params(fps, cs, law, mu, req.mu0, req.tau, req.event_rhs)
     m = _stack(fps, N, None if scheme is not Scheme.LAX_FRIEDRICHS else step_dt,
                cubic=scheme is Scheme.CHARACTERISTICS4)
     qpar.setflags(write=False)
@@ -397,7 +415,7 @@ def _prepare(fps: tuple[FloatPlant, ...], law: Law, N: int, horizon: float,
     if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
         maxsw += int(max(horizon / zpar[p, 3] + horizon / zpar[p, 5] for p in range(len(fps))))
         # (T = inf, no zoom in, adds nothing)
-    flags = int(signals) | (W_DIRECT if want_w else 0)
+    flags = int(signals) | (W_DIRECT if req.want_w else 0)
     plan = Plan(law=int(law), steps=steps, rec_every=rec_every, dx=dx, dt=step_dt,
                 flags=flags)
     R = steps // rec_every + 1

@@ -18,6 +18,7 @@ from certify.certificate.writer import to_json
 from certify.check import run_check
 from certify.checker.verify import verify_bytes
 from certify.spec.reader import parse_plant_bytes
+from tests.reference.profile import examples
 
 _rate = st.fractions(min_value=Fraction(1, 2), max_value=3, max_denominator=2)
 _small = st.fractions(min_value=-2, max_value=2, max_denominator=4)
@@ -76,7 +77,7 @@ def plants(draw: st.DrawFn) -> bytes:
     return json.dumps(doc).encode()
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(12), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(plants())
 def test_every_certificate_verifies(text: bytes) -> None:
     result = run_check(parse_plant_bytes(text, "generated.json"))

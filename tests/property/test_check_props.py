@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from certify.check import run_check
 from certify.result import Verdict
 from certify.spec.reader import parse_plant_bytes
+from tests.reference.profile import examples
 
 small = st.fractions(min_value=-2, max_value=2, max_denominator=4)
 pos = st.fractions(min_value=Fraction(1, 5), max_value=3, max_denominator=5)
@@ -97,7 +98,7 @@ def _float_refutes(doc) -> bool:
     return refuted and r.verdict is Verdict.CERTIFIED
 
 
-@settings(max_examples=15, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(15), suppress_health_check=[HealthCheck.too_slow])
 @given(stable_plants(explicit=True))
 def test_float_refuted_never_certified(doc) -> None:
     assert not _float_refutes(doc)
@@ -123,7 +124,7 @@ def _signed_permutation(doc, perm, signs):
     return out
 
 
-@settings(max_examples=10, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(10), suppress_health_check=[HealthCheck.too_slow])
 @given(stable_plants(explicit=True), st.randoms(use_true_random=False))
 def test_signed_permutation_changes_nothing(doc, rnd) -> None:
     n = len(doc["B"])
@@ -149,7 +150,7 @@ def test_signed_permutation_changes_nothing(doc, rnd) -> None:
             assert c1.lower <= c2.upper and c2.lower <= c1.upper, (name, c1, c2)
 
 
-@settings(max_examples=5, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(5), suppress_health_check=[HealthCheck.too_slow])
 @given(stable_plants(explicit=False))
 def test_number_spelling_irrelevant(doc) -> None:
     """"0.5", "1/2" and "5e-1" give identical results."""

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 from certify.constants.exp_bound import ExpSupKind, enclose_exp_sup, prove_exp_bound
 from certify.numeric.truth import Truth
+from tests.reference.profile import examples
 
 Matrix = tuple[tuple[Fraction, ...], ...]
 Block = tuple[Fraction, Fraction]  # (a, b): eigenvalue a (b = 0) or the pair a +- i b
@@ -185,7 +186,7 @@ _jordan_like = Case(
 )  # the paper's A+BK with sigma = 1: F = V diag(0, -1) V^{-1}, S = sqrt(2) as t -> inf
 
 
-@settings(max_examples=30)
+@settings(max_examples=examples(30))
 @given(cases())
 @example(_jordan_like)
 def test_enclosure_contains_reference_and_is_tight(c: Case) -> None:
@@ -203,7 +204,7 @@ def test_enclosure_contains_reference_and_is_tight(c: Case) -> None:
     assert sup.upper <= R * (1 + Fraction(1, 10**6)), (float(sup.upper), float(R))
 
 
-@settings(max_examples=10)
+@settings(max_examples=examples(10))
 @given(cases())
 def test_prove_exp_bound_agrees_with_the_enclosure(c: Case) -> None:
     sup = enclose_exp_sup(c.Acl, c.sigma)

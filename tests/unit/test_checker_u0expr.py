@@ -19,6 +19,7 @@ from certify.checker import u0expr
 from certify.checker.rational import I
 from certify.spec.expr import parse_u0
 from certify.spec.u0eval import enclose_at, sup_evidence
+from tests.reference.profile import examples
 
 mpmath.mp.dps = 100
 
@@ -169,7 +170,7 @@ def _expr(depth: int) -> st.SearchStrategy[str]:
     )
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(text=_expr(3), D=st.sampled_from([Fraction(1), Fraction(1, 3), Fraction(5, 2)]))
 def test_random_expressions_inside_the_generators(text: str, D: Fraction) -> None:
     try:
@@ -203,7 +204,7 @@ def _mp_eval(node: u0expr.Node, x: mpmath.mpf) -> mpmath.mpf:
 _pts = st.fractions(min_value=-4, max_value=4, max_denominator=97)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(text=_expr(3), a=_pts, w=st.fractions(min_value=0, max_value=3, max_denominator=61))
 def test_interval_evaluation_contains_sampled_values(text: str, a: Fraction,
                                                      w: Fraction) -> None:

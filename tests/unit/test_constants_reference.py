@@ -21,6 +21,7 @@ from certify.quantizers.pair import pair_constants
 from certify.spec.plant import QuantMode
 from certify.spec.reader import read_plant
 from tests.reference.mp_constants import DPS, mpq, reference
+from tests.reference.profile import examples
 
 #: 128-bit balls have relative radius ~2^-120 after a few dozen operations; the acceptance
 #: criterion is 1e-30 (about 2^-100), which leaves 20 bits for error growth.
@@ -103,7 +104,7 @@ def plants(draw):
     return plant, ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, d.tau)
 
 
-@settings(max_examples=15)
+@settings(max_examples=examples(15))
 @given(plants())
 def test_generated_plants_contain_reference(case) -> None:
     plant, design = case

@@ -25,6 +25,7 @@ from certify.constants.exp_bound import (
     prove_exp_bound,
 )
 from certify.numeric.truth import Truth
+from tests.reference.profile import examples
 
 Matrix = tuple[tuple[Fraction, ...], ...]
 PAPER_ACL: Matrix = ((Fraction(-1), Fraction(1)), (Fraction(0), Fraction(-2)))
@@ -463,7 +464,7 @@ def _small_stable(draw: st.DrawFn) -> Matrix:
     return tuple(tuple(r) for r in F)
 
 
-@settings(max_examples=12)
+@settings(max_examples=examples(12))
 @given(_small_stable())
 def test_reference_verifier_accepts_the_evidence(Acl: Matrix) -> None:
     sup = enclose_exp_sup(Acl, Fraction(0))

@@ -20,6 +20,7 @@ from certify.spec.expr import (
     parse_u0,
 )
 from certify.spec.plant import U0Constant, U0Expression, U0Samples
+from tests.reference.profile import examples
 
 mpmath.mp.dps = 60
 
@@ -103,7 +104,7 @@ def _poly_sup(c: tuple[Fraction, Fraction, Fraction], D: Fraction) -> Fraction:
 coef = st.fractions(min_value=-20, max_value=20, max_denominator=50)
 
 
-@settings(max_examples=25)
+@settings(max_examples=examples(25))
 @given(c=st.tuples(coef, coef, coef),
        D=st.fractions(min_value=Fraction(1, 30), max_value=5, max_denominator=30))
 @example(c=(Fraction(0), Fraction(-1), Fraction(1)), D=Fraction(1))

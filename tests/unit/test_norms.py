@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from certify.numeric.balls import lower_q, upper_q
 from certify.numeric.norms import arb_mat_q, enclose_norm2, upper_norm2
+from tests.reference.profile import examples
 
 Matrix = tuple[tuple[Fraction, ...], ...]
 
@@ -132,7 +133,7 @@ def _rational_matrices(draw: st.DrawFn) -> Matrix:
     return tuple(tuple(draw(_entry) for _ in range(c)) for _ in range(r))
 
 
-@settings(max_examples=60)  # determinism and deadlines come from the tests/conftest.py profile
+@settings(max_examples=examples(60))  # determinism and deadlines come from the tests/conftest.py profile
 @given(_rational_matrices())
 def test_random_rational_matrices(M: Matrix) -> None:
     assert_tight_enclosure(M)
