@@ -50,9 +50,29 @@ def decimal_text(q: Fraction, up: bool, digits: int = DIGITS) -> str:
     """
     if q == 0:
         return "0"
-    neg, n, e = round_decimal(q, digits, up)
+    return _text(round_decimal(q, digits, up))
+
+
+_Rounded = tuple[bool, int, int]  # (negative, n, e) of round_decimal at some digit count
+
+
+def _text(r: _Rounded) -> str:
+    neg, n, e = r
     mant = str(n).rstrip("0")
     return f"{'-' if neg else ''}{mant[0]}{'.' + mant[1:] if len(mant) > 1 else ''}e{e}"
+
+
+def _reround(r: _Rounded, digits: int, up: bool) -> _Rounded:
+    """The DIGITS-digit rounding ``r`` of some q, re-rounded (same direction) to ``digits``:
+    the ``digits``-digit rounding of q itself, since the coarser decimal grid lies inside the
+    finer one (no coarse point lies between q and its fine rounding)."""
+    neg, n, e = r
+    m, rem = divmod(n, 10 ** (DIGITS - digits))
+    if (up != neg) and rem:  # away from zero for |q|
+        m += 1
+    if m == 10**digits:  # carry
+        m, e = 10 ** (digits - 1), e + 1
+    return neg, m, e
 
 
 def _endpoint(lo: Fraction, hi: Fraction, up: bool) -> str:
@@ -60,16 +80,19 @@ def _endpoint(lo: Fraction, hi: Fraction, up: bool) -> str:
     edge = hi if up else lo
     if edge == 0 or lo == hi:
         return decimal_text(edge, up)
+    if lo == 0 or hi == 0:  # "0" and a nonzero decimal never agree
+        return decimal_text(edge, up, 1)
+    rl, rh = round_decimal(lo, DIGITS, up), round_decimal(hi, DIGITS, up)
     # agreement at d digits implies agreement at fewer (the d-digit cell lies in the coarser
     # one), so the largest such d is found by bisection
     good, bad = 0, DIGITS + 1
     while bad - good > 1:
         d = (good + bad) // 2
-        if decimal_text(lo, up, d) == decimal_text(hi, up, d):
+        if _reround(rl, d, up) == _reround(rh, d, up):
             good = d
         else:
             bad = d
-    return decimal_text(edge, up, max(good, 1))
+    return _text(_reround(rh if up else rl, max(good, 1), up))
 
 
 def _interval(lo: Fraction | None, hi: Fraction | None) -> dict[str, str] | None:

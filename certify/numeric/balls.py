@@ -173,22 +173,33 @@ def round_decimal(q: Fraction, digits: int, up: bool) -> tuple[bool, int, int]:
 
     Returns (negative, n, e) with 10^(digits-1) <= n < 10^digits and the rounded value
     (-1)^negative n 10^(e - digits + 1), rounded toward +inf when ``up`` else toward -inf.
+    Integer arithmetic only (the certificate writer rounds every endpoint several times).
     """
     neg = q < 0
-    a = abs(q)
-    # exponent e with 10^e <= a < 10^(e+1); from bit lengths (str() of a 5000-digit int raises)
-    e = ((a.numerator.bit_length() - a.denominator.bit_length()) * 30103) // 100000
-    while Fraction(10) ** e > a:
-        e -= 1
-    while Fraction(10) ** (e + 1) <= a:
-        e += 1
-    scaled = a * Fraction(10) ** (digits - 1 - e)
-    n = scaled.numerator // scaled.denominator
-    if (up != neg) and n != scaled:  # away from zero for |q|
+    p, d = abs(q.numerator), q.denominator
+    e = decimal_exponent(p, d)
+    s = digits - 1 - e
+    n, rem = divmod(p * 10**s, d) if s >= 0 else divmod(p, d * 10**-s)
+    if (up != neg) and rem:  # away from zero for |q|
         n += 1
     if n == 10**digits:  # carry: 9.99.. rounded up
         n, e = 10 ** (digits - 1), e + 1
     return neg, n, e
+
+
+def decimal_exponent(p: int, d: int) -> int:
+    """The e with 10^e <= p/d < 10^(e+1) (p, d > 0), from bit lengths and exact integer
+    comparisons (str() of a 5000-digit int raises)."""
+    e = ((p.bit_length() - d.bit_length()) * 30103) // 100000
+
+    def at_least(k: int) -> bool:  # p/d >= 10^k
+        return p >= d * 10**k if k >= 0 else p * 10**-k >= d
+
+    while not at_least(e):
+        e -= 1
+    while at_least(e + 1):
+        e += 1
+    return e
 
 
 def _decimal(q: Fraction, digits: int, up: bool) -> str:
