@@ -17,11 +17,11 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
 from flint import arb
 
-from certify.advice import suggestions_for
 from certify.constants import exp_bound as eb
 from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose_norm_initial
 from certify.constants.exact_values import exact_values
@@ -29,6 +29,7 @@ from certify.constants.exp_bound_proof import decide_exp_bound
 from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
 from certify.design_help.notes import practical_notes
 from certify.design_help.numbers import safe_float
+from certify.design_help.suggestions import suggestions_for
 from certify.design_help.tau import choose_auto_tau
 from certify.evidence import CheckEvidence, ExpBoundEvidence, NormEvidence, U0SupEvidence
 from certify.hypotheses.conditions import BallDecisions, decide_ball_conditions
@@ -50,7 +51,9 @@ from certify.result import Basis, CheckItem, CheckResult, Enclosure, Verdict
 from certify.spec.exprtree import Expr
 from certify.spec.plant import AUTO, Plant, U0Expression
 from certify.spec.u0eval import sup_evidence
-from certify.tuning.search import SearchResult, SearchSpace, estimate_best_parameters
+
+if TYPE_CHECKING:
+    from certify.tuning.search import SearchResult
 
 __all__ = ["run_check", "DEFAULT_PREC_CAP", "START_PREC", "REPORT_PREC", "CHECK_ORDER",
            "library_versions"]
@@ -166,6 +169,8 @@ def _resolve_search(plant: Plant, pair: PairConstants, hurwitz: Truth,
         assert not isinstance(d.M_sigma, str)
         return _Resolved(ExactDesign(d.lam, d.sigma, d.M_sigma, d.epsilon, d.nu, d.mu0, tau0),
                          sources, None, None)
+    from certify.tuning.search import SearchSpace, estimate_best_parameters  # "auto" only
+
     decay = _decay_rate_estimate(Acl) if hurwitz is Truth.TRUE else 1.0
     space = SearchSpace(
         lam=None if d.lam == AUTO else d.lam,
@@ -268,15 +273,11 @@ def _enclosure(name: str, value: arb, reason: str, exact: Fraction | None,
 
 def library_versions() -> tuple[tuple[str, str], ...]:
     """Versions of Python and the numerics libraries (recorded in the certificate)."""
-    import platform
-    from importlib import metadata
+    from certify.versions import distribution_version, python_version
 
-    out = [("python", platform.python_version())]
+    out = [("python", python_version())]
     for lib in ("python-flint", "mpmath", "numpy", "scipy", "sympy"):
-        try:
-            out.append((lib, metadata.version(lib)))
-        except metadata.PackageNotFoundError:
-            out.append((lib, "absent"))
+        out.append((lib, distribution_version(lib) or "absent"))
     return tuple(out)
 
 

@@ -13,8 +13,7 @@ import contextlib
 import json
 import os
 import sys
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 from certify.spec.limits import validate_precision_bits
 
@@ -50,8 +49,7 @@ def worst_exit_code(codes: list[int]) -> int:
     return max(codes, key=lambda c: SEVERITY.index(c) if c in SEVERITY else len(SEVERITY))
 
 
-@dataclass(frozen=True)
-class _One:
+class _One(NamedTuple):  # not a dataclass: ``certify --help`` stays free of dataclasses
     file: str
     code: int
     stdout: str = ""
@@ -75,11 +73,9 @@ def _summary_cell(result: Any) -> str:
 
 def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) -> _One:
     """Check one file; never raises for a bad file (its code is 2 with the message)."""
-    from certify.api.check import with_advice
+    # each import where it is used: the json path loads no renderer, no advice machinery
     from certify.check import run_check
     from certify.errors import SpecError
-    from certify.render.markdown import render_markdown
-    from certify.render.text import render_text
     from certify.spec.reader import read_plant
 
     try:
@@ -88,14 +84,23 @@ def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) ->
         return _One(file, 2, error=f"certify: {exc}")
     result = run_check(plant, prec_cap=prec)
     if advice and (fmt != "json" or want_files):  # for the reports, not the certificate
+        from certify.api.check import with_advice
+
         result = with_advice(result)
     cert = ""
     if fmt == "json" or want_files:
         from certify.certificate.writer import to_json
 
         cert = to_json(result)
-    text = render_text(result) if fmt == "text" or want_files else ""
-    md = render_markdown(result) if fmt == "md" or want_files else ""
+    text = md = ""
+    if fmt == "text" or want_files:
+        from certify.render.text import render_text
+
+        text = render_text(result)
+    if fmt == "md" or want_files:
+        from certify.render.markdown import render_markdown
+
+        md = render_markdown(result)
     out = {"text": text, "md": md, "json": cert}[fmt]
     return _One(file, result.verdict.exit_code, out, text, md, cert, "",
                 result.verdict.value, _summary_cell(result))

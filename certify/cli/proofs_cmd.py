@@ -15,12 +15,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
-import tempfile
-import xml.etree.ElementTree as ET  # noqa: S405 - parses the junit file pytest wrote just now
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 __all__ = ["add_parser", "run", "proofs_dir", "load_steps", "render"]
 
@@ -35,6 +34,8 @@ def add_parser(sub: Any) -> None:
 
 
 def proofs_dir() -> Path | None:
+    from pathlib import Path
+
     d = Path(__file__).resolve().parents[2] / "proofs"
     return d if (d / "steps.json").is_file() else None
 
@@ -46,6 +47,10 @@ def load_steps(d: Path) -> list[tuple[str, str, str, str]]:
 
 def _run_pytest(d: Path, tests: list[str]) -> dict[str, str]:
     """test id ("proofs/test_<step>.py::name") -> "passed" | "failed"."""
+    import subprocess  # here, not at the top: ``certify --help`` imports every command
+    import tempfile
+    import xml.etree.ElementTree as ET  # noqa: S405 - parses the junit file pytest wrote now
+
     files = sorted({t.split("::")[0] for t in tests})
     with tempfile.TemporaryDirectory() as tmp:
         xml = os.path.join(tmp, "junit.xml")

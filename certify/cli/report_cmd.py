@@ -11,7 +11,6 @@ stdout.  Exit codes: 0 written, 2 usage or input error, 4 an output could not be
 from __future__ import annotations
 
 import argparse
-import shlex
 import sys
 from typing import Any
 
@@ -42,6 +41,8 @@ def add_parser(sub: Any) -> None:
 
 def command_line(args: argparse.Namespace) -> str:
     """The command, rebuilt from the parsed options in a fixed order (deterministic)."""
+    import shlex
+
     argv = ["certify", "report", args.file, "--format", args.format]
     for flag in ("fragment", "pdf", "simulate", "tune"):
         if getattr(args, flag, False):  # callers may build the namespace without --tune

@@ -12,11 +12,12 @@ import argparse
 import json
 import os
 import sys
-from fractions import Fraction
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.errors import SpecError
-from certify.spec.numbers import parse_exact
+
+if TYPE_CHECKING:
+    from fractions import Fraction
 
 #: the keys of certify.tuning.sweep.ALIASES, repeated so that ``certify --help`` imports no
 #: numerics (tests/cli/test_startup.py pins them)
@@ -50,6 +51,8 @@ def add_parser(sub: Any) -> None:
 
 
 def _number(option: str, text: str) -> Fraction:
+    from certify.spec.numbers import parse_exact
+
     v = parse_exact(text)
     if isinstance(v, str):
         raise SpecError(option, "", text, v)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,7 +17,9 @@ from certify.constants import exp_bound as eb
 from certify.constants.formulas import FloatContext, Inputs, theorem_constants
 from certify.design_help.numbers import safe_float
 from certify.spec.plant import AUTO, Plant
-from certify.tuning.search import SearchResult, SearchSpace, estimate_best_parameters
+
+if TYPE_CHECKING:
+    from certify.tuning.search import SearchResult
 
 __all__ = ["WhatIf", "estimate_design", "estimate_constants", "float_matrix", "decay_margin"]
 
@@ -77,6 +80,8 @@ def estimate_design(plant: Plant, w: WhatIf,
     decay margin of A + BK (a faster search for comparisons).  None when A + BK is not
     (estimated) Hurwitz or an estimate leaves float range.
     """
+    from certify.tuning.search import SearchSpace, estimate_best_parameters
+
     d = plant.design
     margin = decay_margin(w.A, w.B, w.K)
     if not (margin > 0 and math.isfinite(margin)):

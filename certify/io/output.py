@@ -37,7 +37,6 @@ import contextlib
 import errno
 import json
 import os
-import secrets
 import signal
 import threading
 from collections.abc import Iterator
@@ -224,7 +223,7 @@ class OutputDir:
         if key in self._staged or key in self._last:
             raise OutputError(f"output {_show(key)} written twice in one run")
         dir_fd = self._dir(dirs)
-        tmp = f"{TEMP_PREFIX}{os.getpid()}-{secrets.token_hex(6)}"
+        tmp = f"{TEMP_PREFIX}{os.getpid()}-{os.urandom(6).hex()}"
         try:
             fd = os.open(tmp, _FILE_FLAGS, 0o666, dir_fd=dir_fd)
         except OSError as exc:

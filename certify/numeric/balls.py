@@ -177,7 +177,7 @@ def round_decimal(q: Fraction, digits: int, up: bool) -> tuple[bool, int, int]:
     """
     neg = q < 0
     p, d = abs(q.numerator), q.denominator
-    e = decimal_exponent(p, d)
+    e = _decimal_exponent(p, d)
     s = digits - 1 - e
     n, rem = divmod(p * 10**s, d) if s >= 0 else divmod(p, d * 10**-s)
     if (up != neg) and rem:  # away from zero for |q|
@@ -187,13 +187,13 @@ def round_decimal(q: Fraction, digits: int, up: bool) -> tuple[bool, int, int]:
     return neg, n, e
 
 
-def decimal_exponent(p: int, d: int) -> int:
+def _decimal_exponent(p: int, d: int) -> int:
     """The e with 10^e <= p/d < 10^(e+1) (p, d > 0), from bit lengths and exact integer
     comparisons (str() of a 5000-digit int raises)."""
     e = ((p.bit_length() - d.bit_length()) * 30103) // 100000
 
     def at_least(k: int) -> bool:  # p/d >= 10^k
-        return p >= d * 10**k if k >= 0 else p * 10**-k >= d
+        return bool(p >= d * 10**k) if k >= 0 else bool(p * 10**-k >= d)  # ints, exact
 
     while not at_least(e):
         e -= 1

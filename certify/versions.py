@@ -1,0 +1,70 @@
+"""Installed versions of Python and of the libraries, read cheaply (recorded in certificates).
+
+``importlib.metadata`` costs ~20 ms to import (email, zipfile, csv parsers) and ``platform``
+another ~5 ms, most of a ``certify check --format json`` start-up beyond numpy and flint.  The
+same answer comes from the ``*.dist-info`` directories on ``sys.path`` (what
+``importlib.metadata``'s default finder reads, first match in path order) and from
+``sys.version``; anything not found that way is asked of ``importlib.metadata`` itself.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+
+__all__ = ["python_version", "distribution_version"]
+
+_FOUND: dict[str, str] = {}  # normalized name -> its .dist-info directory (first on sys.path)
+_SCANNED: list[bool] = []
+
+
+def python_version() -> str:
+    """``platform.python_version()``: the first word of ``sys.version`` (e.g. ``3.11.7``)."""
+    return sys.version.split()[0]
+
+
+def _normalize(name: str) -> str:
+    return re.sub(r"[-_.]+", "_", name).lower()
+
+
+def _scan() -> None:
+    for entry in sys.path:
+        try:
+            names = os.listdir(entry or ".")
+        except OSError:  # not a directory (a zip file, a missing entry): left to the fallback
+            continue
+        for fn in names:
+            if fn.endswith(".dist-info"):
+                key = _normalize(fn[: -len(".dist-info")].partition("-")[0])
+                _FOUND.setdefault(key, os.path.join(entry or ".", fn))
+    _SCANNED.append(True)
+
+
+def _metadata_version(dist_info: str) -> str | None:
+    try:
+        with open(os.path.join(dist_info, "METADATA"), encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("Version:"):
+                    return line.split(":", 1)[1].strip()
+                if not line.strip():  # the headers end at the first blank line
+                    break
+    except OSError:
+        pass
+    return None
+
+
+def distribution_version(name: str) -> str | None:
+    """The installed version of distribution ``name`` (None when it is not installed)."""
+    if not _SCANNED:
+        _scan()
+    path = _FOUND.get(_normalize(name))
+    version = _metadata_version(path) if path is not None else None
+    if version is not None:
+        return version
+    from importlib import metadata
+
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:
+        return None
