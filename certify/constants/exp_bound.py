@@ -40,7 +40,7 @@ from certify.constants.expb_numbers import dyadic, float_matrix, frob_up, identi
 from certify.constants.expb_spectrum import classify, shifted
 from certify.constants.expb_sweep import Lower, Outcome, Sweep, lower_at, lower_of, run_sweep
 from certify.evidence import ExpBoundEvidence
-from certify.numeric.balls import ball, decimal_up
+from certify.numeric.balls import ball, decimal_up, upper_q
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
 from certify.spec.plant import Matrix
@@ -107,8 +107,10 @@ class ExpBoundCheck:
 
 
 def estimate_exp_sup(Acl: Matrix, sigma: Fraction) -> float:
-    """Float estimate of sup_{t>=0} |e^{(A+BK+sigma I)t}| (eq. expABK); proves nothing."""
-    return estimate_sup(float_matrix(shifted(Acl, sigma)))[0]
+    """Float estimate of sup_{t>=0} |e^{(A+BK+sigma I)t}| (eq. expABK); proves nothing
+    (inf when an entry is beyond float range)."""
+    Ff = float_matrix(shifted(Acl, sigma))
+    return estimate_sup(Ff)[0] if np.all(np.isfinite(Ff)) else math.inf
 
 
 # ---------------------------------------------------------------- ball helpers
@@ -175,7 +177,10 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
             ev = _evidence(ExpSupKind.ATTAINED, sigma, None, None, one, why)
             ev["dissipative"] = True
             return ExpSup(Fraction(1), Fraction(1), ExpSupKind.ATTAINED, why, Fraction(0), ev)
-        S_est, t_est = estimate_sup(float_matrix(F))
+        Ff = float_matrix(F)
+        if not np.all(np.isfinite(Ff)):
+            return _beyond_floats(Fa, sigma, one)
+        S_est, t_est = estimate_sup(Ff)
         lowers = [one]
         if math.isfinite(t_est) and t_est > 0:
             lowers.append(lower_at(Fa, dyadic(t_est, 30)))
@@ -220,6 +225,19 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
                    f"t = {float(out.samples[-1].t):.6g} after {len(out.samples)} pieces")
         return ExpSup(best.value, upper, kind, why, best.t,
                       _evidence(kind, sigma, sw, out, best, why), best, tail, out.samples[-1].t)
+
+
+def _beyond_floats(Fa: arb_mat, sigma: Fraction, one: Lower) -> ExpSup:
+    """F has an entry beyond float range, so the sweep (steered by float estimates) cannot
+    run: lower bounds only (Arb), at t = 2^k / |F|, where e^{Ft} is still cheap to re-check
+    exactly (the checker's scaling and squaring of a huge F at t ~ 1 loses every bit)."""
+    nu = upper_q(frob_up(Fa))
+    t0 = Fraction(1, 1 << max(0, nu.numerator.bit_length() - nu.denominator.bit_length()))
+    best = max([one] + [lower_at(Fa, t0 * 2**k) for k in range(4)], key=lambda low: low.value)
+    why = ("an entry of A + BK + sigma I is beyond float range, where the sweep's float "
+           "steering cannot run: lower bounds only, no upper bound")
+    return ExpSup(best.value, None, ExpSupKind.UNRESOLVED, why, best.t,
+                  _evidence(ExpSupKind.UNRESOLVED, sigma, None, None, best, why), best)
 
 
 def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,

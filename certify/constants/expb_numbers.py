@@ -3,6 +3,7 @@ rounding, short upper bounds, norm bounds of ball matrices, matrices as text."""
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import numpy as np
@@ -23,8 +24,17 @@ def frac(x: fmpq) -> Fraction:
 
 
 def float_matrix(F: fmpq_mat) -> FloatMat:
+    """F in floats (estimates only); an entry beyond float range becomes +-inf, never an
+    OverflowError (callers test ``np.isfinite`` and give the estimate up)."""
     n = F.nrows()
-    return np.array([[float(frac(F[i, j])) for j in range(n)] for i in range(n)])
+    return np.array([[_float(frac(F[i, j])) for j in range(n)] for i in range(n)])
+
+
+def _float(q: Fraction) -> float:
+    try:
+        return float(q)
+    except OverflowError:
+        return math.inf if q > 0 else -math.inf
 
 
 def identity(n: int) -> fmpq_mat:

@@ -8,14 +8,13 @@ refined eigenvectors as :func:`certify.numeric.norms.enclose_norm2`, at ``EVIDEN
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 from flint import arb, arb_mat, ctx, fmpq_mat
 
 from certify.checker.rational import isqrt_iv, iv
 from certify.evidence import NormEvidence
-from certify.numeric.balls import lower_q, upper_q
+from certify.numeric.balls import lower_q, round_decimal, upper_q
 from certify.numeric.exact import qmat
 from certify.numeric.norms import enclose_with_vector
 from certify.numeric.psd import prove_pd, psd_exact
@@ -44,9 +43,10 @@ def _upper_proved(M: fmpq_mat, c: Fraction) -> bool:
 def _short_in(lo: Fraction, hi: Fraction) -> list[Fraction]:
     """Short decimals in [lo, hi] (an exact norm such as 2 is recorded as 2)."""
     mid = (lo + hi) / 2
+    top = round_decimal(mid, 1, up=False)[2]  # floor(log10 mid), exactly (mid may be 1e399)
     out = []
     for k in range(1, 21):
-        e = math.floor(math.log10(float(mid))) - k + 1
+        e = top - k + 1
         cand = Fraction(round(mid / Fraction(10) ** e)) * Fraction(10) ** e
         if lo <= cand <= hi:
             out.append(cand)

@@ -148,27 +148,34 @@ def test_an_internal_error_in_verify_is_not_rejected(
     assert rc == 70 and "internal error" in capsys.readouterr().err
 
 
-def test_an_entry_of_1e399_in_A_gives_no_traceback(
-        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    doc = _good()
-    doc["A"] = [["-1", "1e399"], [0, 1]]
-    path = tmp_path / "plant.json"
-    path.write_text(json.dumps(doc))
-    rc = main(["check", str(path)])
-    err = capsys.readouterr().err
-    assert "Traceback" not in err and rc not in (0, 3)
-    assert rc in (1, EXIT_INTERNAL), rc
-
-
-@pytest.mark.xfail(strict=True, reason="the float estimate of sup |e^{Ft}| (exp_bound's "
-                   "steering) converts a 1e399 entry with float() and overflows: exit 70")
 def test_an_entry_of_1e399_in_A_is_a_verdict(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """F = A + BK + sigma I has an entry beyond float range: the sweep's float steering gives
+    up, and a witness at a tiny t (where the checker's exact e^{Ft} is cheap) refutes
+    M_sigma = 3/2: not certified, and the certificate verifies."""
     doc = _good()
     doc["A"] = [["-1", "1e399"], [0, 1]]
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 1
+    exp = next(c for c in cert["checks"] if c["id"] == "exp_bound")
+    assert exp["verdict"] == "false" and "beyond float range" in exp["detail"]
+    assert cert["hints"]["exp_bound"]["lower"]["t"] != "0"  # a real witness, not t = 0
     path = tmp_path / "plant.json"
-    path.write_text(json.dumps(doc))
-    assert main(["check", str(path)]) == 1
+    assert main(["check", str(path)]) == 1  # the text path says the same
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_the_float_estimate_of_a_huge_F_gives_up() -> None:
+    from certify.constants.exp_bound import ExpSupKind, enclose_exp_sup, estimate_exp_sup
+
+    Acl = ((Fraction(-1), Fraction(10) ** 399), (Fraction(0), Fraction(-2)))
+    assert estimate_exp_sup(Acl, Fraction(1)) == float("inf")
+    sup = enclose_exp_sup(Acl, Fraction(1))
+    assert sup.kind is ExpSupKind.UNRESOLVED and sup.upper is None
+    assert "beyond float range" in sup.reason
+    # |e^{Ft}| >= |(e^{Ft})_12| = 1e399 (1 - e^{-t}) ~ 1e399 t: the lower bound is real
+    assert sup.lower > 2 and sup.witness_t is not None
+    assert sup.lower <= 2 + Fraction(10) ** 399 * sup.witness_t  # Frobenius of e^{Ft}
 
 
 @pytest.mark.parametrize("path, value", [
