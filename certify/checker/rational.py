@@ -114,6 +114,14 @@ def exp_pt(x: Fraction) -> Iv:
     return r
 
 
+def exp_lower(x: Fraction) -> Fraction:
+    """A rational <= e^x for every x: e^x >= e^(2^20) beyond 2^20 (monotone), which exceeds
+    anything certify records (< 2^65536), so it still refutes e.g. phi < 1; 0 below -2^20."""
+    if abs(x) <= MAX_EXP_ARG:
+        return exp_pt(x)[0]
+    return exp_pt(MAX_EXP_ARG)[0] if x > 0 else Fraction(0)
+
+
 def _atanh2(z: Fraction) -> Iv:
     """Enclosure of 2 atanh(z) = 2 sum z^(2i+1)/(2i+1) for 0 <= z <= 1/3 (fixed point).
 

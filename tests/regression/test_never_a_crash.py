@@ -235,9 +235,28 @@ def test_an_extreme_epsilon_verifies(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert rc == (0 if eps == "1e-400" else 1)
 
 
-@pytest.mark.xfail(strict=True, reason="phi = e^(D (nu + 1)) with nu = 1e400: the checker "
-                   "refuses exp beyond 2^20, so it cannot refute phi < 1 (rejected, not a crash)")
 def test_a_huge_nu_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """phi = (1 + eps)/(1 + lambda) e^(D (nu + 1)) with nu = 1e400: beyond the checker's exp
+    (2^20), it refutes phi < 1 and small_gain2 from e^x >= e^(2^20); a certificate claiming
+    either is rejected."""
     doc = _good()
     doc["design"]["nu"] = "1e400"
-    _check(tmp_path, capsys, doc)
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 1
+    verdicts = {c["id"]: c["verdict"] for c in cert["checks"]}
+    assert verdicts["phi_lt_1"] == verdicts["small_gain2"] == "false"
+    assert cert["constants"]["phi"]["lower"] is None  # not recorded: the checker re-derives
+    for cid in ("phi_lt_1", "small_gain2"):
+        bad = copy.deepcopy(cert)
+        next(c for c in bad["checks"] if c["id"] == cid)["verdict"] = "true"
+        outcome = verify_bytes(json.dumps(bad).encode())
+        assert (outcome.status, outcome.item) == ("rejected", f"checks/{cid}"), outcome.message
+
+
+def test_the_checkers_exp_lower_bound() -> None:
+    from certify.checker.rational import MAX_EXP_ARG, exp_lower, exp_pt
+
+    assert exp_lower(Fraction(3)) == exp_pt(Fraction(3))[0]
+    big = exp_lower(Fraction(10) ** 400)
+    assert big == exp_pt(MAX_EXP_ARG)[0] and big.numerator.bit_length() > 1_500_000
+    assert exp_lower(-(Fraction(10) ** 400)) == 0
