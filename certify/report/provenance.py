@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import platform
 from dataclasses import dataclass
-from importlib import metadata
+
+from certify.versions import distribution_version, python_version
 
 __all__ = ["Provenance", "LIBRARIES", "library_versions"]
 
@@ -24,10 +24,7 @@ class Provenance:
 
 
 def library_versions() -> tuple[tuple[str, str], ...]:
-    out = [("Python", platform.python_version())]
+    out = [("Python", python_version())]
     for name in LIBRARIES:
-        try:
-            out.append((name, metadata.version(name)))
-        except metadata.PackageNotFoundError:
-            out.append((name, "not installed"))
+        out.append((name, distribution_version(name) or "not installed"))
     return tuple(out)

@@ -26,17 +26,19 @@ with contextlib.redirect_stdout(io.StringIO()):
         rc = main(sys.argv[1:])
     except SystemExit as exc:  # argparse's --help
         rc = exc.code
-print(json.dumps({"rc": rc, "modules": sorted(m for m in sys.modules if "." not in m)}))
+print(json.dumps({"rc": rc, "modules": sorted(sys.modules)}))
 """
 
 
-def _modules(*argv: str) -> tuple[int, set[str]]:
+def _modules(*argv: str, dotted: bool = False) -> tuple[int, set[str]]:
+    """Exit code and the top-level modules imported (``dotted``: every module)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.run([sys.executable, "-c", _PROBE, *argv], capture_output=True, text=True,
                           cwd=ROOT, env=env, check=False, timeout=300)
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout.strip().splitlines()[-1])
-    return out["rc"], set(out["modules"])
+    mods = set(out["modules"])
+    return out["rc"], mods if dotted else {m for m in mods if "." not in m}
 
 
 @pytest.mark.parametrize("argv", [["--help"], ["check", "--help"], ["verify", "--help"],
@@ -53,6 +55,41 @@ def test_check_loads_no_scipy_numba_matplotlib(fmt: str) -> None:
     assert rc == 0  # certified, so the whole check path (exp_bound's Lyapunov tail included) ran
     assert "numpy" in mods and "flint" in mods  # the probe does see what is imported
     assert not mods & set(HEAVY), mods & set(HEAVY)
+
+
+#: the lever advice and the design search: never on the certificate's path
+ADVICE = ("certify.advice", "certify.design_help.levers", "certify.design_help.floats",
+          "certify.design_help.gains", "certify.tuning.search", "certify.api.simulate")
+#: cheap to do without, costly to import (importlib.metadata ~20 ms; numpy imports platform)
+SLOW_STDLIB = ("importlib.metadata", "secrets")
+
+
+@pytest.mark.parametrize("argv", [["--format", "json"], ["--format", "md"], ["--no-advice"]])
+def test_check_of_a_stated_design_loads_no_advice(argv: list[str]) -> None:
+    rc, mods = _modules("check", PAPER, *argv, dotted=True)
+    assert rc == 0 and "certify.check" in mods
+    assert not mods & {*ADVICE, *SLOW_STDLIB}, mods & {*ADVICE, *SLOW_STDLIB}
+    if "json" in argv:  # the certificate alone: no renderer
+        assert not mods & {"certify.render.markdown"}
+
+
+def test_check_json_of_an_auto_design_loads_only_the_search() -> None:
+    """"auto" parameters need the design search (a float estimate), not the lever advice."""
+    rc, mods = _modules("check", str(ROOT / "examples" / "dc_motor_lqr.json"), "--format",
+                        "json", dotted=True)
+    assert rc in (0, 1, 3) and "certify.tuning.search" in mods
+    assert not mods & {"certify.advice", "certify.design_help.levers", *SLOW_STDLIB}
+
+
+def test_help_loads_nothing_it_does_not_print() -> None:
+    """``certify --help`` imports every command's parser module: those keep what only their
+    ``run`` needs (subprocess, xml, fractions, dataclasses ...) out of their top level."""
+    rc, mods = _modules("--help", dotted=True)
+    assert rc == 0
+    lazy = {"subprocess", "tempfile", "xml.etree.ElementTree", "shlex", "fractions", "decimal",
+            "dataclasses", "inspect", "pathlib", *SLOW_STDLIB, "certify.spec.numbers"}
+    # pathlib: the editable install's finder imports it in site, before certify runs
+    assert not mods & lazy - {"pathlib"}, mods & lazy
 
 
 def test_check_default_precision_cap_is_the_library_one() -> None:
