@@ -9,8 +9,11 @@ Targets: paper example under 1 s whole process; n = 32 under 10 s (under 2 s on 
 machine since the evidence is produced by the check); in-process ``run_check`` + certificate on
 examples/paper_theorem1_holds.json under 50 ms; whole processes as ratios against
 ``python -c "import numpy, flint"`` timed in the same run (``certify --help`` <= 0.5x,
-``certify check ... --format json`` <= 1.5x; first table, best of max(R, 3), the text output
-beside them).  Every process runs this checkout's code (PYTHONPATH = the repository root).
+``certify check ... --format json`` <= 1.5x; first table, best of max(R, 5) interleaved runs,
+wall and CPU time, the text output beside them; "met" / "MISSED" against each target).  Every
+process runs this checkout's code (PYTHONPATH = the repository root) with bytecode caches, as
+an installed copy does (PYTHONDONTWRITEBYTECODE is dropped for the children; the first run
+writes the caches and is not counted).
 
 Usage: .venv/bin/python bench/check.py [--repeat R] [--startup-only]
 """
@@ -20,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -87,35 +91,65 @@ def float_constants(plant) -> float:
 #: what the ``certify`` console script runs, with this checkout first on the path
 CERTIFY = [sys.executable, "-c", "from certify.cli.main import entry; entry()"]
 
+#: children run as an installed copy does: with bytecode caches (``pip install`` compiles
+#: them; PYTHONDONTWRITEBYTECODE=1 would recompile every module of certify in every process)
+ENV = {**{k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"},
+       "PYTHONPATH": ROOT}
 
-def timed(cmd: list[str]) -> float:
-    """Wall time of one whole process (its output discarded)."""
-    env = {**os.environ, "PYTHONPATH": ROOT}
+
+def timed(cmd: list[str]) -> tuple[float, float]:
+    """Wall and CPU (user + system) seconds of one whole process (its output discarded)."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    subprocess.run(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    subprocess.run(cmd, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                    check=False)
-    return time.perf_counter() - t
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+
+
+def best_of(cmd: list[str], repeat: int) -> tuple[float, float]:
+    """Best wall and best CPU time over ``repeat`` runs (the minimum is the least disturbed by
+    other load on the machine)."""
+    runs = [timed(cmd) for _ in range(repeat)]
+    return min(w for w, _ in runs), min(c for _, c in runs)
 
 
 def whole_process(path: str) -> float:
-    return timed(CERTIFY + ["check", path])
+    return timed(CERTIFY + ["check", path])[0]
+
+
+def _goal(value: float, target: float | None, unit: str = "x") -> str:
+    if target is None:
+        return ""
+    return f"<= {target}{unit}  " + ("met" if value <= target else "MISSED")
 
 
 def startup(repeat: int) -> None:
-    """Start-up ratios against importing numpy and flint in a bare interpreter."""
+    """Start-up ratios against importing numpy and flint in a bare interpreter, interleaved
+    (each round times every command once) so that a change of load hits all of them."""
     paper = os.path.join(ROOT, "examples", "paper_theorem1_holds.json")
     cases = [
+        ("import numpy, flint", [sys.executable, "-c", "import numpy, flint"], None),
         ("certify --help", CERTIFY + ["--help"], 0.5),
         ("certify check (text)", CERTIFY + ["check", paper], None),
         ("certify check --format json", CERTIFY + ["check", paper, "--format", "json"], 1.5),
     ]
-    base = min(timed([sys.executable, "-c", "import numpy, flint"]) for _ in range(repeat))
-    print(f"{'start-up':<28} {'process s':>10} {'ratio':>7}  target")
-    print(f"{'import numpy, flint':<28} {base:>10.3f} {1.0:>7.2f}  (baseline)")
-    for name, cmd, target in cases:
-        best = min(timed(cmd) for _ in range(repeat))
-        goal = f"<= {target}x" + ("" if best / base <= target else "  MISSED") if target else ""
-        print(f"{name:<28} {best:>10.3f} {best / base:>7.2f}  {goal}")
+    for _, cmd, _ in cases:  # warm-up: bytecode caches written, files in the page cache
+        timed(cmd)
+    walls: list[list[float]] = [[] for _ in cases]
+    cpus: list[list[float]] = [[] for _ in cases]
+    for _ in range(repeat):
+        for i, (_, cmd, _) in enumerate(cases):
+            w, c = timed(cmd)
+            walls[i].append(w)
+            cpus[i].append(c)
+    base_w, base_c = min(walls[0]), min(cpus[0])
+    print(f"start-up (best of {repeat})         wall s  ratio    cpu s  ratio  target (wall)")
+    for i, (name, _, target) in enumerate(cases):
+        w, c = min(walls[i]), min(cpus[i])
+        goal = "(baseline)" if i == 0 else _goal(w / base_w, target)
+        print(f"{name:<30} {w:>8.3f} {w / base_w:>6.2f} {c:>8.3f} {c / base_c:>6.2f}  {goal}")
     print()
 
 
@@ -126,24 +160,28 @@ def in_process(repeat: int) -> None:
     plant = read_plant(os.path.join(ROOT, "examples", "paper_theorem1_holds.json"))
     run_check(plant)  # warm caches (library versions, imports)
     best_check = best_cert = float("inf")
-    for _ in range(max(repeat, 3)):
+    for _ in range(repeat):
         t = time.perf_counter()
         r = run_check(plant)
         t1 = time.perf_counter()
         to_json(r)
         t2 = time.perf_counter()
         best_check, best_cert = min(best_check, t1 - t), min(best_cert, t2 - t1)
-    print(f"paper_theorem1_holds in process: run_check {best_check * 1e3:.1f} ms + certificate "
-          f"{best_cert * 1e3:.1f} ms = {(best_check + best_cert) * 1e3:.1f} ms (target 50 ms)")
+    total = (best_check + best_cert) * 1e3
+    print(f"paper_theorem1_holds in process (best of {repeat}): run_check {best_check * 1e3:.1f} "
+          f"ms + certificate {best_cert * 1e3:.1f} ms = {total:.1f} ms  {_goal(total, 50, ' ms')}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs per measurement, best taken (start-up and in-process: at least 5)")
     ap.add_argument("--startup-only", action="store_true")
     args = ap.parse_args()
-    startup(max(args.repeat, 3))
-    in_process(args.repeat)
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
+          "(ratios are taken within this run)")
+    startup(max(args.repeat, 5))
+    in_process(max(args.repeat, 5))
     if args.startup_only:
         return
     cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]
