@@ -48,9 +48,7 @@ from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
 from certify.result import Basis, CheckItem, CheckResult, Enclosure, Verdict
-from certify.spec.exprtree import Expr
 from certify.spec.plant import AUTO, Plant, U0Expression
-from certify.spec.u0eval import sup_evidence
 
 if TYPE_CHECKING:
     from certify.tuning.search import SearchResult
@@ -292,7 +290,12 @@ def _versions() -> tuple[tuple[str, str], ...]:
 
 def _u0_evidence(plant: Plant, prec: int) -> U0SupEvidence | None:
     u0 = plant.initial.u0
-    if not isinstance(u0, U0Expression) or not isinstance(u0.tree, Expr):
+    if not isinstance(u0, U0Expression):
+        return None
+    from certify.spec.exprtree import Expr  # only a plant whose u0 is an expression
+    from certify.spec.u0eval import sup_evidence
+
+    if not isinstance(u0.tree, Expr):
         return None
     ev = sup_evidence(u0.tree, plant.D, prec)
     return U0SupEvidence(tuple(ev.breaks), ev.at)

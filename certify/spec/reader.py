@@ -6,7 +6,6 @@ the file, the field (a JSON pointer), the value and what was expected.
 
 from __future__ import annotations
 
-import difflib
 import errno
 import hashlib
 import json
@@ -17,7 +16,6 @@ from fractions import Fraction
 from typing import Any, Final
 
 from certify.errors import SpecError
-from certify.spec import expr as u0expr
 from certify.spec.jsonload import MISSING, Obj, escape, load_document, ptr, show
 from certify.spec.limits import (
     MAX_DEPTH,
@@ -79,6 +77,8 @@ def _did_you_mean(v: str, allowed: tuple[str, ...]) -> str | None:
     for a in allowed:
         if a.casefold() == key:
             return a
+    import difflib  # only for the message of a bad key
+
     close = difflib.get_close_matches(key, [a.casefold() for a in allowed], n=1, cutoff=0.75)
     if close:
         return next(a for a in allowed if a.casefold() == close[0])
@@ -101,6 +101,8 @@ class _Reader:
             raise self.fail(ptr(p, k), v[k], "each key once (this key appears twice)")
         for k in v:
             if k not in allowed:
+                import difflib  # only for the message
+
                 hint = difflib.get_close_matches(k, allowed, n=1)
                 more = f"; did you mean {hint[0]!r}?" if hint else ""
                 raise self.fail(ptr(p, k), v[k],
@@ -130,7 +132,7 @@ class _Reader:
         if isinstance(v, str) and not isinstance(v, NumberText):
             if v == AUTO:
                 return AUTO
-            if _did_you_mean(v, (AUTO,)) and isinstance(parse_exact(v), str):
+            if isinstance(parse_exact(v), str) and _did_you_mean(v, (AUTO,)):  # not a number
                 raise self.fail(p, v, f'{what}: a number > 0 or "auto"; did you mean "auto"?')
         return self.positive(v, p, what)
 
@@ -240,6 +242,8 @@ class _Reader:
             q = parse_exact(v)
             if not isinstance(q, str):
                 return U0Constant(q)
+            from certify.spec import expr as u0expr  # only a plant with an expression
+
             return U0Expression(v, u0expr.parse_u0(v, self.source, escape(p), D))
         if isinstance(v, dict):
             s = self.obj(v, p, ("x", "u"), ("x", "u"))
