@@ -23,8 +23,6 @@ from certify.spec.plant import Plant
 from certify.spec.reader import parse_plant_bytes
 from tests.reference.profile import examples
 
-SCALE = max(1, settings.default.max_examples // 50)
-
 BASES: list[dict[str, Any]] = [
     {
         "format": "certify/plant@1",
@@ -184,7 +182,7 @@ def check_reader(data: bytes) -> None:
     assert plant.D > 0 and plant.n == len(plant.B) == len(plant.K) == len(plant.initial.X0)
 
 
-@settings(max_examples=examples(150) * SCALE, suppress_health_check=[HealthCheck.too_slow,
+@settings(max_examples=examples(150), suppress_health_check=[HealthCheck.too_slow,
                                                            HealthCheck.data_too_large])
 @given(d=mutated(), ensure_ascii=st.booleans(), data=st.data())
 def test_mutated_documents(d: dict[str, Any], ensure_ascii: bool, data: st.DataObject) -> None:
@@ -193,7 +191,7 @@ def test_mutated_documents(d: dict[str, Any], ensure_ascii: bool, data: st.DataO
     check_reader(data.draw(corrupted(raw)))
 
 
-@settings(max_examples=examples(100) * SCALE)
+@settings(max_examples=examples(100))
 @given(st.binary(max_size=200))
 @example(b"\xef\xbb\xbf{}")
 @example(b"[" * 100_000)
@@ -203,7 +201,7 @@ def test_arbitrary_bytes(data: bytes) -> None:
     check_reader(data)
 
 
-@settings(max_examples=examples(150) * SCALE, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(150), suppress_health_check=[HealthCheck.too_slow])
 @given(text=expression_text | ODD_TEXT, D=st.sampled_from([Fraction(1), Fraction(1, 3),
                                                            Fraction(7, 2)]))
 @example(text="1/(1e-6 + (x - 0.3)^2)", D=Fraction(1))

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 from certify.check import run_check
 from certify.spec.reader import parse_plant_bytes
+from tests.reference.profile import examples
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "regression"))
 from test_one_verdict import assert_one_verdict  # noqa: E402
@@ -91,8 +92,8 @@ def plants(draw: st.DrawFn) -> bytes:
     return json.dumps(doc).encode()
 
 
-# each example runs a whole check and the checker: a fifth of the active profile's count
-@settings(max_examples=max(4, settings().max_examples // 5))
+# each example runs a whole check and the checker: a fifth of the profile's default count
+@settings(max_examples=examples(10))
 @given(plants())
 def test_one_verdict_and_verify_accepts(text: bytes) -> None:
     assert_one_verdict(run_check(parse_plant_bytes(text, "generated.json")))
