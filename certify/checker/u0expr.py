@@ -171,8 +171,8 @@ def evaluate(node: Node, x: I) -> I:
     return r
 
 
-def parse(text: str) -> Node:
-    """The tree of a u0 expression; ValueError if ``text`` is not in the grammar."""
+def _tokens(text: str) -> list[tuple[str | None, str | None, str | None]]:
+    """(number, name, operator) per token, ending in the operator "$"."""
     toks: list[tuple[str | None, str | None, str | None]] = []
     pos = 0
     while pos < len(text.rstrip()):
@@ -181,8 +181,12 @@ def parse(text: str) -> Node:
             raise ValueError("u0: not in the grammar")
         toks.append((m.group(1), m.group(2), m.group(3)))
         pos = m.end()
-    toks.append((None, None, "$"))
-    i = 0
+    return toks + [(None, None, "$")]
+
+
+def parse(text: str) -> Node:
+    """The tree of a u0 expression; ValueError if ``text`` is not in the grammar."""
+    toks, i = _tokens(text), 0
 
     def peek(*ops: str) -> bool:
         return toks[i][2] in ops

@@ -20,9 +20,7 @@ LIMIT = 80
 ROOT = Path(__file__).resolve().parents[2] / "certify"
 
 # "path::qualified name": its length when the limit was set (may only shrink)
-KNOWN: dict[str, int] = {
-    "checker/u0expr.py::parse": 82,
-}
+KNOWN: dict[str, int] = {}
 
 
 def function_lengths() -> list[tuple[int, str]]:
