@@ -14,6 +14,7 @@ from typing import Literal
 
 import numpy as np
 
+from certify.figures.labels import TIME_LABEL, t0_label
 from certify.validate.run import ValidationCurves
 
 __all__ = ["norm_bounds_figure", "plain_title", "FIGSIZE"]
@@ -75,8 +76,8 @@ def norm_bounds_figure(curves: ValidationCurves, theorem: int, title: str = "",
                        label=r"zoom in: $t_0+(i-1)T$" if j == 0 else None)
         if not math.isnan(curves.t0):
             ax.axvline(curves.t0, color="tab:purple", lw=0.8, ls="-",
-                       label=rf"$t_0 = {curves.t0:.3g}$ s")
-        ax.set_xlabel(r"$t$ [s]")
+                       label=t0_label(curves.t0))
+        ax.set_xlabel(TIME_LABEL)
         ax.set_ylabel(r"$|X(t)|+\|u(t)\|_\infty$ (state units)")
         ax.set_xlim(float(t[0]), float(t[-1]))
         ax.grid(True, which="major", alpha=0.3, lw=0.4)

@@ -12,19 +12,18 @@ from typing import Any
 import numpy as np
 
 from certify.figures.export import new_figure, pdf_bytes, png_bytes
+from certify.figures.labels import TIME_LABEL, t0_label
 from certify.simulate.run import Trajectories
 
-__all__ = ["T_LABEL", "norm_panel", "mu_panel", "states_panel", "closed_loop_figure",
+__all__ = ["norm_panel", "mu_panel", "states_panel", "closed_loop_figure",
            "closed_loop_png", "figure_bytes"]
-
-T_LABEL = r"time $t$ (s)"
 
 
 def _events(ax: Any, tr: Trajectories, b: int) -> None:
     """t0 as a labelled vertical line; the switch times of mu as ticks along the bottom."""
     t0 = float(tr.t0[b])
     if not math.isnan(t0):
-        ax.axvline(t0, color="0.35", lw=0.8, ls=":", label=rf"$t_0 = {t0:.3g}$")
+        ax.axvline(t0, color="0.35", lw=0.8, ls=":", label=t0_label(t0))
     sw = tr.switch_times[b] if b < len(tr.switch_times) else []
     if sw:
         ax.plot(sw, [0.0] * len(sw), ls="none", marker="|", ms=6, color="tab:purple",
@@ -39,7 +38,7 @@ def norm_panel(ax: Any, tr: Trajectories, b: int = 0, mbar_line: float | None = 
         ax.semilogy(tr.t, tr.mu[b] * mbar_line, "--", color="tab:red",
                     label=r"$\mu(t)\, M\, \overline{M}$")
     _events(ax, tr, b)
-    ax.set_xlabel(T_LABEL)
+    ax.set_xlabel(TIME_LABEL)
     ax.set_ylabel(r"$|X(t)|+\|u(t)\|_\infty$ (log)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best")
@@ -49,7 +48,7 @@ def mu_panel(ax: Any, tr: Trajectories, b: int = 0) -> None:
     mu = np.where(tr.mu[b] > 0, tr.mu[b], np.nan)
     ax.semilogy(tr.t, mu, drawstyle="steps-post", color="tab:green", label=r"$\mu(t)$")
     _events(ax, tr, b)
-    ax.set_xlabel(T_LABEL)
+    ax.set_xlabel(TIME_LABEL)
     ax.set_ylabel(r"zoom $\mu(t)$ (log)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best")
@@ -82,7 +81,7 @@ def states_panel(ax: Any, tr: Trajectories, b: int = 0) -> None:
     else:
         ax.set_ylabel(r"$X_i(t)$, $U(t)$")
     _events(ax, tr, b)
-    ax.set_xlabel(T_LABEL)
+    ax.set_xlabel(TIME_LABEL)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best")
 
