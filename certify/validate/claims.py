@@ -56,22 +56,30 @@ class ClaimResult:
     ``worst_t`` where the two sides are ``lhs`` and ``rhs``.  ``error_estimate`` bounds the
     simulation's error on lhs - rhs there (``error_source`` says how it was obtained).
 
-    ``status`` is ``violated`` only when lhs - rhs > error_estimate at some recorded time;
-    ``not-applicable`` (with ``reason``) when the theorem does not cover the plant or the
-    claim's premise fails; the ratios are then still reported, for information, when they
+    The status speaks of the *judged* times: recorded times where the claim applies and the
+    error estimate is finite (both runs have a sample), from ``judged_range[0]`` to
+    ``judged_range[1]``; ``unjudged_times`` applicable times without an error estimate are
+    left out (the reason says so).  ``status`` is ``violated`` only when lhs - rhs >
+    error_estimate at some judged time; ``not-applicable`` (with ``reason``) when the theorem
+    does not cover the plant, the claim's premise fails, or no applicable time has an error
+    estimate ("unresolved"); the ratios are then still reported, for information, when they
     could be evaluated.
     """
 
     id: str
     paper_ref: str
     status: ClaimStatus
-    max_ratio: float | None
-    worst_t: float | None
-    lhs: float | None
-    rhs: float | None
-    error_estimate: float | None
-    error_source: str
+    max_ratio: float | None = None
+    worst_t: float | None = None
+    lhs: float | None = None
+    rhs: float | None = None
+    error_estimate: float | None = None
+    error_source: str = ""
     reason: str = ""
+    # the first and last recorded time the status speaks of (None: none was judged) and how
+    # many applicable times were left out for want of an error estimate
+    judged_range: tuple[float, float] | None = None
+    unjudged_times: int = 0
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -80,10 +88,12 @@ class ClaimResult:
             "lhs": _num(self.lhs), "rhs": _num(self.rhs),
             "error_estimate": _num(self.error_estimate), "error_source": self.error_source,
             "reason": self.reason,
+            "judged_range": None if self.judged_range is None else
+            [_num(v) for v in self.judged_range],
+            "unjudged_times": self.unjudged_times,
         }
 
 
 def not_applicable(claim_id: str, paper_ref: str, reason: str) -> ClaimResult:
     """A claim that could not even be evaluated (no ratio)."""
-    return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, None, None, None, None,
-                       None, "", reason)
+    return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, reason=reason)

@@ -9,9 +9,11 @@ error estimate is on, from a second run at dt/2; the error estimate at time t is
 the factor 2 because the scheme is first order at the quantizer's jumps (the Richardson
 estimate of the coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller
 for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
-for t0).  Where the half-step run has no value (outside its piece) err is infinite: nothing is
-called violated there, nor does the claim "hold" if lhs > rhs there (it is then
-not-applicable, "unresolved").  ``violated`` iff some time has gap > err.
+for t0).  Where the half-step run has no value (past its last sample, or outside its piece)
+err is infinite, and such times are not judged at all: the claim is judged on the times both
+runs cover (the range and the number left out are stated in the result), ``violated`` iff
+some judged time has gap > err, ``holds`` otherwise, and "unresolved" (not-applicable) when no
+applicable time is left.  A claim never holds on a time whose error estimate is infinite.
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ class ClaimSides:
 
 
 def _ratio(lhs: F64, rhs: F64) -> F64:
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         r: F64 = np.where(rhs > 0, lhs / rhs, np.where(lhs > 0, np.inf, np.nan))
     return r
 
@@ -71,7 +73,7 @@ def _half_gap(p: Piece, h: Piece | None) -> F64:
     gap_h = h.lhs - h.rhs
     if h.premise is not None:
         gap_h = np.where(h.premise, gap_h, np.nan)
-    if h.t.size == 1:
+    if h.t.size == 1 and p.t.size == 1:  # a point claim (t0): its time may differ by a step
         out: F64 = np.full(p.t.shape, float(gap_h[0]))
         return out
     lo, hi = float(h.t[0]), float(h.t[-1])
@@ -118,10 +120,42 @@ def _flatten(sides: ClaimSides, half: ClaimSides | None) -> _Flat:
                  np.concatenate(oks), np.concatenate(errs))
 
 
+@dataclass(frozen=True)
+class _Worst:
+    """The reported time: the index k, the ratio there (None: no finite ratio)."""
+
+    k: int
+    max_ratio: float | None
+
+
+def _worst(f: _Flat, idx: npt.NDArray[np.intp], bad: npt.NDArray[np.bool_]) -> _Worst:
+    """The violating time with the largest ratio, else the tightest of ``idx``; the ratio
+    reported is the largest over the violating times, else over ``idx``."""
+    pick = idx[bad] if np.any(bad) else idx
+    r_pick = _ratio(f.lhs[pick], f.rhs[pick])
+    if np.all(np.isnan(r_pick)):
+        return _Worst(int(pick[0]), None)
+    max_ratio = float(np.nanmax(r_pick))
+    if math.isinf(max_ratio):
+        return _Worst(int(pick[int(np.nanargmax(r_pick))]), None)  # rhs = 0 < lhs
+    return _Worst(int(pick[int(np.nanargmax(r_pick))]), max_ratio)
+
+
+def _scope(f: _Flat, judged: npt.NDArray[np.intp], left_out: npt.NDArray[np.intp]) -> str:
+    """What the status speaks of, when some applicable times have no error estimate."""
+    if left_out.size == 0:
+        return ""
+    a, b = float(np.min(f.t[judged])), float(np.max(f.t[judged]))
+    return (f"judged on t in [{a:.6g}, {b:.6g}] only, where both runs have samples: "
+            f"{left_out.size} recorded time(s) without an error estimate left out (the "
+            f"half-step run has no sample there; the first at t = {float(f.t[left_out[0]]):.6g})")
+
+
 def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | None,
            covered: str = "") -> ClaimResult:
-    """The claim's result.  ``covered`` non-empty: the theorem does not cover the plant (the
-    reason), so the status is not-applicable whatever the ratios say."""
+    """The claim's result, judged at the recorded times where it applies and both runs give
+    an error estimate (finite err).  ``covered`` non-empty: the theorem does not cover the
+    plant (the reason), so the status is not-applicable whatever the ratios say."""
     f = _flatten(sides, half)
     source = "half-step rerun" if half is not None else "none (no rerun)"
     if sides.extra_source:
@@ -129,40 +163,36 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
     if not np.any(f.ok):
         why = "; ".join(r for r in (covered, sides.premise_reason) if r) or \
             "no recorded time where the claim applies"
-        return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, None, None, None,
-                           None, None, source, why)
-    idx = np.flatnonzero(f.ok)
-    ratio = _ratio(f.lhs[idx], f.rhs[idx])
-    bad = (f.lhs[idx] - f.rhs[idx]) > f.err[idx]
-    pick = idx[bad] if np.any(bad) else idx
-    r_pick = _ratio(f.lhs[pick], f.rhs[pick])
-    if np.all(np.isnan(r_pick)):
-        k = int(pick[0])
-        max_ratio: float | None = None
+        return ClaimResult(claim_id, paper_ref, ClaimStatus.NOT_APPLICABLE, error_source=source,
+                           reason=why)
+    applicable = np.flatnonzero(f.ok)
+    finite = np.isfinite(f.err[applicable])
+    judged, left_out = applicable[finite], applicable[~finite]
+    if judged.size == 0:  # nothing both runs cover: neither holds nor violated
+        w = _worst(f, applicable, np.zeros(applicable.size, dtype=bool))
+        status, reason = ClaimStatus.NOT_APPLICABLE, covered or (
+            f"unresolved: the half-step run has no sample at any of the {applicable.size} "
+            "recorded time(s) where the claim applies (no error estimate)")
+        judged_range: tuple[float, float] | None = None
     else:
-        k = int(pick[int(np.nanargmax(r_pick))])
-        max_ratio = float(np.nanmax(ratio)) if not np.any(bad) else float(np.nanmax(r_pick))
-    if max_ratio is not None and math.isinf(max_ratio):
-        max_ratio = None  # rhs = 0 < lhs: no finite ratio (lhs, rhs say it)
-    err_k = float(f.err[k])
-    if covered:
-        status, reason = ClaimStatus.NOT_APPLICABLE, covered
-    elif np.any(bad):
-        status, reason = ClaimStatus.VIOLATED, f"lhs - rhs exceeds the error estimate at t = " \
-            f"{float(f.t[k]):.6g}"
-    elif np.any(unresolved := (f.lhs[idx] > f.rhs[idx]) & ~np.isfinite(f.err[idx])):
-        # lhs > rhs where no error estimate exists (the half-step run has no sample there):
-        # not a violation by the rule above, but "holds" would claim more than the runs show
-        k = int(idx[unresolved][0])
-        status = ClaimStatus.NOT_APPLICABLE
-        reason = (f"unresolved: lhs > rhs at t = {float(f.t[k]):.6g}, where the half-step run "
-                  "has no sample (no error estimate)")
-    else:
-        status, reason = ClaimStatus.HOLDS, ""
+        bad = (f.lhs[judged] - f.rhs[judged]) > f.err[judged]
+        w = _worst(f, judged, bad)
+        if covered:
+            status, reason = ClaimStatus.NOT_APPLICABLE, covered
+        elif np.any(bad):
+            status, reason = ClaimStatus.VIOLATED, \
+                f"lhs - rhs exceeds the error estimate at t = {float(f.t[w.k]):.6g}"
+        else:
+            status, reason = ClaimStatus.HOLDS, ""
+        judged_range = (float(np.min(f.t[judged])), float(np.max(f.t[judged])))
     extra = [r for r in (sides.premise_reason, *sides.notes) if r]
-    if extra and status is not ClaimStatus.NOT_APPLICABLE:
-        reason = "; ".join([reason, *extra] if reason else extra)
-    return ClaimResult(claim_id, paper_ref, status, max_ratio, float(f.t[k]), float(f.lhs[k]),
-                       float(f.rhs[k]), err_k if math.isfinite(err_k) else None, source,
-                       reason)
-
+    if judged.size:
+        extra.insert(0, _scope(f, judged, left_out))
+    if status is not ClaimStatus.NOT_APPLICABLE:
+        reason = "; ".join(r for r in (reason, *extra) if r)
+    err_k = float(f.err[w.k])
+    return ClaimResult(claim_id, paper_ref, status, w.max_ratio, worst_t=float(f.t[w.k]),
+                       lhs=float(f.lhs[w.k]), rhs=float(f.rhs[w.k]),
+                       error_estimate=err_k if math.isfinite(err_k) else None,
+                       error_source=source, reason=reason, judged_range=judged_range,
+                       unjudged_times=int(left_out.size))

@@ -89,6 +89,9 @@ class ValidationReport:
     notes: tuple[str, ...] = field(default=())
     plant_name: str = ""
     plant_sha256: str = ""
+    # the last recorded time both runs cover (None: nothing simulated); claims are judged on
+    # recorded times up to it at most (ClaimResult.judged_range says where exactly)
+    common_horizon: float | None = None
 
     def claim(self, claim_id: str) -> ClaimResult:
         for c in self.claims:
@@ -113,6 +116,8 @@ class ValidationReport:
             "theorem": self.theorem, "claims": [c.to_json() for c in self.claims],
             "horizon": float(f"{self.horizon:.12g}"), "dt": float(f"{self.dt:.12g}"),
             "N": self.N, "t0": None if math.isnan(t0) else float(f"{t0:.12g}"),
+            "common_horizon": None if self.common_horizon is None else
+            float(f"{self.common_horizon:.12g}"),
             "zoom_in_times": [float(f"{v:.12g}") for v in
                               (self.curves.zoom_in_times if self.curves else ())],
             "error_estimate": self.error_source, "notes": list(self.notes),
@@ -179,6 +184,18 @@ def _start_errors(full: Series, half: Series | None) -> list[float] | None:
     return out
 
 
+def _common_horizon(full: Series, half: Series | None, notes: list[str]) -> float:
+    """The last recorded time both runs cover; a note when the half-step run ends earlier
+    (its grid of dt/2 rounds the horizon differently): later times have no error estimate."""
+    end = float(full.t[-1])
+    if half is None or float(half.t[-1]) >= end:
+        return end
+    h = float(half.t[-1])
+    notes.append(f"the half-step run ends at t = {h:.6g}, before the run at dt ({end:.6g}): "
+                 f"claims are judged up to t = {h:.6g} (no error estimate after it)")
+    return h
+
+
 def _builders(cc: ClaimConstants, horizon: float, se: list[float] | None
               ) -> dict[str, Callable[[Series], ClaimSides]]:
     return {
@@ -241,8 +258,9 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
         return ValidationReport(claims=claims, trajectory=None, curves=None,
                                 error_source="not simulated",
                                 notes=tuple(notes), **base)  # type: ignore[arg-type]
-    full = run_switched(pv, sc, N, H)
-    half = run_switched(pv, sc, 2 * N, H) if options.error_estimate else None
+    tau = float(result.params["tau"])  # "tau": "auto" resolved by the check
+    full = run_switched(pv, sc, N, H, tau)
+    half = run_switched(pv, sc, 2 * N, H, tau) if options.error_estimate else None
     hs = half.series if half is not None else None
     builders = _builders(cc, H, _start_errors(full.series, hs))
     covered = _covered(result)
@@ -251,8 +269,9 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
                    for i in CLAIM_IDS)
     if math.isinf(sc.T):
         notes.append("Omega < 1 not proved: mu is held after t0 (no zoom in)")
+    common = _common_horizon(full.series, hs, notes)
     return ValidationReport(
         claims=claims, trajectory=full.trajectory,
         curves=_curves(full.series, full.trajectory, cc),
         error_source="half-step rerun" if half is not None else "none (no rerun)",
-        notes=tuple(notes), **base)  # type: ignore[arg-type]
+        notes=tuple(notes), common_horizon=common, **base)  # type: ignore[arg-type]

@@ -15,7 +15,7 @@ from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import float_plant, sample_u0
 from certify.simulate.from_plant import switched_law_for
 from certify.simulate.run import Trajectories, simulate
-from certify.spec.plant import Plant, QuantMode
+from certify.spec.plant import AUTO, Plant, QuantMode
 from certify.validate.series import Series, series_of
 
 __all__ = ["switching_constants", "Run", "run_switched", "auto_horizon"]
@@ -64,8 +64,15 @@ class Run:
     series: Series
 
 
-def run_switched(plant: Plant, sc: SwitchingConstants, N: int, horizon: float) -> Run:
-    """One run of the switched law with N cells (dt = D/N), every grid time recorded."""
+def run_switched(plant: Plant, sc: SwitchingConstants, N: int, horizon: float,
+                 tau: float | None = None) -> Run:
+    """One run of the switched law with N cells (dt = D/N), every grid time recorded.
+    ``tau``: the dwell time of the zoom out, the check's (``CheckResult.params["tau"]``, the
+    resolved value of ``"tau": "auto"``); None: the plant file's, which must be a number."""
+    if tau is None:
+        if plant.design.tau == AUTO:
+            raise ValueError('tau = "auto": pass the check\'s resolved tau')
+        tau = float(plant.design.tau)
     fp = float_plant(plant)
     law: Law = switched_law_for(plant)
     x = np.linspace(0.0, fp.D, N + 1)
@@ -74,6 +81,6 @@ def run_switched(plant: Plant, sc: SwitchingConstants, N: int, horizon: float) -
     steps = int(round(horizon / (fp.D / N)))
     tr = simulate([fp], law, N=N, horizon=horizon, X0=X0, u0_nodes=u0[None, :],
                   constants=[sc], mu0=[float(plant.design.mu0)],
-                  tau=[float(plant.design.tau)], event_rhs=[sc.event_rhs(plant.quantizer.mode)],
+                  tau=[tau], event_rhs=[sc.event_rhs(plant.quantizer.mode)],
                   samples=steps + 1, want_w=True)
     return Run(tr, series_of(tr, fp, u0, plant.quantizer.mode is QuantMode.INPUT))

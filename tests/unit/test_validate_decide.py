@@ -7,6 +7,8 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from certify.check import run_check
 from certify.spec.reader import read_plant
@@ -14,6 +16,7 @@ from certify.validate.bounds import float_down, float_up
 from certify.validate.claims import ClaimResult, ClaimStatus, not_applicable
 from certify.validate.decide import REL_ROUNDING, ClaimSides, Piece, decide
 from certify.validate.simulation import run_switched, switching_constants
+from tests.reference.profile import examples
 
 
 def _sides(lhs: list[float], rhs: list[float], extra: float = 0.0) -> ClaimSides:
@@ -47,14 +50,90 @@ def test_excess_within_the_error_estimate_is_not_a_violation() -> None:
         ClaimStatus.VIOLATED
 
 
-def test_no_half_step_value_means_no_violation_there() -> None:
-    full = _sides([1, 5, 2], [4, 4, 4])
+def test_no_half_step_value_anywhere_is_unresolved() -> None:
+    """Without a single error estimate the claim neither holds nor is violated, whether or
+    not lhs <= rhs there: "holds" on a single run's word would claim more than it shows."""
     half = ClaimSides(())  # the half-step run has no such piece: err is infinite
+    for lhs in ([1, 5, 2], [1, 3, 2]):
+        r = decide("x", "eq. (x)", _sides(lhs, [4, 4, 4]), half)
+        assert r.status is ClaimStatus.NOT_APPLICABLE and r.reason.startswith("unresolved")
+        assert r.judged_range is None and r.unjudged_times == 3 and r.error_estimate is None
+        assert r.max_ratio == max(lhs) / 4  # still reported, for information
+    assert decide("x", "", _sides([1, 5, 2], [4, 4, 4]), half, covered="not certified"
+                  ).reason == "not certified"
+
+
+def _tail_cut(lhs: list[float], rhs: list[float], cut: int) -> tuple[ClaimSides, ClaimSides]:
+    """The run at dt at t = 0..len-1 and a half-step run with the same sides that ends at
+    t = cut - 1 (its grid rounds the horizon down)."""
+    full = _sides(lhs, rhs)
+    return full, _sides(lhs[:cut], rhs[:cut])
+
+
+def test_the_tail_past_the_half_step_run_is_trimmed_and_stated() -> None:
+    full, half = _tail_cut([1, 3, 2, 5], [4, 4, 4, 4], 3)  # lhs > rhs only at t = 3
     r = decide("x", "eq. (x)", full, half)
-    # lhs 5 > rhs 4 with no error estimate there: not violated, but not "holds" either
-    assert r.status is ClaimStatus.NOT_APPLICABLE and "unresolved" in r.reason
-    below = decide("x", "eq. (x)", _sides([1, 3, 2], [4, 4, 4]), half)
-    assert below.status is ClaimStatus.HOLDS and below.error_estimate is None
+    assert r.status is ClaimStatus.HOLDS  # on [0, 2]: formerly "unresolved" for the tail
+    assert r.judged_range == (0.0, 2.0) and r.unjudged_times == 1
+    assert "judged on t in [0, 2] only" in r.reason and "first at t = 3" in r.reason
+    assert (r.worst_t, r.max_ratio) == (1.0, 0.75)  # the tightest judged time, not t = 3
+    d = r.to_json()
+    assert d["judged_range"] == [0.0, 2.0] and d["unjudged_times"] == 1
+    # the whole run judged: the range is stated, nothing left out, no scope sentence
+    whole = decide("x", "", *_tail_cut([1, 3, 2, 3], [4, 4, 4, 4], 4))
+    assert whole.judged_range == (0.0, 3.0) and whole.unjudged_times == 0
+    assert whole.reason == ""
+
+
+def test_a_violation_inside_the_common_range_stands() -> None:
+    full = _sides([1, 6, 2, 9], [4, 4, 4, 4])
+    half = _sides([1, 6.1, 2], [4, 4, 4])  # err at t = 1 is 0.2 < 2; t = 3 not covered
+    r = decide("x", "", full, half)
+    assert r.status is ClaimStatus.VIOLATED and r.worst_t == 1.0
+    assert r.judged_range == (0.0, 2.0) and r.unjudged_times == 1 and "t = 1" in r.reason
+
+
+def test_an_uncovered_time_inside_the_range_is_left_out_and_counted() -> None:
+    """A piece the half-step run covers only in part (its zoom-in interval starts a grid time
+    later): the gap is not judged, and the count says so."""
+    t = np.arange(4.0)
+    full = ClaimSides((Piece(t[:2], np.array([1.0, 1]), np.array([4.0, 4])),
+                       Piece(t[2:], np.array([9.0, 1]), np.array([4.0, 4]))))
+    half = ClaimSides((Piece(t[:2], np.array([1.0, 1]), np.array([4.0, 4])),
+                       Piece(t[3:], np.array([1.0]), np.array([4.0]))))
+    r = decide("x", "", full, half)
+    assert r.status is ClaimStatus.HOLDS and r.unjudged_times == 1
+    assert r.judged_range == (0.0, 3.0) and "first at t = 2" in r.reason
+
+
+_val = st.floats(min_value=-10, max_value=10, allow_nan=False)
+
+
+@settings(max_examples=examples(60))
+@given(st.lists(st.tuples(_val, _val, _val), min_size=1, max_size=8), st.integers(0, 8),
+       st.booleans())
+def test_holds_only_where_every_judged_time_is_within_its_error(
+        rows: list[tuple[float, float, float]], cut: int, rerun: bool) -> None:
+    """Soundness of the rule: "holds" never rests on a time without an error estimate, every
+    judged time of a claim that holds has gap <= err, "violated" names a judged time."""
+    lhs, rhs, lhs_h = ([r[i] for r in rows] for i in range(3))
+    full = _sides(lhs, rhs)
+    half = _sides(lhs_h[:cut], rhs[:cut]) if rerun else None
+    r = decide("x", "", full, half)
+    covered = min(cut, len(rows)) if rerun else len(rows)
+    assert r.unjudged_times == len(rows) - covered
+    if covered == 0:
+        assert r.status is ClaimStatus.NOT_APPLICABLE and r.judged_range is None
+        return
+    assert r.judged_range == (0.0, float(covered - 1))
+    err = [2 * abs((a - b) - (c - b)) + REL_ROUNDING * (abs(a) + abs(b)) if rerun
+           else REL_ROUNDING * (abs(a) + abs(b)) for a, b, c in rows[:covered]]
+    over = [i for i in range(covered) if lhs[i] - rhs[i] > err[i]]
+    assert (r.status is ClaimStatus.VIOLATED) == bool(over)
+    if over:
+        assert r.worst_t in [float(i) for i in over]
+    else:
+        assert r.status is ClaimStatus.HOLDS
 
 
 def test_premise_and_coverage() -> None:
