@@ -260,7 +260,10 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
                                 notes=tuple(notes), **base)  # type: ignore[arg-type]
     tau = float(result.params["tau"])  # "tau": "auto" resolved by the check
     full = run_switched(pv, sc, N, H, tau)
-    half = run_switched(pv, sc, 2 * N, H, tau) if options.error_estimate else None
+    # the rerun ends where the run at dt does: round(H / (dt/2)) steps of dt/2 may stop half
+    # a step short of round(H / dt) steps of dt, leaving the last time without an estimate
+    end = float(full.series.t[-1])
+    half = run_switched(pv, sc, 2 * N, end, tau) if options.error_estimate else None
     hs = half.series if half is not None else None
     builders = _builders(cc, H, _start_errors(full.series, hs))
     covered = _covered(result)

@@ -19,28 +19,28 @@ T2 = ROOT / "examples" / "input_theorem2_holds.json"
 
 @pytest.fixture(scope="module")
 def report2() -> ValidationReport:
-    # the auto horizon 55.196...: 5520 steps of 0.01 (to 55.2) but 11039 of 0.005 (to 55.195)
+    # the auto horizon 55.196...: 5520 steps of 0.01 reach 55.2, 11039 of 0.005 only 55.195;
+    # the rerun is run to the coarse run's end, so nothing is left without an error estimate
     return validate_plant(read_plant(str(T2)))
 
 
-def test_the_horizon_is_trimmed_to_what_both_runs_cover(report2: ValidationReport) -> None:
+def test_the_rerun_covers_the_whole_run(report2: ValidationReport) -> None:
+    """Formerly the last time had no half-step sample (an "unresolved" claim when lhs > rhs
+    there); now every applicable recorded time is judged and the output says up to where."""
     assert report2.trajectory is not None
     end = float(report2.trajectory.t[-1])
-    common = report2.common_horizon
-    assert common is not None and common < end
-    assert any(f"claims are judged up to t = {common:.6g}" in n for n in report2.notes)
-    assert report2.to_json()["common_horizon"] == pytest.approx(common, rel=1e-12)
+    assert end > report2.horizon  # the grid rounds the horizon up here: the case in point
+    assert report2.common_horizon == end
+    assert report2.to_json()["common_horizon"] == float(f"{end:.12g}")
+    assert not any("judged up to" in n for n in report2.notes)
     for c in report2.claims:
-        assert c.status is ClaimStatus.HOLDS, (c.id, c.reason)
-        assert c.judged_range is not None and c.judged_range[1] <= common, c
-        assert c.worst_t is not None and c.worst_t <= common
-    # the series claims lose exactly the coarse run's last time, and say so
-    bound = report2.claim("thm_bound_printed")
-    assert bound.unjudged_times == 1 and f"first at t = {end:.6g}" in bound.reason
-    # judged up to the coarse run's last grid time within the common range
-    last = float(report2.trajectory.t[-2])
-    assert last <= common and bound.judged_range == (0.0, last)
-    assert bound.to_json()["judged_range"] == [0.0, float(f"{last:.12g}")]
+        assert c.status is ClaimStatus.HOLDS and c.unjudged_times == 0, (c.id, c.reason)
+        assert c.judged_range is not None and c.judged_range[1] <= end
+        assert "judged on" not in c.reason
+    for cid in ("thm_bound_printed", "equivalence", "bound_i2"):
+        r = report2.claim(cid).judged_range
+        assert r is not None and r[1] == end, cid
+    assert report2.claim("thm_bound_printed").to_json()["judged_range"] == [0.0, end]
 
 
 def test_without_a_rerun_everything_recorded_is_judged() -> None:
