@@ -51,27 +51,25 @@ def _complete_lines(data: bytes) -> tuple[list[Row], int]:
     return rows, good
 
 
-def load_rows(path: str) -> list[Row]:
-    """The complete rows of a case log (a torn last line is ignored)."""
+def _read_log(path: str) -> bytes:
+    """The case log's bytes (empty when there is none yet); OutputError if unreadable."""
     try:
         with open(path, "rb") as f:
-            data = f.read()
+            return f.read()
     except FileNotFoundError:
-        return []
+        return b""
     except OSError as exc:
         raise OutputError(f"cannot read {path}: {exc.strerror}") from None
-    return _complete_lines(data)[0]
+
+
+def load_rows(path: str) -> list[Row]:
+    """The complete rows of a case log (a torn last line is ignored)."""
+    return _complete_lines(_read_log(path))[0]
 
 
 def repair(path: str) -> list[Row]:
     """Truncate a case log to its complete rows (dropping a torn last line); return them."""
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except FileNotFoundError:
-        return []
-    except OSError as exc:
-        raise OutputError(f"cannot read {path}: {exc.strerror}") from None
+    data = _read_log(path)
     rows, good = _complete_lines(data)
     if good != len(data):
         try:

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from certify.campaign.jobs import shards_for
 from certify.campaign.shrink import round_sig
 from certify.campaign.store import CaseLog, load_rows, repair, sorted_rows
+from certify.errors import OutputError
 
 
 def test_torn_last_line_is_ignored_then_truncated(tmp_path: Path) -> None:
@@ -21,6 +24,17 @@ def test_torn_last_line_is_ignored_then_truncated(tmp_path: Path) -> None:
     assert [r["index"] for r in repair(str(p))] == [0, 1]
     assert p.read_bytes() == good
     assert repair(str(tmp_path / "absent.jsonl")) == []
+
+
+def test_reading_and_repairing_share_their_errors(tmp_path: Path) -> None:
+    """load_rows and repair read the log alike: none yet is no rows (nothing created), an
+    unreadable one is an OutputError naming it."""
+    absent = tmp_path / "absent.jsonl"
+    assert load_rows(str(absent)) == [] == repair(str(absent)) and not absent.exists()
+    (tmp_path / "cases_dir").mkdir()
+    for read in (load_rows, repair):
+        with pytest.raises(OutputError, match="cannot read .*cases_dir"):
+            read(str(tmp_path / "cases_dir"))  # a directory: not a readable file
 
 
 def test_sorted_rows_keeps_the_first_of_a_duplicate() -> None:
