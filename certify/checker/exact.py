@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 Mat = list[list[Fraction]]
@@ -31,28 +32,42 @@ def fro2(a: Mat) -> Fraction:
 
 
 def is_psd(s: Mat) -> bool:
-    """Exact LDL^T: True iff the symmetric rational matrix s is positive semidefinite.
-
-    Schur complements of a PSD matrix are PSD, and a zero pivot of a PSD matrix has a zero row;
-    conversely a completed factorisation with D >= 0 writes s = L D L^T.
-    """
+    """True iff the symmetric rational matrix s is positive semidefinite: times its common
+    denominator (a positive factor, which keeps the answer) it is an integer matrix for
+    :func:`is_psd_int`."""
     n = len(s)
     if any(s[i][j] != s[j][i] for i in range(n) for j in range(n)):
         return False
-    a = [list(r) for r in s]
+    den = math.lcm(*(x.denominator for r in s for x in r))
+    return is_psd_int([[int(x * den) for x in r] for r in s])
+
+
+def is_psd_int(m: list[list[int]]) -> bool:
+    """True iff the symmetric integer matrix m is positive semidefinite, by fraction-free
+    elimination: the Schur complement of a positive pivot p, scaled by p (p a_ij - a_ik a_kj)
+    and divided by the gcd of its entries, is PSD iff m is; a zero pivot of a PSD matrix has a
+    zero row; a negative one refutes.  A completed elimination writes m = L D L^T, D >= 0."""
+    n = len(m)
+    a = [list(r) for r in m]
     for k in range(n):
-        d = a[k][k]
-        if d < 0:
+        p = a[k][k]
+        if p < 0:
             return False
-        if d == 0:
-            if any(a[k][j] != 0 for j in range(k + 1, n)):
+        if p == 0:
+            if any(a[k][j] for j in range(k + 1, n)):
                 return False
             continue
         for i in range(k + 1, n):
-            f = a[i][k] / d
-            if f:
+            for j in range(k + 1, n):
+                a[i][j] = p * a[i][j] - a[i][k] * a[k][j]
+        d = 0
+        for i in range(k + 1, n):
+            for j in range(k + 1, n):
+                d = math.gcd(d, a[i][j])
+        if d > 1:
+            for i in range(k + 1, n):
                 for j in range(k + 1, n):
-                    a[i][j] -= f * a[k][j]
+                    a[i][j] //= d
     return True
 
 

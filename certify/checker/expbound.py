@@ -19,7 +19,7 @@ import math
 from fractions import Fraction
 
 from . import rational as R  # noqa: N812 - R is the interval library, as in the docs
-from .exact import Mat, eye, fro2, is_psd, lin, matmul, tr
+from .exact import Mat, eye, fro2, is_psd, is_psd_int, lin, matmul, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
 ONE = 1 << K_BITS
@@ -99,33 +99,6 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
         return False
     lo2 = ev if lo is None else lo * lo  # t = 0: exact
     return lo2 > M * M * nv2 if strict else lo2 >= M * M * nv2
-
-
-def _psd_int(m: list[list[int]]) -> bool:
-    """is_psd for a symmetric integer matrix, fraction-free: the Schur complement is scaled by the
-    positive pivot (p a_ij - a_ik a_kj), which keeps positive semidefiniteness."""
-    n = len(m)
-    a = [list(r) for r in m]
-    for k in range(n):
-        p = a[k][k]
-        if p < 0:
-            return False
-        if p == 0:
-            if any(a[k][j] for j in range(k + 1, n)):
-                return False
-            continue
-        for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                a[i][j] = p * a[i][j] - a[i][k] * a[k][j]
-        d = 0
-        for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                d = math.gcd(d, a[i][j])
-        if d > 1:
-            for i in range(k + 1, n):
-                for j in range(k + 1, n):
-                    a[i][j] //= d
-    return True
 
 
 def _up64(q: Fraction) -> Fraction:
@@ -235,7 +208,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
             base1 = math.floor(s0 * one * one * dG * hd)
             l1 = [[(base1 if i == j else 0) - ete[i][j] * dG * hd - hn * q[i][j]
                    for j in range(n)] for i in range(n)]
-            if not (_psd_int(l0) and _psd_int(l1)):
+            if not (is_psd_int(l0) and is_psd_int(l1)):
                 return False
             Em, rad = _mul((Em, rad), S)
             tk += h
