@@ -148,7 +148,7 @@ def _scope(f: _Flat, judged: npt.NDArray[np.intp], left_out: npt.NDArray[np.intp
     a, b = float(np.min(f.t[judged])), float(np.max(f.t[judged]))
     return (f"judged on t in [{a:.6g}, {b:.6g}] only: {left_out.size} recorded time(s) "
             "without an error estimate (no half-step sample) left out, the first at t = "
-            f"{float(f.t[left_out[0]]):.6g}")
+            f"{float(np.min(f.t[left_out])):.6g}")
 
 
 def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | None,
