@@ -15,6 +15,7 @@ undecided, so the certificate (a formatting of the result) never disagrees with 
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING
@@ -99,25 +100,35 @@ def _exact_checks(plant: Plant) -> _Exact:
 
 def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
     """Float data for the parameter search (estimates only)."""
-    A = np.array([[float(x) for x in r] for r in plant.A])
-    B = np.array([float(x) for x in plant.B])
-    K = np.array([float(x) for x in plant.K])
-    Acl = A + np.outer(B, K)
+    A = np.array([[safe_float(x) for x in r] for r in plant.A])  # +-inf beyond float range
+    B = np.array([safe_float(x) for x in plant.B])
+    K = np.array([safe_float(x) for x in plant.K])
+    with np.errstate(all="ignore"):
+        Acl = A + np.outer(B, K)
     with workprec(64):
         b = enclose_norm_initial(plant, 64)
         n0 = float(b.mid()) if is_finite(b) else 1.0
         delta_p = float(pair.enclose_Delta_P().mid())
     return {
-        "norm_A": float(np.linalg.norm(A, 2)), "norm_B": float(np.linalg.norm(B)),
-        "norm_K": float(np.linalg.norm(K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
-        "D": float(plant.D), "mu0": float(plant.design.mu0),
-        "tau": 1.0 if plant.design.tau == AUTO else float(plant.design.tau),
-        "M": float(pair.M), "Delta_P": delta_p, "norm_initial": n0,
+        "norm_A": _norm2(A), "norm_B": _norm2(B), "norm_K": _norm2(K), "norm_Acl": _norm2(Acl),
+        "D": safe_float(plant.D), "mu0": safe_float(plant.design.mu0),
+        "tau": 1.0 if plant.design.tau == AUTO else safe_float(plant.design.tau),
+        "M": safe_float(pair.M), "Delta_P": delta_p, "norm_initial": n0,
     }
 
 
+def _norm2(m: np.ndarray) -> float:
+    """Float 2-norm (estimate): inf, not nan, when an entry is beyond float range."""
+    if not np.all(np.isfinite(m)):
+        return math.inf
+    return float(np.linalg.norm(m, 2) if m.ndim == 2 else np.linalg.norm(m))
+
+
 def _decay_rate_estimate(Acl: tuple[tuple[Fraction, ...], ...]) -> float:
-    m = np.array([[float(x) for x in r] for r in Acl])
+    """-max Re eig(A + BK) (float estimate; nan when an entry is beyond float range)."""
+    m = np.array([[safe_float(x) for x in r] for r in Acl])
+    if not np.all(np.isfinite(m)):
+        return math.nan
     return float(-np.max(np.linalg.eigvals(m).real))
 
 

@@ -186,6 +186,7 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("M3", lambda: nK * g("_eAD") * (one + nB * D))
     put("Mbar1", lambda: one + D * nB)
     put("small_gain_lhs", lambda: g("_eD") / (one + lam) * (ms + one))
+    put("_small_gain_lhs_lo", lambda: I(exp_lower(D.v[0])) / (one + lam) * (ms + one))
     put("phi", lambda: ope / (one + lam) * exp(D * (nu + one)))
     put("_phi_lo", lambda: ope / (one + lam) * I(exp_lower((D * (nu + one)).v[0])))  # phi >= it
     put("varphi1", lambda: ope / (one - g("phi")) * g("phi") * ms)
@@ -362,10 +363,10 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
         return None if x is None or y is None else x - y
 
     ratio = None if k["Delta_P"] is None else k["Delta_P"] / I(prm["M"])
-    # phi beyond exp's range (nu = 1e400): its lower bound >= 1 refutes phi < 1, and
-    # small_gain2 too (its lhs is phi (M_sigma|B|/sigma (1 + eps) + 1) >= phi)
-    big = False if k["phi"] is None and k["_phi_lo"] is not None and k["_phi_lo"].v[0] >= 1 \
-        else None
+
+    def above(name: str) -> bool | None:  # beyond exp's range (D or nu = 1e400): refuted if the
+        lo = k[f"_{name}_lo"]  # lower bound from e^x >= e^(2^20) is >= 1
+        return False if k[name] is None and lo is not None and lo.v[0] >= 1 else None
     return {
         "stabilizable": (stabilizable(p.A, p.B), None),
         "hurwitz": (hurwitz_poly(charpoly(Acl)), None),
@@ -373,9 +374,11 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
         "norm_K_positive": (any(x != 0 for x in p.K), None),
         "exp_bound": (_exp_bound(p, prm, _get(hints, "exp_bound", dict, "/hints"), exp_margin),
                       None),
-        "small_gain": (None, sub("one", "small_gain_lhs")),
-        "phi_lt_1": (big, sub("one", "phi")), "varphi1_lt_1": (None, sub("one", "varphi1")),
-        "small_gain2": (big, sub("one", "small_gain2_lhs")),
+        "small_gain": (above("small_gain_lhs"), sub("one", "small_gain_lhs")),
+        "phi_lt_1": (above("phi"), sub("one", "phi")),
+        "varphi1_lt_1": (None, sub("one", "varphi1")),
+        # small_gain2's lhs is phi (M_sigma|B|/sigma (1 + eps) + 1) >= phi
+        "small_gain2": (above("phi"), sub("one", "small_gain2_lhs")),
         "quantizer_P1": (True, None), "quantizer_P2": (True, None), "quantizer_P3": (p3, None),
         "M_gt_Delta": (None, sub("M", "Delta_P")),
         "delta_over_M": (None, None if ratio is None else sub("threshold", ratio)),

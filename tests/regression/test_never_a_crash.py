@@ -253,6 +253,36 @@ def test_a_huge_nu_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         assert (outcome.status, outcome.item) == ("rejected", f"checks/{cid}"), outcome.message
 
 
+@pytest.mark.parametrize("auto", [False, True])
+def test_a_huge_delay_verifies(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                               auto: bool) -> None:
+    """D = 1e399: e^D is beyond the checker's exp; small_gain (and phi < 1) are refuted from
+    e^x >= e^(2^20), and the float steering of the auto design does not overflow."""
+    doc = _good()
+    doc["D"] = "1e399"
+    if auto:
+        doc["design"].update({k: "auto" for k in ("lambda", "sigma", "M_sigma", "epsilon", "nu",
+                                                   "tau")})
+    rc, cert, _ = _check(tmp_path, capsys, doc)
+    assert rc == 1
+    verdicts = {c["id"]: c["verdict"] for c in cert["checks"]}
+    assert verdicts["small_gain"] == verdicts["phi_lt_1"] == "false"
+    bad = copy.deepcopy(cert)
+    next(c for c in bad["checks"] if c["id"] == "small_gain")["verdict"] = "true"
+    assert verify_bytes(json.dumps(bad).encode()).item == "checks/small_gain"
+
+
+def test_an_entry_of_1e399_with_an_auto_design(tmp_path: Path,
+                                               capsys: pytest.CaptureFixture[str]) -> None:
+    """The design search's float inputs are +-inf, not an OverflowError."""
+    doc = _good()
+    doc["A"] = [["-1", "1e399"], [0, 1]]
+    doc["design"].update({k: "auto" for k in ("lambda", "sigma", "M_sigma", "epsilon", "nu",
+                                               "tau")})
+    rc, _, _ = _check(tmp_path, capsys, doc)
+    assert rc == 1
+
+
 def test_the_checkers_exp_lower_bound() -> None:
     from certify.checker.rational import MAX_EXP_ARG, exp_lower, exp_pt
 
