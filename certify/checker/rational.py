@@ -115,8 +115,7 @@ def exp_pt(x: Fraction) -> Iv:
 
 
 def exp_lower(x: Fraction) -> Fraction:
-    """A rational <= e^x for every x: e^x >= e^(2^20) beyond 2^20 (monotone), which exceeds
-    anything certify records (< 2^65536), so it still refutes e.g. phi < 1; 0 below -2^20."""
+    """A rational <= e^x: e^(2^20) beyond 2^20 (> anything recorded: refutes phi < 1)."""
     if abs(x) <= MAX_EXP_ARG:
         return exp_pt(x)[0]
     return exp_pt(MAX_EXP_ARG)[0] if x > 0 else Fraction(0)

@@ -182,7 +182,7 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("_eD", lambda: exp(D))
     put("_e2", lambda: exp(two * nA * tau))
     put("M1", lambda: nK * g("_eAD") * mx + one)
-    put("M2", lambda: one / (nK * exp(nAcl * D) * mx + one))
+    put("M2", lambda: _recip_exp(nK * mx, nAcl * D))
     put("M3", lambda: nK * g("_eAD") * (one + nB * D))
     put("Mbar1", lambda: one + D * nB)
     put("small_gain_lhs", lambda: g("_eD") / (one + lam) * (ms + one))
@@ -198,6 +198,8 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("Mbar", lambda: g("M2") / (g("M1") * (one + g("M0"))))
     put("Omega", lambda: (one + lam) * (one + g("M0")) * (one + g("M0")) * g("Delta_P")
         * g("M3") / (g("M2") * M))
+    put("_Omega_lo", lambda: (one + lam) * (one + g("M0")) * (one + g("M0")) * g("Delta_P")
+        * g("M3") / (I(g("M2").v[1]) * M))  # M2 <= its upper end: Omega >= this
     put("delta1", lambda: sig * eps / ope)
     put("delta2", lambda: bmin(nu, one) / ope)
     put("delta", lambda: bmin(g("delta1"), g("delta2")))
@@ -225,6 +227,14 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("bound_coefficient", lambda: g("Mbar2") * bmax(g("E"), g("norm_initial"))
         * exp(g("expo") * log(g("E"))))
     return out
+
+
+def _recip_exp(c: I, x: I) -> I:
+    """1 / (c e^x + 1), c >= 0; beyond exp's range [0, 1 / (c e^(2^20) + 1)]: refutes only."""
+    try:
+        return I(1) / (c * exp(x) + I(1))
+    except ValueError:
+        return I(0, (I(1) / (c * I(exp_lower(x.v[0])) + I(1))).v[1])
 
 
 def _pow(x: I, p: I) -> I:
@@ -364,7 +374,7 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
 
     ratio = None if k["Delta_P"] is None else k["Delta_P"] / I(prm["M"])
 
-    def above(name: str) -> bool | None:  # beyond exp's range (D or nu = 1e400): refuted if the
+    def above(name: str) -> bool | None:  # not enclosed (beyond exp's range): refuted if the
         lo = k[f"_{name}_lo"]  # lower bound from e^x >= e^(2^20) is >= 1
         return False if k[name] is None and lo is not None and lo.v[0] >= 1 else None
     return {
@@ -376,13 +386,12 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
                       None),
         "small_gain": (above("small_gain_lhs"), sub("one", "small_gain_lhs")),
         "phi_lt_1": (above("phi"), sub("one", "phi")),
-        "varphi1_lt_1": (None, sub("one", "varphi1")),
-        # small_gain2's lhs is phi (M_sigma|B|/sigma (1 + eps) + 1) >= phi
+        "varphi1_lt_1": (None, sub("one", "varphi1")),  # small_gain2's lhs >= phi:
         "small_gain2": (above("phi"), sub("one", "small_gain2_lhs")),
         "quantizer_P1": (True, None), "quantizer_P2": (True, None), "quantizer_P3": (p3, None),
         "M_gt_Delta": (None, sub("M", "Delta_P")),
         "delta_over_M": (None, None if ratio is None else sub("threshold", ratio)),
-        "Omega_lt_1": (None, sub("one", "Omega")),
+        "Omega_lt_1": (above("Omega"), sub("one", "Omega")),
     }
 
 

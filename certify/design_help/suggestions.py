@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from certify.design_help.numbers import const_mid, fmt_g, log10_q, safe_float, sci
 from certify.numeric.truth import Truth
 from certify.render.text import fmt_q
@@ -34,6 +36,8 @@ def sign_flip_hint(r: CheckResult) -> str | None:
     from certify.design_help.gains import format_gain, sign_flip_gain
 
     w = WhatIf.of(r.plant, 0.0, 1.0, 1.0)
+    if not all(np.all(np.isfinite(x)) for x in (w.A, w.B, w.K)):
+        return None  # beyond float range: no estimate, no hint
     flip = sign_flip_gain(w.A, w.B, w.K)
     if flip is None:
         return None

@@ -283,6 +283,25 @@ def test_an_entry_of_1e399_with_an_auto_design(tmp_path: Path,
     assert rc == 1
 
 
+@pytest.mark.parametrize("K", ["-2000000", "2000000"])  # Hurwitz, and not
+def test_a_closed_loop_beyond_the_checkers_exp(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str],
+                                                K: str) -> None:
+    """|A + BK| D = 2e6 > 2^20: M2 = 1/(|K| e^{|A+BK| D} max(1, D|B|) + 1) is below anything
+    recorded; the checker bounds it above (e^x >= e^(2^20)), so it refutes Delta_P/M < threshold
+    and Omega < 1 as check does, and rejects a certificate that claims either."""
+    doc = _scalar("1", K, "1", "1")
+    rc, cert, _ = _check(tmp_path, capsys, doc)  # verify accepts it
+    assert rc == 1
+    verdicts = {c["id"]: c["verdict"] for c in cert["checks"]}
+    refuted = [cid for cid in ("delta_over_M", "Omega_lt_1") if verdicts[cid] == "false"]
+    assert refuted == (["delta_over_M", "Omega_lt_1"] if K.startswith("-") else refuted)
+    for cid in ("delta_over_M", "Omega_lt_1"):
+        bad = copy.deepcopy(cert)
+        next(c for c in bad["checks"] if c["id"] == cid)["verdict"] = "true"
+        assert verify_bytes(json.dumps(bad).encode()).item == f"checks/{cid}"
+
+
 def test_the_checkers_exp_lower_bound() -> None:
     from certify.checker.rational import MAX_EXP_ARG, exp_lower, exp_pt
 

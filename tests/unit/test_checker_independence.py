@@ -16,9 +16,10 @@ ALLOWED = {"__future__", "fractions", "json", "hashlib", "math", "re", "dataclas
 #: evidence check is the bulk) plus ~215 that re-derive sup |u0| when u0 is an expression (its
 #: own parser and interval sin/cos/tan, u0expr.py); these bounds keep it reviewable in a sitting
 #: (+20: the exact refutation by a Jordan chain, expbound.jordan; x^p at x = 0 for N0 = 0;
-#: +20: values beyond 1e400, exp arguments it refuses, exact operations on exact points)
+#: +20: values beyond 1e400, exp arguments it refuses, exact operations on exact points;
+#: refutations beyond exp's range from e^x >= e^(2^20), within the same 1000)
 MAX_CODE_LINES = 1000
-MAX_LINES = 1340  # +20 with the code lines above
+MAX_LINES = 1350  # +20 with the code lines above; +10 for those refutations
 
 
 def _code_lines(path: Path) -> int:
