@@ -15,8 +15,9 @@ __all__ = ["estimate_sup", "estimate_norm2"]
 def estimate_norm2(G: FloatMat) -> float:
     """Float 2-norm (largest singular value); closed form for 2 x 2 (steering only)."""
     if G.shape == (2, 2):
-        f2 = float(np.sum(G * G))
-        det = float(G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])
+        with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf, no warning
+            f2 = float(np.sum(G * G))
+            det = float(G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])
         disc = max(f2 * f2 - 4 * det * det, 0.0)
         return math.sqrt(max((f2 + math.sqrt(disc)) / 2, 0.0))
     return float(np.linalg.norm(G, 2))

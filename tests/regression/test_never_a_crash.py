@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import json
+import warnings
 from fractions import Fraction
 from pathlib import Path
 from typing import Any
@@ -309,3 +310,14 @@ def test_the_checkers_exp_lower_bound() -> None:
     big = exp_lower(Fraction(10) ** 400)
     assert big == exp_pt(MAX_EXP_ARG)[0] and big.numerator.bit_length() > 1_500_000
     assert exp_lower(-(Fraction(10) ** 400)) == 0
+
+
+def test_a_huge_B_prints_no_float_warning(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """B = 1e300: the float estimates overflow to inf quietly (stderr stays empty)."""
+    doc = _good()
+    doc["B"] = [0, "1e300"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # a numpy overflow warning fails
+        rc, _, err = _check(tmp_path, capsys, doc)
+    assert rc == 1 and err == ""
