@@ -4,6 +4,11 @@ Exit codes: 0 certified, 1 not certified, 2 usage or input error, 3 inconclusive
 4 an output could not be written.  With several files: each report, then a summary table; the
 exit code is the worst over the files, in the order 0 (certified) < 3 (inconclusive) < 1 (not
 certified) < 2 (a file could not be read) < 4; ``--jobs N`` checks N files at a time.
+
+Advice (each lever's estimated effect, docs/advice.md) is shown by default in the text format
+whenever the verdict is not "certified" or a practicality note fires; ``--no-advice`` turns it
+off, ``--advice`` forces it (also into the ``--out`` reports of ``--format json|md``).  The
+advice modules and scipy are imported only then; the certificate never carries advice.
 """
 
 from __future__ import annotations
@@ -18,7 +23,11 @@ from typing import Any
 
 from certify.spec.limits import validate_precision_bits
 
-__all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY", "DEFAULT_PREC_CAP"]
+__all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY", "DEFAULT_PREC_CAP", "ADVICE_ON",
+           "ADVICE_OFF", "ADVICE_DUE"]
+
+#: --advice modes: always, never, by default when due (text format; see the module docstring)
+ADVICE_ON, ADVICE_OFF, ADVICE_DUE = "on", "off", "due"
 
 #: exit codes from best to worst (the exit code of a multi-file check is the worst)
 SEVERITY = (0, 3, 1, 2, 4)
@@ -39,10 +48,14 @@ def add_parser(sub: Any) -> None:
                    help=f"precision cap in bits (default {DEFAULT_PREC_CAP})")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="check N files in parallel (processes; default 1)")
-    p.add_argument("--advice", action="store_true",
-                   help="also estimate each lever's effect (step, M, K, D, tau) in the reports "
-                        "(loads scipy; about a second)")
-    p.add_argument("--no-advice", action="store_true", help=argparse.SUPPRESS)
+    adv = p.add_mutually_exclusive_group()
+    adv.add_argument("--advice", dest="advice", action="store_const", const=ADVICE_ON,
+                     default=ADVICE_DUE,
+                     help="always estimate each lever's effect (step, M, K, D, tau), also into "
+                          "the --out reports of --format json|md (default: in the text format "
+                          "when not certified or a practicality note fires; about a second)")
+    adv.add_argument("--no-advice", dest="advice", action="store_const", const=ADVICE_OFF,
+                     help="never estimate the levers' effects (no scipy)")
     p.set_defaults(run=run)
 
 
@@ -73,8 +86,21 @@ def _summary_cell(result: Any) -> str:
     return str(result.reason)[:60]
 
 
-def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) -> _One:
-    """Check one file; never raises for a bad file (its code is 2 with the message)."""
+def _advise(result: Any, fmt: str, want_files: bool, advice: str) -> bool:
+    """Whether to add the levers' effects to this result (for the reports, not the certificate)."""
+    if advice == ADVICE_ON:
+        return fmt != "json" or want_files
+    if advice == ADVICE_DUE and fmt == "text":
+        from certify.advice import advice_is_due
+
+        return advice_is_due(result)
+    return False
+
+
+def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: str) -> _One:
+    """Check one file; never raises for a bad file (its code is 2 with the message).
+
+    ``advice`` is ADVICE_ON, ADVICE_OFF or ADVICE_DUE."""
     from certify.api.check import with_advice
     from certify.check import run_check
     from certify.errors import SpecError
@@ -87,7 +113,7 @@ def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) ->
     except SpecError as exc:
         return _One(file, 2, error=f"certify: {exc}")
     result = run_check(plant, prec_cap=prec)
-    if advice and (fmt != "json" or want_files):  # for the reports, not the certificate
+    if _advise(result, fmt, want_files, advice):
         result = with_advice(result)
     cert = ""
     if fmt == "json" or want_files:
@@ -123,8 +149,7 @@ def _table(ones: list[_One]) -> str:
 def _run_all(args: argparse.Namespace, want_files: bool) -> list[_One]:
     from certify.cli.feedback import bar, status
 
-    todo = [(f, args.format, args.max_prec, want_files, args.advice and not args.no_advice)
-            for f in args.files]
+    todo = [(f, args.format, args.max_prec, want_files, args.advice) for f in args.files]
     if args.jobs > 1 and len(todo) > 1:
         from concurrent.futures import ProcessPoolExecutor
 
