@@ -37,15 +37,18 @@ def add_parser(sub: Any) -> None:
                    help="add what certify tune finds (rate and coarsest designs, upper bound)")
     p.add_argument("--max-prec", type=int, default=None, metavar="BITS",
                    help="precision cap in bits (default: certify check's)")
+    p.add_argument("--no-advice", action="store_true",
+                   help="leave out the Advice section (each lever's estimated effect; by "
+                        "default there when not certified or a practicality note fires)")
     p.set_defaults(run=run)
 
 
 def command_line(args: argparse.Namespace) -> str:
     """The command, rebuilt from the parsed options in a fixed order (deterministic)."""
     argv = ["certify", "report", args.file, "--format", args.format]
-    for flag in ("fragment", "pdf", "simulate", "tune"):
+    for flag in ("fragment", "pdf", "simulate", "tune", "no_advice"):
         if getattr(args, flag, False):  # callers may build the namespace without --tune
-            argv.append(f"--{flag}")
+            argv.append(f"--{flag.replace('_', '-')}")
     if args.campaign is not None:
         argv += ["--campaign", args.campaign]
     if args.max_prec is not None:
@@ -81,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
                          "estimate; the first run compiles the kernel)...\n")
 
     files = assemble(ReportRequest(args.file, fmt, max_prec, command_line(args),
-                                   args.simulate, args.campaign, getattr(args, "tune", False)))
+                                   args.simulate, args.campaign, getattr(args, "tune", False),
+                                   not getattr(args, "no_advice", False)))
     if args.out is None:
         sys.stdout.write(files.document)
         return 0

@@ -20,6 +20,7 @@ class ReportRequest:
     simulate: bool = False
     campaign_dir: str | None = None
     tune: bool = False
+    advice: bool = True  # each lever's estimated effect, when due (certify.advice.advice_is_due)
 
 
 def assemble(req: ReportRequest) -> ReportFiles:
@@ -29,7 +30,14 @@ def assemble(req: ReportRequest) -> ReportFiles:
 
     plant = read_plant(req.plant_file)
     result = run_check(plant, prec_cap=req.max_prec)
-    cert = to_json(result)
+    cert = to_json(result)  # the certificate never carries the advice
+    if req.advice:
+        from certify.advice import advice_is_due
+
+        if advice_is_due(result):
+            from certify.api.check import with_advice
+
+            result = with_advice(result)
     sections: list[Section] = []
     figures: dict[str, bytes] = {}
     if req.simulate:

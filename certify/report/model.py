@@ -20,7 +20,7 @@ from certify.report.symbols import CHECKS, PARAMETERS, constant_symbol
 from certify.result import CheckResult, Enclosure, Verdict
 
 __all__ = ["Report", "Hypothesis", "Constant", "Parameter", "Stated", "Bound", "Figure",
-           "Section", "Cell", "build_report", "MARKS"]
+           "Section", "Cell", "Practical", "build_report", "MARKS"]
 
 #: A table cell: text (escaped on output) or a number (formatted per output format).
 Cell = str | Interval | Rational | Decimal
@@ -90,6 +90,35 @@ class Figure:
 
 
 @dataclass(frozen=True)
+class Practical:
+    """A practicality note (float estimates; it never changes the verdict): what it finds, its
+    numbers (name, value as text) and what to change."""
+
+    id: str
+    finding: str
+    numbers: tuple[tuple[str, str], ...]
+    change: str
+
+
+def _practical(r: CheckResult) -> tuple[Practical, ...]:
+    out = []
+    for n in r.practical:
+        finding, _, change = n.message.partition("; change: ")
+        nums = tuple((k, _estimate(v)) for k, v in sorted(n.numbers.items()))
+        out.append(Practical(n.id, finding, nums, change))
+    return tuple(out)
+
+
+def _estimate(x: float) -> str:
+    """A float estimate as text (4 significant digits; inf as "inf")."""
+    if x != x:
+        return "nan"
+    if x in (float("inf"), float("-inf")):
+        return "inf" if x > 0 else "-inf"
+    return f"{x:.4g}"
+
+
+@dataclass(frozen=True)
 class Section:
     """An optional section (simulation, campaign): a lead paragraph, a table, figures."""
 
@@ -119,6 +148,8 @@ class Report:
     stated: tuple[Stated, ...]
     notes: tuple[str, ...]
     suggestions: tuple[str, ...]
+    practical: tuple[Practical, ...]
+    advice: tuple[str, ...]  # each lever's estimated effect, ranked (empty: not computed)
     errata: tuple[Erratum, ...]
     provenance: Provenance
     sections: tuple[Section, ...] = field(default=())
@@ -224,5 +255,7 @@ def build_report(r: CheckResult, provenance: Provenance,
         constants=tuple(_constant(e) for e in r.constants.values()),
         bound=bound, bound_reason=why,
         auto=tuple(p for p in params if p.source == "auto"), stated=_stated(r),
-        notes=r.notes, suggestions=r.suggestions, errata=applicable_errata(r),
+        notes=r.notes, suggestions=r.suggestions, practical=_practical(r),
+        advice=tuple(a.removeprefix("estimate: ") for a in r.advice),
+        errata=applicable_errata(r),
         provenance=provenance, sections=sections)

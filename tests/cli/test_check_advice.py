@@ -108,4 +108,4 @@ def test_out_reports_carry_the_advice_the_text_shows(tmp_path: Path,
     assert HEAD in (tmp_path / "o" / "report.txt").read_text(encoding="utf-8")
     md = (tmp_path / "o" / "report.md").read_text(encoding="utf-8")
     assert "## Advice" in md
-    assert "estimate" not in (tmp_path / "o" / "certificate.json").read_text(encoding="utf-8")
+    assert "estimate: " not in (tmp_path / "o" / "certificate.json").read_text(encoding="utf-8")

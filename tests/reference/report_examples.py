@@ -7,6 +7,8 @@ import os
 import re
 from pathlib import Path
 
+from certify.advice import advice_is_due
+from certify.api.check import with_advice
 from certify.certificate.writer import to_json
 from certify.check import run_check
 from certify.report.build import make_report
@@ -34,7 +36,14 @@ def check_result(stem: str) -> CheckResult:
         os.chdir(cwd)
 
 
-def rendered(stem: str, fmt: Format) -> str:
+@functools.cache
+def advised_result(stem: str) -> CheckResult:
+    """The result ``certify report`` renders: with the advice when it is due."""
     r = check_result(stem)
+    return with_advice(r) if advice_is_due(r) else r
+
+
+def rendered(stem: str, fmt: Format) -> str:
+    r = advised_result(stem)
     report = make_report(r, to_json(r), f"certify report examples/{stem}.json")
     return mask_versions(render(report, fmt))

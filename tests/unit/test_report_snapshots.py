@@ -42,7 +42,7 @@ def test_report_content_in_order() -> None:
     text = rendered("paper_as_printed", Format.MD)
     heads = [h for h in re.findall(r"(?m)^## (.*)$", text)]
     assert heads == ["Plant and quantizer", "Parameters", "Hypotheses of Theorem 1",
-                     "Constants", "The bound", "Stated vs computed", "Notes",
+                     "Constants", "The bound", "Stated vs computed", "Notes", "Advice",
                      "Errata that apply", "Reproducibility"]
     assert r"\begin{bmatrix} -1 & 1 \\ 0 & 1 \end{bmatrix}" in text
     # numbers read as written (no backslash before '.', '-', '_' inside words)
