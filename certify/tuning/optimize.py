@@ -128,7 +128,9 @@ def _grid_start(problem: TuneProblem, objective: Objective) -> Point | None:
              "norm_Acl": problem.norm_Acl, "D": problem.D, "mu0": problem.mu0,
              "tau": problem.tau, "M": problem.M, "Delta_P": problem.Delta_P,
              "norm_initial": problem.norm_initial}
-    space = SearchSpace(None, None, None, None, sigma_max=0.95 * problem.sigma_max)
+    # tune asks for the optimum itself: no preference for short zoom-in periods
+    space = SearchSpace(None, None, None, None, sigma_max=0.95 * problem.sigma_max,
+                        practical=False)
     res = estimate_best_parameters(problem.theorem, space, fixed,
                                    lambda s: estimate_M_sigma(problem, s), None)
     if objective is Objective.RATE and not res.feasible:
