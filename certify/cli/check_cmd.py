@@ -158,7 +158,10 @@ def _run_all(args: argparse.Namespace, want_files: bool) -> list[_One]:
             return [f.result() for f in bar(futures, "certify check", len(futures))]
     if len(todo) == 1:
         slow = want_files or args.format == "json"
-        with status("certify check: checking and writing the certificate") if slow \
+        advising = args.format == "text" and args.advice != ADVICE_OFF  # the levers: seconds
+        what = ("checking and writing the certificate" if slow else
+                "checking (and estimating the levers' effects when due)")
+        with status(f"certify check: {what}") if slow or advising \
                 else contextlib.nullcontext():
             return [check_one(*todo[0])]
     return [check_one(*t) for t in bar(todo, "certify check", len(todo))]

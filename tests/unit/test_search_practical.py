@@ -19,7 +19,6 @@ from certify.spec.reader import read_plant
 from certify.tuning.search import (
     PRACTICAL_T_FACTOR,
     THRESHOLD_SLACK,
-    SearchSpace,
     estimate_best_parameters,
     practical_T,
 )
