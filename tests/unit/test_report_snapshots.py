@@ -47,7 +47,8 @@ def test_report_content_in_order() -> None:
     assert r"\begin{bmatrix} -1 & 1 \\ 0 & 1 \end{bmatrix}" in text
     # numbers read as written (no backslash before '.', '-', '_' inside words)
     assert "[16.12949693, 16.12949694]" in text and "\\." not in text
-    assert "| $\\overline{M}$ | 0.6 | [0.000292171931, 0.0002921719311] | ✗ disagrees |" in text
+    # Mbar depends on the auto epsilon, nu (docs/advice.md: the search prefers a short T)
+    assert "| $\\overline{M}$ | 0.6 | [0.0002910631763, 0.0002910631764] | ✗ disagrees |" in text
     assert "**E1**" in text and "**E11**" not in text
 
 
