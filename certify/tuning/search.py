@@ -126,9 +126,10 @@ _RELAX = np.logspace(0.0, 14.0, 113)
 
 def _relax(theorem: int, space: SearchSpace, fixed: dict[str, float], point: _Point,
            M_sigma: float, best: float) -> tuple[_Point, float]:
-    """The best-threshold point with epsilon and nu (where free) multiplied by the largest
-    factor that keeps the threshold within THRESHOLD_SLACK of ``best`` (T shrinks like
-    1/min(epsilon, nu)); the point itself when no factor does."""
+    """The best-threshold point with epsilon and nu (where free) multiplied by the common
+    factor (of _RELAX) with the shortest zoom-in period among those keeping the threshold
+    within THRESHOLD_SLACK of ``best`` (T shrinks like 1/min(epsilon, nu), the threshold with
+    it); the point itself when no factor does."""
     lam, sig, eps, nu = point
     f = _RELAX
     e = f * eps if space.epsilon is None else np.full(f.shape, eps)
