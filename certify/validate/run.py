@@ -141,7 +141,10 @@ def _with_initial(plant: Plant, o: ValidationOptions) -> Plant:
 def _grid(plant: Plant, o: ValidationOptions, result: CheckResult, cc: ClaimConstants
           ) -> tuple[int, float, list[str]]:
     """(N, horizon, notes)."""
-    notes: list[str] = []
+    from certify.design_help.horizon import step_warning
+
+    warn = step_warning(plant)  # a step below binary64 resolution: said plainly
+    notes: list[str] = [warn] if warn is not None else []
     dt = o.dt if o.dt is not None else float(plant.simulation.dt)
     if not (dt > 0 and math.isfinite(dt)):
         raise ValidationInputError(f"dt = {dt}: must be a positive number")
