@@ -2,8 +2,8 @@
 
 The cheap suggestions of every check are in :mod:`certify.design_help.suggestions`; the
 estimate of each lever's effect is :mod:`certify.design_help.levers`, imported only when
-:func:`lever_advice` is called (it loads scipy for the LQR gain), so that a check that shows no
-advice -- the certificate, ``--format md``, ``--no-advice`` -- never loads it.
+:func:`lever_advice` is called, so that a check that shows no advice -- the certificate,
+``--format md``, ``--no-advice`` -- never loads it.
 """
 
 from __future__ import annotations

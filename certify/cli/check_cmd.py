@@ -8,7 +8,7 @@ certified) < 2 (a file could not be read) < 4; ``--jobs N`` checks N files at a 
 Advice (each lever's estimated effect, docs/advice.md) is shown by default in the text format
 whenever the verdict is not "certified" or a practicality note fires; ``--no-advice`` turns it
 off, ``--advice`` forces it (also into the ``--out`` reports of ``--format json|md``).  The
-advice modules and scipy are imported only then; the certificate never carries advice.
+advice modules are imported only then; the certificate never carries advice.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from typing import Any
 from certify.spec.limits import validate_precision_bits
 
 __all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY", "DEFAULT_PREC_CAP", "ADVICE_ON",
-           "ADVICE_OFF", "ADVICE_DUE"]
+           "ADVICE_OFF", "ADVICE_DUE", "wants_advice"]
 
 #: --advice modes: always, never, by default when due (text format; see the module docstring)
 ADVICE_ON, ADVICE_OFF, ADVICE_DUE = "on", "off", "due"
@@ -55,7 +55,7 @@ def add_parser(sub: Any) -> None:
                           "the --out reports of --format json|md (default: in the text format "
                           "when not certified or a practicality note fires; about a second)")
     adv.add_argument("--no-advice", dest="advice", action="store_const", const=ADVICE_OFF,
-                     help="never estimate the levers' effects (no scipy)")
+                     help="never estimate the levers' effects")
     p.set_defaults(run=run)
 
 
@@ -86,7 +86,7 @@ def _summary_cell(result: Any) -> str:
     return str(result.reason)[:60]
 
 
-def _advise(result: Any, fmt: str, want_files: bool, advice: str) -> bool:
+def wants_advice(result: Any, fmt: str, want_files: bool, advice: str) -> bool:
     """Whether to add the levers' effects to this result (for the reports, not the certificate)."""
     if advice == ADVICE_ON:
         return fmt != "json" or want_files
@@ -113,7 +113,7 @@ def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: str) -> 
     except SpecError as exc:
         return _One(file, 2, error=f"certify: {exc}")
     result = run_check(plant, prec_cap=prec)
-    if _advise(result, fmt, want_files, advice):
+    if wants_advice(result, fmt, want_files, advice):
         result = with_advice(result)
     cert = ""
     if fmt == "json" or want_files:

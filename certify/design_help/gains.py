@@ -1,9 +1,10 @@
-"""Alternative gains K for the advice: LQR and pole placement (scipy, float estimates).
+"""Alternative gains K for the advice: LQR and pole placement (float estimates).
 
-certify's convention is u = K X, so the closed loop is A + BK (the paper's); scipy's
-``solve_continuous_are`` and Ackermann's formula give the K of u = -K X.  Every gain returned
-here is already in certify's convention, rounded to 4 significant digits (what a user pastes).
-scipy is imported lazily: only the advice needs it.
+certify's convention is u = K X, so the closed loop is A + BK (the paper's); the Riccati
+solution and Ackermann's formula give the K of u = -K X.  Every gain returned here is already
+in certify's convention, rounded to 4 significant digits (what a user pastes).  numpy only:
+scipy (a third of a second to import) is loaded only when the Hamiltonian-eigenvector solution
+of the Riccati equation fails its residual test.
 """
 
 from __future__ import annotations
@@ -26,17 +27,40 @@ def format_gain(K: np.ndarray) -> str:
     return "[" + ", ".join(f"{float(k) + 0.0:.4g}" for k in K) + "]"  # no "-0"
 
 
-def estimate_lqr_gain(A: np.ndarray, B: np.ndarray, r: float = 1.0) -> np.ndarray | None:
-    """The LQR gain for Q = I, R = r, as u = K X (None when scipy finds no solution)."""
-    from scipy.linalg import solve_continuous_are
-
+def _care_by_eigenvectors(A: np.ndarray, Bm: np.ndarray, r: float) -> np.ndarray | None:
+    """P of A^T P + P A - P B B^T P / r + I = 0 from the stable invariant subspace of the
+    Hamiltonian [[A, -B B^T / r], [-I, -A^T]] (numpy only); None unless the residual is small."""
     n = A.shape[0]
+    H = np.block([[A, -(Bm @ Bm.T) / r], [-np.eye(n), -A.T]])
+    w, V = np.linalg.eig(H)
+    stable = w.real < 0
+    if int(stable.sum()) != n:
+        return None
+    U1, U2 = V[:n, stable], V[n:, stable]
+    P = np.real(U2 @ np.linalg.solve(U1.T, np.eye(n)).T)  # U2 U1^-1
+    P = (P + P.T) / 2
+    res = A.T @ P + P @ A - (P @ Bm) @ (Bm.T @ P) / r + np.eye(n)
+    scale = 1.0 + np.linalg.norm(A.T @ P, 2) + np.linalg.norm(P @ Bm, 2) ** 2 / r
+    return P if np.all(np.isfinite(P)) and np.linalg.norm(res, 2) <= 1e-8 * scale else None
+
+
+def estimate_lqr_gain(A: np.ndarray, B: np.ndarray, r: float = 1.0) -> np.ndarray | None:
+    """The LQR gain for Q = I, R = r, as u = K X (None when no stabilizing solution is found).
+
+    The Riccati equation is solved from the Hamiltonian's eigenvectors (numpy); scipy's
+    ``solve_continuous_are`` is imported only when that solution fails its residual test."""
+    n = A.shape[0]
+    Bm = B.reshape(n, 1)
     try:
         with np.errstate(all="ignore"):
-            P = solve_continuous_are(A, B.reshape(n, 1), np.eye(n), np.array([[r]]))
+            P = _care_by_eigenvectors(A, Bm, r)
+            if P is None:
+                from scipy.linalg import solve_continuous_are
+
+                P = solve_continuous_are(A, Bm, np.eye(n), np.array([[r]]))
     except (ValueError, np.linalg.LinAlgError):
         return None
-    K = round_gain(-(B.reshape(1, n) @ P).ravel() / r)
+    K = round_gain(-(Bm.T @ P).ravel() / r)
     return K if np.all(np.isfinite(K)) and decay_margin(A, B, K) > 0 else None
 
 

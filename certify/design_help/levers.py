@@ -10,8 +10,8 @@ never an exception.
 
 It is added by ``certify check`` in the text format when the verdict is not "certified" or a
 practicality note fires (``--no-advice`` turns it off, ``--advice`` forces it), by the reports,
-and by :func:`certify.check`; the certificate never carries it.  This module (and scipy, for
-the LQR gain) is imported only then: the cheap suggestions of every check are in
+and by :func:`certify.check`; the certificate never carries it.  This module is imported
+only then: the cheap suggestions of every check are in
 :mod:`certify.design_help.suggestions`.
 """
 

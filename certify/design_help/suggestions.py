@@ -3,7 +3,7 @@ every check).
 
 A sign-flipped K, an "auto" that could not help, the lambda small_gain needs, the factor the
 quantizer step must shrink by.  It never advises setting a value that is already "auto".  The
-estimate of each lever's effect (a design search per lever, scipy for the LQR gain) is the
+estimate of each lever's effect (a design search per lever, LQR gains) is the
 separate, slower :mod:`certify.design_help.levers`, loaded only when advice is asked for.
 """
 

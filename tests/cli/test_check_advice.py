@@ -1,7 +1,8 @@
 """When ``certify check`` shows advice: by default in the text format whenever the verdict is
 not "certified" or a practicality note fires; ``--no-advice`` never, ``--advice`` always.
-The advice modules (and scipy) are imported only when advice is shown: the certificate
-(``--format json``), ``--format md`` and ``--no-advice`` never load them.
+The advice modules are imported only when advice is shown: the certificate (``--format
+json``), ``--format md`` and ``--no-advice`` never load them (nor scipy, which the advice loads
+only when numpy's Riccati solution fails its residual test).
 
 Module loading is probed in a fresh interpreter (this test process has everything loaded).
 """
@@ -17,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from certify.cli.check_cmd import ADVICE_DUE, ADVICE_OFF, ADVICE_ON, _advise
+from certify.cli.check_cmd import ADVICE_DUE, ADVICE_OFF, ADVICE_ON, wants_advice
 from certify.cli.main import main
 from certify.result import CheckResult
 from tests.reference.report_examples import check_result
@@ -52,6 +53,8 @@ def test_text_default_shows_advice_when_a_note_fires_and_loads_it_only_then() ->
     assert rc == 0 and "[vacuous_bound]" in out
     assert HEAD in out and "estimate: " in out
     assert "certify.design_help.levers" in mods  # the probe does see the advice modules
+    # the LQR gains come from numpy (Hamiltonian eigenvectors): scipy only as a fallback
+    assert "scipy" not in mods
 
 
 @pytest.mark.parametrize("argv", [["--no-advice"], ["--format", "json"], ["--format", "md"]])
@@ -87,17 +90,17 @@ def test_the_rule_itself() -> None:
     bad = _no_notes(check_result("paper_as_printed"))
     assert bad.verdict.value == "not-certified"
     # default: text only, when not certified or a note fires
-    assert _advise(ok, "text", False, ADVICE_DUE)
-    assert _advise(bad, "text", False, ADVICE_DUE)
-    assert not _advise(quiet, "text", False, ADVICE_DUE)
+    assert wants_advice(ok, "text", False, ADVICE_DUE)
+    assert wants_advice(bad, "text", False, ADVICE_DUE)
+    assert not wants_advice(quiet, "text", False, ADVICE_DUE)
     for fmt in ("json", "md"):
-        assert not _advise(ok, fmt, True, ADVICE_DUE)
+        assert not wants_advice(ok, fmt, True, ADVICE_DUE)
     # --no-advice: never; --advice: always, except for a bare certificate on stdout
-    assert not any(_advise(ok, f, w, ADVICE_OFF) for f in ("text", "json", "md")
+    assert not any(wants_advice(ok, f, w, ADVICE_OFF) for f in ("text", "json", "md")
                    for w in (False, True))
-    assert _advise(quiet, "text", False, ADVICE_ON) and _advise(quiet, "md", False, ADVICE_ON)
-    assert _advise(quiet, "json", True, ADVICE_ON)  # the --out reports get it
-    assert not _advise(quiet, "json", False, ADVICE_ON)  # the certificate never carries it
+    assert wants_advice(quiet, "text", False, ADVICE_ON) and wants_advice(quiet, "md", False, ADVICE_ON)
+    assert wants_advice(quiet, "json", True, ADVICE_ON)  # the --out reports get it
+    assert not wants_advice(quiet, "json", False, ADVICE_ON)  # the certificate never carries it
 
 
 def test_out_reports_carry_the_advice_the_text_shows(tmp_path: Path,

@@ -47,11 +47,9 @@ def test_help_loads_no_numerics(argv: list[str]) -> None:
     assert not mods & {"numpy", "flint", *HEAVY}, mods & {"numpy", "flint", *HEAVY}
 
 
-@pytest.mark.parametrize("argv", [["--format", "text", "--no-advice"], ["--format", "json"],
-                                  ["--format", "md"]])
-def test_check_loads_no_scipy_numba_matplotlib(argv: list[str]) -> None:
-    # the text format shows advice (scipy) by default when a note fires: --no-advice turns it off
-    rc, mods = _modules("check", PAPER, *argv)
+@pytest.mark.parametrize("fmt", ["text", "json", "md"])
+def test_check_loads_no_scipy_numba_matplotlib(fmt: str) -> None:
+    rc, mods = _modules("check", PAPER, "--format", fmt)
     assert rc == 0  # certified, so the whole check path (exp_bound's Lyapunov tail included) ran
     assert "numpy" in mods and "flint" in mods  # the probe does see what is imported
     assert not mods & set(HEAVY), mods & set(HEAVY)

@@ -152,3 +152,25 @@ def test_phi_advice_names_only_user_set_parameters() -> None:
     line = next(s for s in r.suggestions if s.startswith("decrease"))
     assert line == 'decrease epsilon, or increase lambda (or set lambda, epsilon to "auto")'
     assert "nu" not in line  # nu is already auto
+
+
+def test_lqr_gain_from_numpy_matches_scipy() -> None:
+    """The Hamiltonian-eigenvector Riccati solution (no scipy at start-up) gives scipy's gain."""
+    from scipy.linalg import solve_continuous_are
+
+    rng = np.random.default_rng(7)
+    compared = 0
+    for n in (1, 2, 3, 5):
+        for _ in range(20):
+            A = rng.normal(size=(n, n))
+            B = rng.normal(size=n)
+            for rr in (0.1, 1.0, 10.0):
+                K = estimate_lqr_gain(A, B, rr)
+                P = solve_continuous_are(A, B.reshape(n, 1), np.eye(n), np.array([[rr]]))
+                ref = -(B.reshape(1, n) @ P).ravel() / rr
+                assert K is not None
+                # both rounded to 4 digits: agreement to rounding (5e-4 relative, plus a floor
+                # for components near 0)
+                assert np.allclose(K, ref, rtol=1e-3, atol=1e-3 * np.max(np.abs(ref))), (A, B)
+                compared += 1
+    assert compared == 240
