@@ -53,7 +53,7 @@ def add_parser(sub: Any) -> None:
                      default=ADVICE_DUE,
                      help="always estimate each lever's effect (step, M, K, D, tau), also into "
                           "the --out reports of --format json|md (default: in the text format "
-                          "when not certified or a practicality note fires; about a second)")
+                          "when not certified or a practicality note fires)")
     adv.add_argument("--no-advice", dest="advice", action="store_const", const=ADVICE_OFF,
                      help="never estimate the levers' effects")
     p.set_defaults(run=run)
