@@ -9,7 +9,7 @@ estimate of each lever's effect is :mod:`certify.design_help.levers`, imported o
 from __future__ import annotations
 
 from certify.design_help.suggestions import sign_flip_hint, suggestions_for
-from certify.result import CheckResult
+from certify.result import CheckResult, Verdict
 
 __all__ = ["suggestions_for", "lever_advice", "sign_flip_hint", "advice_is_due"]
 
@@ -24,4 +24,4 @@ def lever_advice(r: CheckResult) -> list[str]:
 def advice_is_due(r: CheckResult) -> bool:
     """Whether ``certify check`` shows the advice by default (text format): the verdict is not
     "certified", or a practicality note fires (a certified design that is impractical)."""
-    return r.verdict.value != "certified" or bool(r.practical)
+    return r.verdict is not Verdict.CERTIFIED or bool(r.practical)
