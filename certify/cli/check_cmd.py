@@ -4,6 +4,11 @@ Exit codes: 0 certified, 1 not certified, 2 usage or input error, 3 inconclusive
 4 an output could not be written.  With several files: each report, then a summary table; the
 exit code is the worst over the files, in the order 0 (certified) < 3 (inconclusive) < 1 (not
 certified) < 2 (a file could not be read) < 4; ``--jobs N`` checks N files at a time.
+
+Advice (each lever's estimated effect, docs/advice.md) is shown by default in the text format
+whenever the verdict is not "certified" or a practicality note fires; ``--no-advice`` turns it
+off, ``--advice`` forces it (also into the ``--out`` reports of ``--format json|md``).  The
+advice modules are imported only then; the certificate never carries advice.
 """
 
 from __future__ import annotations
@@ -17,7 +22,11 @@ from typing import Any, NamedTuple
 
 from certify.spec.limits import validate_precision_bits
 
-__all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY", "DEFAULT_PREC_CAP"]
+__all__ = ["add_parser", "run", "worst_exit_code", "SEVERITY", "DEFAULT_PREC_CAP", "ADVICE_ON",
+           "ADVICE_OFF", "ADVICE_DUE", "wants_advice"]
+
+#: --advice modes: always, never, by default when due (text format; see the module docstring)
+ADVICE_ON, ADVICE_OFF, ADVICE_DUE = "on", "off", "due"
 
 #: exit codes from best to worst (the exit code of a multi-file check is the worst)
 SEVERITY = (0, 3, 1, 2, 4)
@@ -38,10 +47,14 @@ def add_parser(sub: Any) -> None:
                    help=f"precision cap in bits (default {DEFAULT_PREC_CAP})")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="check N files in parallel (processes; default 1)")
-    p.add_argument("--advice", action="store_true",
-                   help="also estimate each lever's effect (step, M, K, D, tau) in the reports "
-                        "(loads scipy; about a second)")
-    p.add_argument("--no-advice", action="store_true", help=argparse.SUPPRESS)
+    adv = p.add_mutually_exclusive_group()
+    adv.add_argument("--advice", dest="advice", action="store_const", const=ADVICE_ON,
+                     default=ADVICE_DUE,
+                     help="always estimate each lever's effect (step, M, K, D, tau), also into "
+                          "the --out reports of --format json|md (default: in the text format "
+                          "when not certified or a practicality note fires)")
+    adv.add_argument("--no-advice", dest="advice", action="store_const", const=ADVICE_OFF,
+                     help="never estimate the levers' effects")
     p.set_defaults(run=run)
 
 
@@ -71,8 +84,21 @@ def _summary_cell(result: Any) -> str:
     return str(result.reason)[:60]
 
 
-def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) -> _One:
-    """Check one file; never raises for a bad file (its code is 2 with the message)."""
+def wants_advice(result: Any, fmt: str, want_files: bool, advice: str) -> bool:
+    """Whether to add the levers' effects to this result (for the reports, not the certificate)."""
+    if advice == ADVICE_ON:
+        return fmt != "json" or want_files
+    if advice == ADVICE_DUE and fmt == "text":
+        from certify.advice import advice_is_due
+
+        return advice_is_due(result)
+    return False
+
+
+def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: str) -> _One:
+    """Check one file; never raises for a bad file (its code is 2 with the message).
+
+    ``advice`` is ADVICE_ON, ADVICE_OFF or ADVICE_DUE."""
     # each import where it is used: the json path loads no renderer, no advice machinery
     from certify.check import run_check
     from certify.errors import SpecError
@@ -83,7 +109,7 @@ def check_one(file: str, fmt: str, prec: int, want_files: bool, advice: bool) ->
     except SpecError as exc:
         return _One(file, 2, error=f"certify: {exc}")
     result = run_check(plant, prec_cap=prec)
-    if advice and (fmt != "json" or want_files):  # for the reports, not the certificate
+    if wants_advice(result, fmt, want_files, advice):
         from certify.api.check import with_advice
 
         result = with_advice(result)
@@ -128,8 +154,7 @@ def _table(ones: list[_One]) -> str:
 def _run_all(args: argparse.Namespace, want_files: bool) -> list[_One]:
     from certify.cli.feedback import bar, status
 
-    todo = [(f, args.format, args.max_prec, want_files, args.advice and not args.no_advice)
-            for f in args.files]
+    todo = [(f, args.format, args.max_prec, want_files, args.advice) for f in args.files]
     if args.jobs > 1 and len(todo) > 1:
         from concurrent.futures import ProcessPoolExecutor
 
@@ -138,7 +163,10 @@ def _run_all(args: argparse.Namespace, want_files: bool) -> list[_One]:
             return [f.result() for f in bar(futures, "certify check", len(futures))]
     if len(todo) == 1:
         slow = want_files or args.format == "json"
-        with status("certify check: checking and writing the certificate") if slow \
+        advising = args.format == "text" and args.advice != ADVICE_OFF  # the levers: seconds
+        what = ("checking and writing the certificate" if slow else
+                "checking (and estimating the levers' effects when due)")
+        with status(f"certify check: {what}") if slow or advising \
                 else contextlib.nullcontext():
             return [check_one(*todo[0])]
     return [check_one(*t) for t in bar(todo, "certify check", len(todo))]

@@ -1,15 +1,18 @@
 """Advice on every lever: what to change, and by how much (float estimates, labelled so).
 
-Two parts.  :func:`suggestions_for` (cheap, part of every check; in
-:mod:`certify.design_help.suggestions`, so that the check imports none of this module) reads the
-failed hypotheses.  :func:`lever_advice` (``CheckResult.advice``, added
-by the CLI's reports and :func:`certify.check`; the certificate does not carry it) re-runs the
-design search with one lever changed at a time -- the quantizer step, the range M, the gain K
-(LQR and pole placement computed here), the delay D, and tau -- and ranks the levers by their
+:func:`lever_advice` (``CheckResult.advice``) re-runs the design search with one lever changed
+at a time -- the quantizer step, the range M, the gain K (LQR and pole placement computed
+here), the delay D, and tau -- and ranks the levers by their
 estimated effect: the factor on the failing Delta_P/M margin (threshold / (Delta_P/M)) when
 the design is not certified, else the factor on the decay rate; tau, which changes neither, by
 its factor on gamma, after them.  Anything out of float range degrades to a plain statement,
 never an exception.
+
+It is added by ``certify check`` in the text format when the verdict is not "certified" or a
+practicality note fires (``--no-advice`` turns it off, ``--advice`` forces it), by the reports,
+and by :func:`certify.check`; the certificate never carries it.  This module is imported
+only then: the cheap suggestions of every check are in
+:mod:`certify.design_help.suggestions`.
 """
 
 from __future__ import annotations
@@ -22,13 +25,13 @@ import numpy as np
 from certify.design_help.floats import WhatIf, decay_margin, estimate_design
 from certify.design_help.gains import estimate_lqr_gain, estimate_place_gain, format_gain
 from certify.design_help.numbers import const_mid, fmt_g, safe_float
-from certify.design_help.suggestions import sign_flip_hint, suggestions_for, user_set
+from certify.design_help.suggestions import user_set
 from certify.design_help.tau import estimate_auto_tau
 from certify.numeric.truth import Truth
 from certify.result import CheckResult
 from certify.spec.plant import QuantType
 
-__all__ = ["suggestions_for", "lever_advice", "sign_flip_hint"]
+__all__ = ["lever_advice", "NO_EFFECT"]
 
 
 @dataclass(frozen=True)
@@ -111,13 +114,21 @@ def _tau_line(r: CheckResult) -> str | None:
             f"x 1e{-factor:+.1f} (rate and threshold do not depend on tau)")
 
 
+#: what the advice says when no lever has a measurable estimated effect
+NO_EFFECT = ("no lever (quantizer step, M, K, D, tau) has a measurable estimated effect with "
+             "the design as given; the failed hypotheses (above) say what to change first")
+
+
 def lever_advice(r: CheckResult) -> list[str]:
-    """Every lever with its estimated effect, ranked (see the module docstring)."""
+    """Every lever with its estimated effect, ranked (see the module docstring); never empty."""
     try:
-        return _lever_advice(r)
+        out = _lever_advice(r)
     except (ArithmeticError, ValueError, np.linalg.LinAlgError):
         return ["the levers' effects could not be estimated (values beyond float range); "
                 "the hypotheses above say what fails"]
+    if not out and r.check("stabilizable").verdict is Truth.FALSE:
+        return ["no lever can help: (A, B) is not stabilizable"]
+    return out or [NO_EFFECT]
 
 
 def _lever_advice(r: CheckResult) -> list[str]:

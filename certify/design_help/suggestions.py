@@ -1,10 +1,12 @@
-"""What would make a failing check pass, read from its failed hypotheses (part of every check).
+"""What would make a failing check pass, read from its failed hypotheses (cheap; part of
+every check).
 
-Cheap and import-light: :func:`certify.check.run_check` calls :func:`suggestions_for` for every
-plant, so this module imports none of the lever advice (:mod:`certify.design_help.levers`, the
-design search, scipy).  It never advises setting a value that is already "auto".  The numbers
-it quotes are float estimates, marked so; anything out of float range degrades to a plain
-statement.
+A sign-flipped K, an "auto" that could not help, the lambda small_gain needs, the factor the
+quantizer step must shrink by.  It never advises setting a value that is already "auto".  The
+estimate of each lever's effect (a design search per lever, LQR gains) is the separate, slower
+:mod:`certify.design_help.levers`, loaded only when advice is asked for; this module imports
+none of it (nor the design search) at its top, so the certificate's path stays light.  Numbers
+quoted are float estimates, marked so; anything beyond float range degrades to a plain statement.
 """
 
 from __future__ import annotations
