@@ -49,7 +49,7 @@ def _T_est(r: CheckResult) -> float:
 
 def _unpenalized(monkeypatch: pytest.MonkeyPatch, D: str, Delta: str) -> CheckResult:
     """The check with the search's practicality preference off (the behaviour before it)."""
-    mod = importlib.import_module("certify.check")
+    mod = importlib.import_module("certify.tuning.search")  # the check imports it when run
 
     def plain(theorem, space, *a):  # type: ignore[no-untyped-def]
         return estimate_best_parameters(theorem, dataclasses.replace(space, practical=False),
