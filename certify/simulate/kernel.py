@@ -31,7 +31,7 @@ from certify.laws.quantizer import estimate_q_mu_inv
 from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
-from certify.simulate.recording import Sample, finish, norm2, record
+from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import (
     Work,
     borrow_work,
@@ -186,7 +186,8 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     since_sync = 0
     U = R[N]
     nm = 0.0
-    rec_left = 0
+    r = 0  # the next recorded sample, at step rec_step(r, ...)
+    next_rec = 0
     sat = 0
     for k in range(plan.steps + 1):
         unom = math.nan
@@ -218,15 +219,14 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
         norm = nx + sup_u
         if norm > nm or k == 0:
             nm = norm
-        if rec_left == 0 or k == 0:
-            r = k // plan.rec_every
+        if k == next_rec:
             record(rb, cx.flags, b, r, X, Sample(U, z.mu, norm, nx, sup_u,
                                                   vw[win.hw] if with_w else math.nan, sat))
             if cx.flags & W_DIRECT:
                 rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
-            rec_left = plan.rec_every
+            r += 1
+            next_rec = rec_step(r, plan.steps, plan.n_rec)
             sat = 0
-        rec_left -= 1
     finish(rb, b, X, R, head, nm, z.t0, z.nsw)
     alive(wk, dq)
 

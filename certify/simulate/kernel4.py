@@ -29,7 +29,7 @@ from numba import njit, prange
 
 from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
-from certify.simulate.recording import Sample, finish, norm2, record
+from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, full_sum, new_work, w_nodes, w_sup
 from certify.simulate.schedule import zoom_start
 from certify.simulate.sliding import add_in, slide, w_entering
@@ -258,7 +258,8 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     U = R[N]
     nm = 0.0
     since_sync = 0
-    rec_left = 0
+    r = 0  # the next recorded sample, at step rec_step(r, ...)
+    next_rec = 0
     for k in range(plan.steps + 1):
         if k > 0:
             old = head  # slot of stream a_ = k - 1: the step covers stream [a_, a_ + 1]
@@ -293,14 +294,13 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
         norm = nx + sup_u
         if norm > nm or k == 0:
             nm = norm
-        if rec_left == 0:
-            r = k // plan.rec_every
+        if k == next_rec:
             record(rb, cx.flags, b, r, X, Sample(U, mu, norm, nx, sup_u,
                                                   vw[win.hw] if with_w else math.nan, 0))
             if cx.flags & W_DIRECT:
                 rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
-            rec_left = plan.rec_every
-        rec_left -= 1
+            r += 1
+            next_rec = rec_step(r, plan.steps, plan.n_rec)
     finish(rb, b, X, R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
     alive(wk, dq)
 

@@ -21,7 +21,7 @@ from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.borrow import alive
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
-from certify.simulate.recording import Sample, finish, norm2, record
+from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, new_work, w_sup
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
 from certify.simulate.state import (
@@ -96,6 +96,8 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
     sw_t, sw_mu = rb.sw_t, rb.sw_mu
     nm = 0.0
     sat = 0
+    rs = 0  # the next recorded sample, at step rec_step(rs, ...)
+    next_rec = 0
     for k in range(plan.steps + 1):
         t = k * plan.dt
         unom = math.nan
@@ -121,9 +123,10 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
         norm = nx + sup_u
         if norm > nm or k == 0:
             nm = norm
-        if k % plan.rec_every == 0:
-            _record_lf(cx, w, pv, k // plan.rec_every, Sample(u[N], z.mu, norm, nx, sup_u,
-                                                                math.nan, sat), rb)
+        if k == next_rec:
+            _record_lf(cx, w, pv, rs, Sample(u[N], z.mu, norm, nx, sup_u, math.nan, sat), rb)
+            rs += 1
+            next_rec = rec_step(rs, plan.steps, plan.n_rec)
             sat = 0
     finish(rb, b, X, u, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
     alive(wk)

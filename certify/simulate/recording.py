@@ -15,7 +15,7 @@ from numba import njit
 
 from certify.simulate.state import SATURATION, U_SUP, W_SUP, X_NORM, Rec
 
-__all__ = ["Sample", "norm2", "record", "finish"]
+__all__ = ["Sample", "norm2", "record", "finish", "rec_step"]
 
 
 class Sample(NamedTuple):
@@ -29,6 +29,18 @@ class Sample(NamedTuple):
     sup_u: float
     w_inf: float
     sat: int
+
+
+@njit(cache=True, inline="always")
+def rec_step(r: int, steps: int, n_rec: int) -> int:
+    """The grid step of recorded sample r: (r steps) // n_rec for r = 0..n_rec (the first and
+    the last grid time included, spacings differing by at most one step; uniform when n_rec
+    divides steps); -1 (no step) after the last."""
+    if r > n_rec:
+        return -1
+    if n_rec == 0:
+        return 0
+    return (r * steps) // n_rec
 
 
 @njit(cache=True, inline="always")

@@ -60,7 +60,7 @@ class Scheme(enum.Enum):
 
 @dataclass(frozen=True)
 class Trajectories:
-    """Recorded samples (every ``rec_every`` steps) of each trajectory b."""
+    """Recorded samples (at the grid steps (r steps) // (R - 1), r < R) of each trajectory b."""
 
     law: Law
     scheme: Scheme
@@ -223,7 +223,8 @@ class Prepared:
 
     @property
     def rec_every(self) -> int:
-        return self.plan.rec_every
+        """The largest spacing of the recorded samples, in steps (the others are one less)."""
+        return max(1, -(-self.plan.steps // self.plan.n_rec)) if self.plan.n_rec else 1
 
     @property
     def want_w(self) -> bool:
@@ -394,15 +395,29 @@ def _prepare_memo(keys: tuple[tuple[PlantKey, float, float, bool, float], ...],
     return _prepare(tuple(_Key(k).plant() for k in keys), req)
 
 
+def _record_grid(steps: int, samples: int, step_dt: float) -> tuple[int, F64]:
+    """(n_rec, the recorded times): samples r = 0..n_rec at the grid steps (r steps) // n_rec
+    (:func:`certify.simulate.recording.rec_step`), at most ``samples`` + 1 of them, spaced
+    ceil(steps / samples) steps apart or one step less, the final time included whatever the
+    divisors of ``steps`` (a prime step count is sampled like its neighbours)."""
+    every = max(1, math.ceil(steps / samples))
+    n_rec = -(-steps // every)  # ceil(steps / every)
+    if n_rec * every == steps:  # uniform: the times as r (every dt), as always
+        t = np.arange(n_rec + 1, dtype=np.float64) * (every * step_dt)
+    else:
+        r = np.arange(n_rec + 1, dtype=np.int64)
+        t = ((r * steps) // n_rec).astype(np.float64) * step_dt
+    t.setflags(write=False)
+    return n_rec, t
+
+
 def _prepare(fps: tuple[FloatPlant, ...], req: _PrepareRequest) -> Prepared:
     law, N, horizon, cs, mu, scheme = req.law, req.N, req.horizon, req.cs, req.mu, req.scheme
     samples, signals = req.samples, req.signals
     dt = req.dt
     dx, step_dt = _grid(scheme, law, fps, N, dt)
     steps = int(round(horizon / step_dt))
-    rec_every = max(1, math.ceil(steps / samples))
-    while steps % rec_every:
-        rec_every += 1  # record the final time as well
+    n_rec, t = _record_grid(steps, samples, step_dt)
     qpar, zpar = _params(fps, cs, law, mu, req.mu0, req.tau, req.event_rhs)
     m = _stack(fps, N, None if scheme is not Scheme.LAX_FRIEDRICHS else step_dt,
                cubic=scheme is Scheme.CHARACTERISTICS4)
@@ -416,13 +431,9 @@ def _prepare(fps: tuple[FloatPlant, ...], req: _PrepareRequest) -> Prepared:
         maxsw += int(max(horizon / zpar[p, 3] + horizon / zpar[p, 5] for p in range(len(fps))))
         # (T = inf, no zoom in, adds nothing)
     flags = int(signals) | (W_DIRECT if req.want_w else 0)
-    plan = Plan(law=int(law), steps=steps, rec_every=rec_every, dx=dx, dt=step_dt,
-                flags=flags)
-    R = steps // rec_every + 1
-    t = np.arange(R, dtype=np.float64) * (rec_every * step_dt)
-    t.setflags(write=False)
+    plan = Plan(law=int(law), steps=steps, n_rec=n_rec, dx=dx, dt=step_dt, flags=flags)
     return Prepared(law=law, scheme=scheme, N=N, n=fps[0].n, n_plants=len(fps), plan=plan,
-                    mats=mats, samples_recorded=R, maxsw=maxsw, t=t, constants=cs[0],
+                    mats=mats, samples_recorded=n_rec + 1, maxsw=maxsw, t=t, constants=cs[0],
                     mu_fixed=mu, signals=signals)
 
 

@@ -61,7 +61,7 @@ class Plan(NamedTuple):
 
     law: int
     steps: int
-    rec_every: int
+    n_rec: int  # recorded samples r = 0..n_rec at steps (r steps) // n_rec (recording.rec_step)
     dx: float
     dt: float  # the time step (= dx for the characteristics schemes)
     flags: int  # W_DIRECT | X_NORM | U_SUP | W_SUP | SATURATION
