@@ -64,6 +64,7 @@ from certify.simulate.window import (
     window_push,
     window_start,
 )
+from certify.simulate.workers import claim, new_counter
 
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
@@ -234,8 +235,13 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
 @njit(cache=True, parallel=True, error_model="numpy")
 def run_characteristics(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """Run ``plan.steps`` steps of every trajectory b (outputs filled in place)."""
-    for b in prange(init.X0.shape[0]):
-        _trajectory(b, plan, mats, init, rec)
+    nb = init.X0.shape[0]
+    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+    for _ in prange(init.workers):
+        b = claim(counter)
+        while b < nb:
+            _trajectory(b, plan, mats, init, rec)
+            b = claim(counter)
 
 
 @njit(cache=True, error_model="numpy")

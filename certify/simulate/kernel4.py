@@ -53,6 +53,7 @@ from certify.simulate.window import (
     window_push,
     window_start,
 )
+from certify.simulate.workers import claim, new_counter
 
 __all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W"]
 
@@ -325,8 +326,13 @@ def run_characteristics4(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """Every trajectory b; ``mats.Gam4[p, o + 2, m]`` are the cubic input weights (offset o of
     the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`.  Outputs
     filled in place."""
-    for b in prange(init.X0.shape[0]):
-        _trajectory4(b, plan, mats, init, rec)
+    nb = init.X0.shape[0]
+    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+    for _ in prange(init.workers):
+        b = claim(counter)
+        while b < nb:
+            _trajectory4(b, plan, mats, init, rec)
+            b = claim(counter)
 
 
 @njit(cache=True, error_model="numpy")

@@ -35,6 +35,7 @@ from certify.simulate.state import (
     borrow_rec,
     plant_view,
 )
+from certify.simulate.workers import claim, new_counter
 
 __all__ = ["run_lax_friedrichs"]
 
@@ -143,5 +144,10 @@ def _record_lf(cx: Ctx, wk: Work, pv: PlantView, r: int, s: Sample, rec: Rec) ->
 def run_lax_friedrichs(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """As :func:`certify.simulate.kernel.run_characteristics` (``mats`` Phi, Gam0, Gam1 for
     the step plan.dt; G and E on the dx grid)."""
-    for b in prange(init.X0.shape[0]):
-        _trajectory_lf(b, plan, mats, init, rec)
+    nb = init.X0.shape[0]
+    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+    for _ in prange(init.workers):
+        b = claim(counter)
+        while b < nb:
+            _trajectory_lf(b, plan, mats, init, rec)
+            b = claim(counter)

@@ -58,13 +58,31 @@ def borrow_work(wk: Work) -> Work:
 @njit(cache=True)
 def full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
              dx: float) -> None:
-    """S = sum_{i<count} dx G_i Q[(head+i) mod (N+1)]."""
+    """S = sum_{i<count} dx G_i Q[(head+i) mod (N+1)] (summed in the order i = 0, 1, ...).
+
+    The ring is read as its two contiguous runs (no integer division per node); n = 2 keeps
+    the two sums in registers.  Same operations in the same order as the plain loop."""
     n = S.shape[0]
     L = Q.shape[0]
+    first = min(count, L - head)  # nodes i < first sit at head + i, the others at i - first
+    if n == 2:
+        s0 = 0.0
+        s1 = 0.0
+        for i in range(first):
+            v = dx * Q[head + i]
+            s0 += G[i, 0] * v
+            s1 += G[i, 1] * v
+        for i in range(first, count):
+            v = dx * Q[i - first]
+            s0 += G[i, 0] * v
+            s1 += G[i, 1] * v
+        S[0] = s0
+        S[1] = s1
+        return
     for a in range(n):
         S[a] = 0.0
     for i in range(count):
-        v = dx * Q[(head + i) % L]
+        v = dx * Q[head + i if i < first else i - first]
         for a in range(n):
             S[a] += G[i, a] * v
 

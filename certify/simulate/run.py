@@ -12,15 +12,16 @@ import enum
 import math
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
-from typing import Any
+from functools import cached_property, lru_cache
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
 from certify.laws.registry import Law
+from certify.simulate.call import KernelCall, as_input
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import (
     FloatPlant,
@@ -43,6 +44,7 @@ from certify.simulate.state import (
     Signal,
     allocate_rec,
 )
+from certify.simulate.workers import n_workers
 
 __all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary", "summarize",
            "Signal", "SAT_COLUMNS"]
@@ -103,15 +105,6 @@ _TRAJ_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Trajectories)
 _TRAJ_DEFAULTS["notes"] = ()
 
 
-def _new_trajectories(**values: Any) -> Trajectories:
-    """``Trajectories(**values)`` without the frozen dataclass's per-field ``__setattr__``
-    (a third of a short run's fixed cost); every field is given or has its default."""
-    tr = object.__new__(Trajectories)
-    tr.__dict__.update(_TRAJ_DEFAULTS)
-    tr.__dict__.update(values)
-    return tr
-
-
 def _stack_keys(keys: tuple[PlantKey, ...], N: int, h: float | None,
                 cubic: bool) -> dict[str, F64]:
     """The per-plant step matrices stacked along a leading plant axis (fresh arrays)."""
@@ -162,16 +155,25 @@ def _params(fps: Sequence[FloatPlant], consts: Sequence[SwitchingConstants | Non
     return qpar, z
 
 
-def _kernel(scheme: Scheme, many: bool) -> Callable[[Plan, Mats, Init, Rec], None]:
+_CALLS: dict[tuple[Scheme, bool], KernelCall] = {}
+
+
+def _kernel(scheme: Scheme, many: bool) -> KernelCall:
     """The compiled entry point (the serial one for a single trajectory: no thread pool)."""
+    call = _CALLS.get((scheme, many))
+    if call is not None:
+        return call
     if scheme is Scheme.CHARACTERISTICS4:
         from certify.simulate import kernel4
-        return kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial
-    if scheme is Scheme.CHARACTERISTICS:
+        disp = kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial
+    elif scheme is Scheme.CHARACTERISTICS:
         from certify.simulate import kernel
-        return kernel.run_characteristics if many else kernel.run_characteristics_serial
-    from certify.simulate.lax_friedrichs import run_lax_friedrichs
-    return run_lax_friedrichs
+        disp = kernel.run_characteristics if many else kernel.run_characteristics_serial
+    else:
+        from certify.simulate.lax_friedrichs import run_lax_friedrichs
+        disp = run_lax_friedrichs
+    call = _CALLS[(scheme, many)] = KernelCall(disp)
+    return call
 
 
 def _short_weights() -> F64:
@@ -233,7 +235,7 @@ class Prepared:
     def _plant_of(self, nb: int, plant_of: npt.NDArray[np.int64] | None) -> I64:
         if plant_of is None:
             return np.zeros(nb, dtype=np.int64)
-        po = np.ascontiguousarray(plant_of, dtype=np.int64)
+        po = as_input(np.asarray(plant_of), np.int64)
         if po.shape != (nb,) or (nb and not 0 <= int(po.min()) <= int(po.max())
                                  < self.n_plants):
             raise ValueError("plant_of must give a prepared plant for every trajectory")
@@ -248,69 +250,85 @@ class Prepared:
         if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
             raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
                              f"{self.N + 1})")
-        init = Init(np.ascontiguousarray(X0, dtype=np.float64),
-                    np.ascontiguousarray(u0_nodes, dtype=np.float64),
-                    self._plant_of(nb, plant_of))
+        init = Init(as_input(X0, np.float64), as_input(u0_nodes, np.float64),
+                    self._plant_of(nb, plant_of), n_workers(nb) if nb > 1 else 1)
         rec = allocate_rec(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
                            self.plan.flags)
-        tk, tc = self._call(init, rec, progress, cpu_time)
+        if progress and nb > 1:
+            tk, tc = self._call_chunks(init, rec, cpu_time)
+        else:
+            tk, tc = self._call(init, rec, cpu_time)
         return self._trajectories(rec, nb, tk, tc)
 
-    def _call(self, init: Init, rec: Rec, progress: bool,
-              cpu_time: bool) -> tuple[float, float]:
-        """The compiled call(s): (wall, CPU seconds).  Chunks of trajectories only to drive a
-        progress bar; one call otherwise."""
-        nb = init.X0.shape[0]
-        nchunks = min(nb, 20) if progress and nb > 1 else 1
-        bar = None
-        if nchunks > 1:
-            from tqdm import tqdm
-
-            bar = tqdm(total=nb, unit="traj", file=sys.stderr, leave=False)
-        tk = tc = 0.0
-        for c in range(nchunks):
-            lo, hi = nb * c // nchunks, nb * (c + 1) // nchunks
-            ini = init if nchunks == 1 else Init._make(a[lo:hi] for a in init)
-            out = rec if nchunks == 1 else Rec._make(a[lo:hi] for a in rec)
-            kern = _kernel(self.scheme, hi - lo > 1)
-            c0 = time.process_time() if cpu_time else 0.0
+    def _call(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
+        """The compiled call: (wall, CPU seconds)."""
+        kern = _kernel(self.scheme, init.X0.shape[0] > 1)
+        if not cpu_time:
             w0 = time.perf_counter()
-            kern(self.plan, self.mats, ini, out)
-            tk += time.perf_counter() - w0
-            if cpu_time:
-                tc += time.process_time() - c0
-            if bar is not None:
+            kern(self.plan, self.mats, init, rec)
+            return time.perf_counter() - w0, 0.0
+        c0 = time.process_time()
+        w0 = time.perf_counter()
+        kern(self.plan, self.mats, init, rec)
+        tk = time.perf_counter() - w0
+        return tk, time.process_time() - c0
+
+    def _call_chunks(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
+        """Chunks of trajectories, only to drive a progress bar."""
+        from tqdm import tqdm
+
+        nb = init.X0.shape[0]
+        nchunks = min(nb, 20)
+        tk = tc = 0.0
+        with tqdm(total=nb, unit="traj", file=sys.stderr, leave=False) as bar:
+            for c in range(nchunks):
+                lo, hi = nb * c // nchunks, nb * (c + 1) // nchunks
+                ini = Init(init.X0[lo:hi], init.U0[lo:hi], init.plant_of[lo:hi],
+                           n_workers(hi - lo) if hi - lo > 1 else 1)
+                dk, dc = self._call(ini, Rec._make(a[lo:hi] for a in rec), cpu_time)
+                tk += dk
+                tc += dc
                 bar.update(hi - lo)
-        if bar is not None:
-            bar.close()
         return tk, tc
+
+    @cached_property
+    def _fixed_fields(self) -> dict[str, Any]:
+        """The :class:`Trajectories` fields every run shares (and the defaults)."""
+        d = dict(_TRAJ_DEFAULTS)
+        d.update(law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
+                 steps=self.steps, t=self.t, constants=self.constants,
+                 mu_fixed=self.mu_fixed)
+        return d
 
     def _trajectories(self, rec: Rec, nb: int, tk: float, tc: float) -> Trajectories:
         t0 = rec.t0
-        sw_t: list[list[float]] = [[] for _ in range(nb)]
-        sw_mu: list[list[float]] = [[] for _ in range(nb)]
-        notes: tuple[str, ...] = ()
-        if self.law not in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
+        tr = object.__new__(Trajectories)  # no frozen-dataclass __setattr__ per field
+        d = tr.__dict__
+        d.update(self._fixed_fields)
+        if self.law is not Law.SWITCHED_STATE and self.law is not Law.SWITCHED_INPUT:
             t0.fill(np.nan)  # no event, no switch (the fixed and unquantized laws)
-        elif nb:
+            d["switch_times"] = [[]] if nb == 1 else [[] for _ in range(nb)]
+            d["switch_mu"] = [[]] if nb == 1 else [[] for _ in range(nb)]
+        else:
             if nb == 1:  # a scalar test: the mask costs more than a short run's step loop
                 t0[0] = np.nan if t0[0] < 0 else t0[0]
             else:
                 t0[t0 < 0] = np.nan
             sw_t, sw_mu, truncated = _switch_logs(rec, nb, self.maxsw)
+            d["switch_times"] = sw_t
+            d["switch_mu"] = sw_mu
             if truncated:
-                notes = ("switch log truncated",)
+                d["notes"] = ("switch log truncated",)
+        d.update(X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm, w_sup=rec.w_sup, t0=t0,
+                 norm_max=rec.norm_max, X_end=rec.X_end, u_end=rec.u_end,
+                 kernel_seconds=tk, kernel_cpu_seconds=tc)
         f = self.plan.flags
-        return _new_trajectories(
-            law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
-            steps=self.steps, t=self.t, X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm,
-            w_sup=rec.w_sup, t0=t0, norm_max=rec.norm_max, switch_times=sw_t,
-            switch_mu=sw_mu, X_end=rec.X_end, u_end=rec.u_end, constants=self.constants,
-            mu_fixed=self.mu_fixed, notes=notes, kernel_seconds=tk, kernel_cpu_seconds=tc,
-            x_norm=rec.x_norm if f & X_NORM else None,
-            u_sup=rec.u_sup if f & U_SUP else None,
-            w_inf=rec.w_inf if f & W_SUP else None,
-            saturated=rec.sat.view(np.bool_) if f & SATURATION else None)
+        if f & ~W_DIRECT:
+            d.update(x_norm=rec.x_norm if f & X_NORM else None,
+                     u_sup=rec.u_sup if f & U_SUP else None,
+                     w_inf=rec.w_inf if f & W_SUP else None,
+                     saturated=rec.sat.view(np.bool_) if f & SATURATION else None)
+        return tr
 
 
 def _grid(scheme: Scheme, law: Law, fps: Sequence[FloatPlant], N: int,
@@ -346,14 +364,15 @@ def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
 
     Memoised for a few plants (campaigns call it again and again with the same arguments): the
     result is immutable and its arrays read-only."""
-    if len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1:
+    if len(fps) != 1 and (len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1):
         raise ValueError("one batch holds plants of the same n and D")
     cs = tuple(constants) if constants is not None else (None,) * len(fps)
     req = _PrepareRequest(law, N, float(horizon), cs, tuple(mu0), tuple(tau), tuple(event_rhs),
-                          mu, scheme, dt, samples, want_w, Signal(signals))
+                          mu, scheme, dt, samples, want_w,
+                          signals if type(signals) is Signal else Signal(signals))
     if len(fps) > 4:
         return _prepare(tuple(fps), req)
-    keys = tuple((plant_key(fp), fp.M, fp.step, fp.paper_floor, fp.layer) for fp in fps)
+    keys = tuple([(plant_key(fp), fp.M, fp.step, fp.paper_floor, fp.layer) for fp in fps])
     return _prepare_memo(keys, req)
 
 
@@ -370,9 +389,9 @@ class _Key:
                           layer=layer)
 
 
-@dataclass(frozen=True)
-class _PrepareRequest:
-    """Everything :func:`prepare` needs besides the plants (hashable: the memo's key)."""
+class _PrepareRequest(NamedTuple):
+    """Everything :func:`prepare` needs besides the plants (hashable: the memo's key; a named
+    tuple, whose construction and hashing cost a fraction of a frozen dataclass's)."""
 
     law: Law
     N: int

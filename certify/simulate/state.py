@@ -93,11 +93,13 @@ class Mats(NamedTuple):
 
 
 class Init(NamedTuple):
-    """Initial data: X0 (batch, n), u0 at the nodes (batch, N + 1), the plant of each."""
+    """Initial data: X0 (batch, n), u0 at the nodes (batch, N + 1), the plant of each; and the
+    parallel kernels' number of workers (:mod:`certify.simulate.workers`)."""
 
     X0: F64
     U0: F64
     plant_of: I64
+    workers: int = 1
 
 
 class Rec(NamedTuple):
@@ -139,9 +141,10 @@ _NONE_SAT = np.empty((0, 0, 3), dtype=np.uint8)
 
 def allocate_rec(nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> Rec:
     """Fresh outputs for ``nb`` trajectories of ``R`` samples (the flags choose the extras)."""
+    w_sup = np.empty((nb, R))
+    w_sup.fill(np.nan)  # (np.full costs three times as much)
     return Rec(
-        np.empty((nb, R, n)), np.empty((nb, R)), np.empty((nb, R)), np.empty((nb, R)),
-        np.full((nb, R), np.nan),
+        np.empty((nb, R, n)), np.empty((nb, R)), np.empty((nb, R)), np.empty((nb, R)), w_sup,
         np.empty((nb, R)) if flags & X_NORM else _NONE2,
         np.empty((nb, R)) if flags & U_SUP else _NONE2,
         np.empty((nb, R)) if flags & W_SUP else _NONE2,

@@ -1,0 +1,63 @@
+"""One compiled call of a simulation kernel without numba's per-call argument typing.
+
+A numba dispatcher types every argument on every call to choose the compiled version; for the
+kernels' four named tuples of 38 arrays that typing costs ~5 us, a tenth of a short run.  The
+kernels have exactly one compiled version (every field of :mod:`certify.simulate.state`'s
+tuples has one numba type), so :class:`KernelCall` types the arguments of its first call,
+finds that version and from then on calls its compiled entry point directly (the arguments
+are still unboxed, ~1.5 us).  This is only sound when every later call passes the same types:
+:func:`as_input` makes the caller's initial data C-contiguous, aligned and writable float64 or
+int64 arrays (copying those that are not), and the other tuples are built by
+:mod:`certify.simulate.run` and :mod:`certify.simulate.state` with fixed types
+(``tests/unit/test_sim_call.py`` checks the types along every path).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["KernelCall", "as_input"]
+
+
+def as_input(a: npt.NDArray[Any], dtype: type) -> npt.NDArray[Any]:
+    """``a`` when it already is a C-contiguous, aligned, writable array of ``dtype``, else a
+    copy that is (the one numba type the kernels are compiled for)."""
+    f = a.flags
+    if a.dtype == dtype and f.c_contiguous and f.aligned and f.writeable:
+        return a
+    return np.array(a, dtype=dtype, order="C")
+
+
+class KernelCall:
+    """``KernelCall(dispatcher)(plan, mats, init, rec)`` runs the compiled kernel."""
+
+    def __init__(self, dispatcher: Any) -> None:
+        self.dispatcher = dispatcher
+        self.entry: Callable[..., None] | None = None
+        self.key: tuple[Any, ...] | None = None
+
+    def arg_types(self, *args: Any) -> tuple[Any, ...]:
+        """The numba types of ``args`` (slow: ~0.1 ms; the first call and tests only)."""
+        return tuple(self.dispatcher.typeof_pyval(a) for a in args)
+
+    def _resolve(self, args: tuple[Any, ...]) -> Callable[..., None] | None:
+        key = self.arg_types(*args)
+        found = self.dispatcher.overloads.get(key)
+        if found is None:
+            return None
+        self.key = key
+        entry: Callable[..., None] | None = getattr(found, "entry_point", None)
+        return entry
+
+    def __call__(self, *args: Any) -> None:
+        entry = self.entry
+        if entry is not None:
+            entry(*args)
+            return
+        self.dispatcher(*args)  # compiles or loads the cached version, and runs it
+        # the entry point from now on; the dispatcher itself if numba offers none
+        self.entry = self._resolve(args) or self.dispatcher

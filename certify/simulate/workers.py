@@ -1,0 +1,57 @@
+"""Dynamic sharing of a batch's trajectories between the threads of a parallel kernel.
+
+numba's ``prange`` hands each thread a fixed, equal share of the iterations before the loop
+starts; when one core is also busy with another process, the thread there finishes its share
+late while the other idles.  Instead the parallel kernels start one worker per thread
+(``Init.workers``, from :func:`n_workers` on the Python side: numba's thread count cannot be
+read in a cached compiled function), and each worker takes the next trajectory index from a
+shared counter (:func:`claim`, an atomic fetch-and-add) until none is left: a faster thread
+simply takes more.
+Each index is taken exactly once, so the outputs are those of the serial loop.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numba
+import numpy as np
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+__all__ = ["claim", "n_workers", "new_counter"]
+
+
+@intrinsic
+def _fetch_add(typingctx: Any, counter: Any) -> Any:  # noqa: ARG001 - numba's signature
+    if not (isinstance(counter, types.Array) and counter.dtype == types.int64):
+        return None
+
+    def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
+        ary = context.make_array(sig.args[0])(context, builder, value=args[0])
+        zero = context.get_constant(types.intp, 0)
+        ptr = cgutils.get_item_pointer(context, builder, sig.args[0], ary, [zero])
+        one = context.get_constant(types.int64, 1)
+        return builder.atomic_rmw("add", ptr, one, "monotonic")
+
+    return types.int64(counter), codegen
+
+
+if TYPE_CHECKING:
+    def claim(counter: np.ndarray) -> int:
+        """The next unclaimed index (counter[0] before an atomic increment)."""
+        return int(counter[0])
+else:
+    claim = _fetch_add
+
+
+@njit(cache=True)
+def new_counter() -> np.ndarray:
+    """A counter at 0 for :func:`claim`."""
+    return np.zeros(1, dtype=np.int64)
+
+
+def n_workers(nb: int) -> int:
+    """One worker per thread of numba's pool, never more than the trajectories."""
+    return max(1, min(numba.get_num_threads(), nb))

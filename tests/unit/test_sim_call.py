@@ -1,0 +1,86 @@
+"""The kernels are called through their compiled entry point, without numba's per-call typing
+(certify.simulate.call): sound only if every path hands them the types of the first call.
+And the parallel kernels share trajectories out dynamically: same outputs as the serial one."""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+import pytest
+
+from certify.laws.registry import Law
+from certify.simulate.call import KernelCall, as_input
+from certify.simulate.discretize import FloatPlant
+from certify.simulate.run import Scheme, Signal, _kernel, prepare
+from certify.simulate.state import Init, allocate_rec
+
+A = np.array([[-1.0, 1.0], [0.0, -0.5]])
+FP = FloatPlant(A=A, B=np.array([0.0, 1.0]), K=np.array([0.0, -3.0]), D=1.0, M=2.0,
+                step=0.02, paper_floor=False, layer=0.0)
+FP2 = FloatPlant(A=2 * A, B=FP.B, K=FP.K, D=1.0, M=2.0, step=0.02, paper_floor=True,
+                 layer=0.005)
+N = 8
+
+
+def _inputs(kind: str, nb: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    X0 = np.tile([1.0, 0.5], (nb, 1))
+    u0 = np.full((nb, N + 1), 0.3)
+    po: np.ndarray | None = None
+    if kind == "readonly":
+        X0.setflags(write=False)
+        u0.setflags(write=False)
+    elif kind == "fortran":
+        X0 = np.asfortranarray(np.tile([1.0, 0.5], (nb, 1)).T).T
+        u0 = np.full((N + 1, nb), 0.3).T
+    elif kind == "int32":
+        X0 = np.ones((nb, 2), dtype=np.int32)
+        po = np.zeros(nb, dtype=np.int32)
+    elif kind == "plant_of":
+        po = np.arange(nb, dtype=np.int64) % 2
+        po.setflags(write=False)
+    return X0, u0, po
+
+
+@pytest.mark.parametrize("scheme", list(Scheme))
+@pytest.mark.parametrize("kind", ["plain", "readonly", "fortran", "int32", "plant_of"])
+def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) -> None:
+    law = Law.UNQUANTIZED if scheme is Scheme.CHARACTERISTICS4 else Law.FIXED
+    pr = prepare([FP, FP2], law, N=N, horizon=0.5, mu=1.0, scheme=scheme,
+                 dt=0.1 if scheme is Scheme.LAX_FRIEDRICHS else None,
+                 signals=Signal.SATURATION if kind == "plain" else Signal(0))
+    for nb in (1, 3):
+        X0, u0, po = _inputs(kind, nb)
+        tr = pr.run(X0, u0, po)  # the first call resolves the entry point
+        call = _kernel(scheme, nb > 1)
+        assert isinstance(call, KernelCall) and call.key is not None
+        init = Init(as_input(X0, np.float64), as_input(u0, np.float64),
+                    pr._plant_of(nb, po), 2 if nb > 1 else 1)
+        rec = allocate_rec(nb, pr.samples_recorded, 2, N + 1, pr.maxsw, pr.plan.flags)
+        assert call.arg_types(pr.plan, pr.mats, init, rec) == call.key
+        # and through the entry point the same numbers as through numba's dispatcher
+        call.dispatcher(pr.plan, pr.mats, init, rec)
+        np.testing.assert_array_equal(rec.X, tr.X)
+        np.testing.assert_array_equal(rec.u_end, tr.u_end)
+
+
+@pytest.mark.parametrize("scheme", list(Scheme))
+def test_dynamic_sharing_equals_the_serial_kernel(scheme: Scheme) -> None:
+    law = Law.UNQUANTIZED if scheme is Scheme.CHARACTERISTICS4 else Law.FIXED
+    pr = prepare([FP, FP2], law, N=N, horizon=2.0, mu=1.0, scheme=scheme,
+                 dt=0.1 if scheme is Scheme.LAX_FRIEDRICHS else None)
+    nb = 37
+    rng = np.random.default_rng(3)
+    X0 = rng.uniform(-1, 1, (nb, 2))
+    u0 = rng.uniform(-1, 1, (nb, N + 1))
+    po = rng.integers(0, 2, nb)
+    batch = pr.run(X0, u0, po)
+    for b in range(nb):
+        one = pr.run(X0[b:b + 1], u0[b:b + 1], po[b:b + 1])
+        np.testing.assert_array_equal(batch.X[b], one.X[0])
+        np.testing.assert_array_equal(batch.norm_max[b], one.norm_max[0])
+    before = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)  # one worker takes every trajectory
+        np.testing.assert_array_equal(pr.run(X0, u0, po).X, batch.X)
+    finally:
+        numba.set_num_threads(before)
