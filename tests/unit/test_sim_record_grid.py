@@ -49,7 +49,7 @@ def test_grid_is_the_steps_r_steps_over_n_rec_and_agrees_with_a_full_recording()
     for samples in (7, 100, 1000):
         tr = _run(20.11, samples)
         R = tr.t.shape[0]
-        assert R - 1 <= samples
+        assert samples >= R - 1
         idx = (np.arange(R) * 2011) // (R - 1)
         assert np.all(np.diff(idx) >= 1) and idx[-1] == 2011
         gaps = np.diff(idx)
