@@ -228,8 +228,10 @@ def _int_expA_B(t: float, Am: np.ndarray = A) -> np.ndarray:
     return np.asarray(scipy.linalg.expm(Mg)[:2, 2])
 
 
-NS = {Scheme.CHARACTERISTICS4: (5, 7, 10, 14, 20, 28, 40, 56, 80, 113, 160, 226, 320),
-      Scheme.CHARACTERISTICS: (10, 20, 40, 80, 160, 320, 640, 1280, 2560)}
+# from the coarsest grids each scheme accepts (order 4: N >= 3 and D/N |K B| <= 1), so that
+# "the cheapest of ours at equal or better accuracy" is not capped by the list
+NS = {Scheme.CHARACTERISTICS4: (3, 4, 5, 7, 10, 14, 20, 28, 40, 56, 80, 113, 160, 226, 320),
+      Scheme.CHARACTERISTICS: (2, 3, 4, 5, 7, 10, 20, 40, 80, 160, 320, 640, 1280, 2560)}
 JIT_RTOLS = [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
 SAMPLES = 100  # recorded times, ours and jitcdde's alike
 NB = 1000
@@ -351,9 +353,14 @@ def quantized_section(quick: bool, nb_batch: int) -> None:
     for N in (100, 1000):
         steps = int(H * N / D)
         for nb in (1, nb_batch):
-            tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if quick else 3)
+            if N == 1000 and nb == 1:  # the targets' measurement
+                one = single_n1000(quick)
+                tot, sec, csec = one["total"], one["best"], one["cpu"]
+            else:
+                tot, sec = timed_kernel(lambda N=N, nb=nb: run_ours(N, nb), 2 if quick else 3)
+                csec = cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb, cpu_time=True))
             rate = steps * nb / sec
-            cpu = steps * nb / cpu_kernel(lambda N=N, nb=nb: run_ours(N, nb, cpu_time=True))
+            cpu = steps * nb / csec
             ours_err = float(np.linalg.norm(run_ours(N, 1).X_end[0] - ref))
             nsteps = steps if nb == 1 else max(20, int(2e6 / (N * nb)))
             X0 = batch_X0(nb)
@@ -369,6 +376,24 @@ def quantized_section(quick: bool, nb_batch: int) -> None:
                   f" {ours_err:>18.2e} {nerr:>10}")
 
 
+@functools.lru_cache(maxsize=2)
+def single_n1000(quick: bool) -> dict[str, float]:
+    """One trajectory at N = 1000, measured once for the targets and the table alike (they
+    used to time it separately, best of a few runs each, and a neighbour's burst of load in
+    one of the two windows made them disagree by up to 2x): best and median wall clock of the
+    compiled loop over many runs, best CPU seconds, best whole call."""
+    reps = 15 if quick else 40
+    walls, tots = [], []
+    for _ in range(reps):
+        t = time.perf_counter()
+        tr = run_ours(1000, 1)
+        tots.append(time.perf_counter() - t)
+        walls.append(tr.kernel_seconds)
+    cpu = cpu_kernel(lambda: run_ours(1000, 1, cpu_time=True), 5)
+    return {"best": min(walls), "median": float(np.median(walls)), "cpu": cpu,
+            "total": min(tots), "reps": reps}
+
+
 def targets_section(quick: bool) -> None:
     """The speed targets, each a ratio or rate measured in this run (best of repeats)."""
     import numba
@@ -381,10 +406,11 @@ def targets_section(quick: bool) -> None:
     print(f"N = 100, one trajectory: whole simulate() call {tot * 1e6:.1f} us, compiled loop"
           f" {ker * 1e6:.1f} us: ratio {tot / ker:.2f} (target <= 1.5)")
     steps = int(H * 1000 / D)
-    _, ker1 = timed_kernel(lambda: run_ours(1000, 1), 5 if quick else 10)
-    cpu1 = cpu_kernel(lambda: run_ours(1000, 1, cpu_time=True), 5)
-    print(f"N = 1000, one trajectory: {steps / ker1:.3e} trajectory-steps/s wall,"
-          f" {steps / cpu1:.3e} per CPU-second (target >= 3e7 on an idle core)")
+    one = single_n1000(quick)
+    print(f"N = 1000, one trajectory: {steps / one['best']:.3e} trajectory-steps/s wall (best"
+          f" of {one['reps']}; median {steps / one['median']:.3e}), {steps / one['cpu']:.3e} per"
+          " CPU-second (target >= 3e7 on an idle core; the table below prints this same"
+          " measurement)")
     nb = 100 if quick else 1000
     nthreads = numba.get_num_threads()
     walls = {}

@@ -416,16 +416,22 @@ def _prepare_memo(keys: tuple[tuple[PlantKey, float, float, bool, float], ...],
 
 def _record_grid(steps: int, samples: int, step_dt: float) -> tuple[int, F64]:
     """(n_rec, the recorded times): samples r = 0..n_rec at the grid steps (r steps) // n_rec
-    (:func:`certify.simulate.recording.rec_step`), at most ``samples`` + 1 of them, spaced
-    ceil(steps / samples) steps apart or one step less, the final time included whatever the
-    divisors of ``steps`` (a prime step count is sampled like its neighbours)."""
+    (:func:`certify.simulate.recording.rec_step`), at most ``samples`` + 1 of them, the final
+    time included.  Uniform, every e steps, when some e in [ceil(steps / samples), twice that]
+    divides the step count (the smallest such e: the grid of earlier versions); otherwise
+    (a prime step count, say) spaced ceil(steps / samples) steps apart or one step less,
+    where the divisor search used to end at e = steps: the two end points only."""
     every = max(1, math.ceil(steps / samples))
+    e = every
+    while e <= 2 * every and steps % e:
+        e += 1
+    if e <= 2 * every:  # uniform: t_r = r (e dt), as always
+        t = np.arange(steps // e + 1, dtype=np.float64) * (e * step_dt)
+        t.setflags(write=False)
+        return steps // e, t
     n_rec = -(-steps // every)  # ceil(steps / every)
-    if n_rec * every == steps:  # uniform: the times as r (every dt), as always
-        t = np.arange(n_rec + 1, dtype=np.float64) * (every * step_dt)
-    else:
-        r = np.arange(n_rec + 1, dtype=np.int64)
-        t = ((r * steps) // n_rec).astype(np.float64) * step_dt
+    r = np.arange(n_rec + 1, dtype=np.int64)
+    t = ((r * steps) // n_rec).astype(np.float64) * step_dt
     t.setflags(write=False)
     return n_rec, t
 

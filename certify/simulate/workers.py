@@ -31,7 +31,8 @@ def _fetch_add(typingctx: Any, counter: Any) -> Any:  # noqa: ARG001 - numba's s
     def codegen(context: Any, builder: Any, sig: Any, args: Any) -> Any:
         ary = context.make_array(sig.args[0])(context, builder, value=args[0])
         zero = context.get_constant(types.intp, 0)
-        ptr = cgutils.get_item_pointer(context, builder, sig.args[0], ary, [zero])
+        item: Any = cgutils.get_item_pointer  # untyped numba internals
+        ptr = item(context, builder, sig.args[0], ary, [zero])
         one = context.get_constant(types.int64, 1)
         return builder.atomic_rmw("add", ptr, one, "monotonic")
 

@@ -77,5 +77,9 @@ def test_divisible_step_count_keeps_the_uniform_grid() -> None:
     pr = prepare([FP], Law.UNQUANTIZED, N=N, horizon=20.0, samples=100, want_w=False)
     assert pr.steps == 2000 and pr.rec_every == 20 and pr.samples_recorded == 101
     np.testing.assert_array_equal(pr.t, np.arange(101) * (20 * 0.01))
+    # 1200 steps, 31 samples: spacing 39 does not divide, 40 does: the uniform grid of 40
+    odd = prepare([FP], Law.UNQUANTIZED, N=N, horizon=12.0, samples=31, want_w=False)
+    assert odd.steps == 1200 and odd.rec_every == 40 and odd.samples_recorded == 31
+    np.testing.assert_array_equal(odd.t, np.arange(31) * (40 * 0.01))
     zero = prepare([FP], Law.UNQUANTIZED, N=N, horizon=0.0, samples=100, want_w=False)
     assert zero.steps == 0 and zero.samples_recorded == 1
