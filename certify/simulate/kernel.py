@@ -55,12 +55,15 @@ from certify.simulate.state import (
     plant_view,
 )
 from certify.simulate.window import (
-    Deques,
+    Suffixes,
     Window,
-    borrow_deques,
-    new_deques,
+    borrow_suffixes,
+    new_suffixes,
     push_w,
-    window_evict,
+    u_max,
+    u_min,
+    w_max,
+    w_start,
     window_push,
     window_start,
 )
@@ -124,7 +127,7 @@ def _resync(cx: Ctx, z: Zoom, requant: bool, wk: Work, G: np.ndarray, head: int)
 
 
 @njit(cache=True)
-def _start(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init, z: Zoom) -> Window:
+def _start(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init, z: Zoom) -> Window:
     """Initial state, buffers, sums and window of trajectory cx.b."""
     b, N1 = cx.b, cx.N + 1
     for a in range(wk.X.shape[0]):
@@ -142,8 +145,7 @@ def _start(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init, z: Zoom) ->
     win = window_start(dq, wk.R)
     if cx.with_w:
         w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
-        for i in range(N1):
-            win = push_w(dq.vw, dq.iw, win, abs(wk.wbuf[i]), i)
+        win = w_start(dq, win, wk.wbuf)
     return win
 
 
@@ -172,13 +174,13 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
     wk = new_work(init.X0.shape[1], N1)
-    dq = new_deques(N1 + 1)
+    dq = new_suffixes(N1)
     z = zoom_start(cx.zp)
     win = _start(cx, wk, dq, pv, init, z)
     # the loop works on borrowed views (no reference counting): wk and dq stay alive to the end
-    w, d = borrow_work(wk), borrow_deques(dq)
+    w, d = borrow_work(wk), borrow_suffixes(dq)
     R, Q, X, Xn, tmp, S, Sp, SR, SRp = w.R, w.Q, w.X, w.Xn, w.tmp, w.S, w.Sp, w.SR, w.SRp
-    vmax, imax, vmin, imin, vw, iw = d
+    smax, smin, sw, wr = d
     Phi, Gam0, Gam1, E, G, B, K, KeAD = pv.Phi, pv.Gam0, pv.Gam1, pv.E, pv.G, pv.B, pv.K, pv.KeAD
     rb = borrow_rec(rec)
     G0, sw_t, sw_mu = borrowed(G[0]), rb.sw_t, rb.sw_mu
@@ -199,7 +201,6 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             slide(S, Sp, tmp, E, G0, dx * Q[old])
             if cx.sep_w:
                 slide(SR, SRp, tmp, E, G0, dx * R[old])
-            win = window_evict(imax, imin, iw, win, k, with_w)
             z, changed = zoom_advance(z, cx.zp, k * dx, sw_t, sw_mu, b)
             since_sync += 1
             if (changed and cx.qbuf) or since_sync >= N:
@@ -209,20 +210,21 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             R[old] = U
             Q[old] = _quantized_in(cx, z, U)
             add_in(S, Sp, B, dx * Q[old])
-            win = window_push(vmax, imax, vmin, imin, win, U, k + N)
+            win = window_push(R, smax, smin, win, U)
             if with_w:
-                win = push_w(vw, iw, win, abs(w_entering(cx, X, SRp if cx.sep_w else Sp, K,
-                                                         KeAD, R[head], U)), k + N)
+                win = push_w(wr, sw, win, abs(w_entering(cx, X, SRp if cx.sep_w else Sp, K,
+                                                         KeAD, R[head], U)))
                 if cx.sep_w:
                     add_in(SR, SRp, B, dx * U)
-        z, nx, sup_u, bits = grid_time(cx, X, vmax[win.hmax], vmin[win.hmin], z, k * dx, unom)
+        z, nx, sup_u, bits = grid_time(cx, X, u_max(smax, win), u_min(smin, win), z, k * dx,
+                                       unom)
         sat |= bits
         norm = nx + sup_u
         if norm > nm or k == 0:
             nm = norm
         if k == next_rec:
             record(rb, cx.flags, b, r, X, Sample(U, z.mu, norm, nx, sup_u,
-                                                  vw[win.hw] if with_w else math.nan, sat))
+                                                  w_max(sw, win) if with_w else math.nan, sat))
             if cx.flags & W_DIRECT:
                 rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
             r += 1

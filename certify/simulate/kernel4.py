@@ -44,12 +44,15 @@ from certify.simulate.state import (
     plant_view,
 )
 from certify.simulate.window import (
-    Deques,
+    Suffixes,
     Window,
-    borrow_deques,
-    new_deques,
+    borrow_suffixes,
+    new_suffixes,
     push_w,
-    window_evict,
+    u_max,
+    u_min,
+    w_max,
+    w_start,
     window_push,
     window_start,
 )
@@ -243,14 +246,14 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
     wk = new_work(init.X0.shape[1], N1)
-    dq = new_deques(N1 + 1)
+    dq = new_suffixes(N1)
     mu = zoom_start(cx.zp).mu  # the unquantized law: recorded as given
     win = _start4(cx, wk, dq, pv, init)
     st = _steady(pv, N, cx.dx, plan.steps)
     # borrowed views in the loop (certify.simulate.borrow): wk and dq stay alive to the end
-    w, d = borrow_work(wk), borrow_deques(dq)
+    w, d = borrow_work(wk), borrow_suffixes(dq)
     R, X, Xn, S, Sp, tmp = w.R, w.X, w.Xn, w.S, w.Sp, w.tmp
-    vmax, imax, vmin, imin, vw, iw = d
+    smax, smin, sw, wr = d
     E, G, B, K, KeAD, kG = pv.E, pv.G, pv.B, pv.K, pv.KeAD, pv.kG
     G0, short, dx, with_w = borrowed(G[0]), borrowed(mats.short), cx.dx, cx.with_w
     rb = borrow_rec(rec)
@@ -274,7 +277,6 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
                 X[c] = Xn[c]
             slide(S, Sp, tmp, E, G0, dx * R[old])
             hist = (R[old], hist[0])
-            win = window_evict(imax, imin, iw, win, k, with_w)
             since_sync += 1
             if since_sync >= N:
                 full_sum(Sp, G, R, head, N, dx)
@@ -286,18 +288,18 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
                 U = _lin_terms(dx * corr, Sp, X, K, KeAD) / (1.0 - dx * wN * kG[N])
             R[old] = U  # node N at t_k reuses the slot just freed
             add_in(S, Sp, B, dx * U)
-            win = window_push(vmax, imax, vmin, imin, win, U, k + N)
+            win = window_push(R, smax, smin, win, U)
             if with_w:
                 wD = w_entering(cx, X, Sp, K, KeAD, R[head], U)
-                win = push_w(vw, iw, win, abs(wD), k + N)
-        sup_u = max(abs(vmax[win.hmax]), abs(vmin[win.hmin]))
+                win = push_w(wr, sw, win, abs(wD))
+        sup_u = max(abs(u_max(smax, win)), abs(u_min(smin, win)))
         nx = norm2(X)
         norm = nx + sup_u
         if norm > nm or k == 0:
             nm = norm
         if k == next_rec:
             record(rb, cx.flags, b, r, X, Sample(U, mu, norm, nx, sup_u,
-                                                  vw[win.hw] if with_w else math.nan, 0))
+                                                  w_max(sw, win) if with_w else math.nan, 0))
             if cx.flags & W_DIRECT:
                 rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
             r += 1
@@ -307,7 +309,7 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
 
 
 @njit(cache=True)
-def _start4(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init) -> Window:
+def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Window:
     for a in range(wk.X.shape[0]):
         wk.X[a] = init.X0[cx.b, a]
     for i in range(cx.N + 1):
@@ -316,8 +318,7 @@ def _start4(cx: Ctx, wk: Work, dq: Deques, pv: PlantView, init: Init) -> Window:
     win = window_start(dq, wk.R)
     if cx.with_w:
         w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
-        for i in range(cx.N + 1):
-            win = push_w(dq.vw, dq.iw, win, abs(wk.wbuf[i]), i)
+        win = w_start(dq, win, wk.wbuf)
     return win
 
 

@@ -52,6 +52,10 @@ __all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
 NO_SIGNALS = Signal(0)
+# a batch runs on numba's threads when it has at least this many trajectory-steps (~1 ms of
+# work); below, waking the thread pool costs more than it saves (and on a loaded machine the
+# whole call waits until the other thread gets a core): the serial kernel, same outputs
+PARALLEL_MIN_STEPS = 30_000
 
 
 class Scheme(enum.Enum):
@@ -260,9 +264,14 @@ class Prepared:
             tk, tc = self._call(init, rec, cpu_time)
         return self._trajectories(rec, nb, tk, tc)
 
+    def kernel_for(self, nb: int) -> KernelCall:
+        """The kernel a batch of ``nb`` runs on: on numba's threads from
+        :data:`PARALLEL_MIN_STEPS` trajectory-steps, else the serial one."""
+        return _kernel(self.scheme, nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS)
+
     def _call(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
         """The compiled call: (wall, CPU seconds)."""
-        kern = _kernel(self.scheme, init.X0.shape[0] > 1)
+        kern = self.kernel_for(init.X0.shape[0])
         if not cpu_time:
             w0 = time.perf_counter()
             kern(self.plan, self.mats, init, rec)

@@ -1,15 +1,20 @@
-"""Sliding maxima over the delay window: monotone deques, O(1) amortised per step.
+"""Sliding maxima over the delay window, O(1) amortised per step and without data-dependent
+branches.
 
-The window at step k holds the stream indices k .. k + N (node i carries stream k + i).  Three
-deques ride on it: the maximum and minimum of u (so that, q being nondecreasing,
+The window at step k holds the stream indices k .. k + N (node i carries stream k + i), L =
+N + 1 of them.  We need the maximum and minimum of u over it (so that, q being nondecreasing,
 ||q(u/mu)||_inf = max(|q(max u/mu)|, |q(min u/mu)|) and ||u||_inf = max(|max u|, |min u|)) and
 the maximum of |w| (eq. backstepping_direct_transformation: w is transported like u, so a value
-entering at x = D stays the node value of its stream index).  Each deque is a ring of
-``len(values)`` slots; :class:`Window` carries the heads and counts between steps.
+entering at x = D stays the node value of its stream index).
 
-The per-step functions take the arrays themselves, not the :class:`Deques` tuple: numba
-reference-counts every member of a tuple of arrays handed to a function, which in the time loop
-costs more than the step (plain calls, inlined by LLVM, keep the loop free of it).
+Cut the stream into blocks of L indices, block c = cL .. cL + N.  At a step k = cL + o the
+window is the tail o .. N of block c and the first o values of block c + 1.  So when a block
+is complete (o = 0: the window is exactly that block, which the ring buffer then holds in
+order, node i at slot i) its suffix maxima and minima are formed once (O(L), every L steps);
+in between each new value only updates the running maximum and minimum of the next block's
+values (:class:`Window`).  The window's maximum is max(suffix[o], running maximum).  Maxima and
+minima of the same values whatever the order: the result equals that of any other exact sliding
+maximum (a monotone deque, as used before, whose pops were data-dependent branches).
 """
 
 from __future__ import annotations
@@ -21,134 +26,127 @@ from numba import njit
 
 from certify.simulate.borrow import borrowed
 
-__all__ = ["Window", "Deques", "new_deques", "borrow_deques", "window_start", "window_push",
-           "window_evict", "push_max", "push_min", "evict", "push_w"]
+__all__ = ["Window", "Suffixes", "new_suffixes", "borrow_suffixes", "window_start",
+           "window_push", "w_start", "push_w", "u_max", "u_min", "w_max"]
+
+_INF = np.inf
 
 
 class Window(NamedTuple):
-    """Head slot and length of the max-u, min-u and max-|w| deques."""
+    """o = k mod L, the window's offset in its block; hmax, hmin, hw: max u, min u and max |w|
+    over the values of the next block entered so far (-inf / +inf when none)."""
 
-    hmax: int
-    nmax: int
-    hmin: int
-    nmin: int
-    hw: int
-    nw: int
+    o: int
+    hmax: float
+    hmin: float
+    hw: float
 
 
-class Deques(NamedTuple):
-    """Values and stream indices of the three deques (``cap`` slots each)."""
+class Suffixes(NamedTuple):
+    """Per node i of the current block: max and min of u over nodes i..N, max of |w| over
+    nodes i..N; and |w| by stream index mod L (w has no ring buffer of its own)."""
 
-    vmax: np.ndarray
-    imax: np.ndarray
-    vmin: np.ndarray
-    imin: np.ndarray
-    vw: np.ndarray
-    iw: np.ndarray
+    smax: np.ndarray
+    smin: np.ndarray
+    sw: np.ndarray
+    wr: np.ndarray
 
 
 @njit(cache=True)
-def new_deques(cap: int) -> Deques:
-    """Two allocations (values, indices), cut into the three deques."""
-    v = np.empty(3 * cap)
-    i = np.empty(3 * cap, dtype=np.int64)
-    return Deques(v[0:cap], i[0:cap], v[cap:2 * cap], i[cap:2 * cap], v[2 * cap:],
-                  i[2 * cap:])
+def new_suffixes(L: int) -> Suffixes:
+    """One allocation, cut into the four arrays of L slots."""
+    v = np.empty(4 * L)
+    return Suffixes(v[0:L], v[L:2 * L], v[2 * L:3 * L], v[3 * L:])
 
 
 @njit(cache=True, inline="always")
-def borrow_deques(d: Deques) -> Deques:
-    """The same deques as borrowed views (:func:`certify.simulate.borrow.borrowed`)."""
-    return Deques(borrowed(d.vmax), borrowed(d.imax), borrowed(d.vmin), borrowed(d.imin),
-                  borrowed(d.vw), borrowed(d.iw))
-
-
-@njit(cache=True, inline="always")
-def push_max(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int) -> int:
-    """Push (v, stream index j) on a monotone max-deque (ring of len(dv) slots from h);
-    returns the new count.  The front then holds the window maximum."""
-    cap = dv.shape[0]
-    while cnt > 0:
-        pos = h + cnt - 1
-        if pos >= cap:
-            pos -= cap
-        if dv[pos] <= v:
-            cnt -= 1
-        else:
-            break
-    pos = h + cnt
-    if pos >= cap:
-        pos -= cap
-    dv[pos] = v
-    di[pos] = j
-    return cnt + 1
-
-
-@njit(cache=True, inline="always")
-def push_min(dv: np.ndarray, di: np.ndarray, h: int, cnt: int, v: float, j: int) -> int:
-    """As :func:`push_max` for the window minimum."""
-    cap = dv.shape[0]
-    while cnt > 0:
-        pos = h + cnt - 1
-        if pos >= cap:
-            pos -= cap
-        if dv[pos] >= v:
-            cnt -= 1
-        else:
-            break
-    pos = h + cnt
-    if pos >= cap:
-        pos -= cap
-    dv[pos] = v
-    di[pos] = j
-    return cnt + 1
-
-
-@njit(cache=True, inline="always")
-def evict(di: np.ndarray, h: int, cnt: int, k: int) -> tuple[int, int]:
-    """Drop the front if its stream index left the window (< k): one per step suffices."""
-    if cnt > 0 and di[h] < k:
-        h += 1
-        cnt -= 1
-        if h == di.shape[0]:
-            h = 0
-    return h, cnt
+def borrow_suffixes(d: Suffixes) -> Suffixes:
+    """The same arrays as borrowed views (:func:`certify.simulate.borrow.borrowed`)."""
+    return Suffixes(borrowed(d.smax), borrowed(d.smin), borrowed(d.sw), borrowed(d.wr))
 
 
 @njit(cache=True)
-def window_start(d: Deques, R: np.ndarray) -> Window:
-    """The u deques over the initial node values R[0..N] (stream indices 0..N)."""
-    nmax = 0
-    nmin = 0
-    for j in range(R.shape[0]):
-        v = R[j]
-        nmax = push_max(d.vmax, d.imax, 0, nmax, v, j)
-        nmin = push_min(d.vmin, d.imin, 0, nmin, v, j)
-    return Window(0, nmax, 0, nmin, 0, 0)
+def _suffix_max_min(R: np.ndarray, smax: np.ndarray, smin: np.ndarray) -> None:
+    """smax[i] = max(R[i..]), smin[i] = min(R[i..])."""
+    L = R.shape[0]
+    hi = R[L - 1]
+    lo = hi
+    smax[L - 1] = hi
+    smin[L - 1] = lo
+    for i in range(L - 2, -1, -1):
+        v = R[i]
+        hi = v if v > hi else hi
+        lo = v if v < lo else lo
+        smax[i] = hi
+        smin[i] = lo
+
+
+@njit(cache=True)
+def _suffix_max(W: np.ndarray, sw: np.ndarray) -> None:
+    """sw[i] = max(W[i..])."""
+    L = W.shape[0]
+    hi = W[L - 1]
+    sw[L - 1] = hi
+    for i in range(L - 2, -1, -1):
+        v = W[i]
+        hi = v if v > hi else hi
+        sw[i] = hi
+
+
+@njit(cache=True)
+def window_start(d: Suffixes, R: np.ndarray) -> Window:
+    """Step 0: the window is block 0, the initial node values R[0..N] (ring head 0)."""
+    _suffix_max_min(R, d.smax, d.smin)
+    return Window(0, -_INF, _INF, -_INF)
+
+
+@njit(cache=True)
+def w_start(d: Suffixes, win: Window, w0: np.ndarray) -> Window:
+    """|w| at the initial nodes w0[0..N] (block 0)."""
+    for i in range(w0.shape[0]):
+        d.wr[i] = abs(w0[i])
+    _suffix_max(d.wr, d.sw)
+    return win
 
 
 @njit(cache=True, inline="always")
-def window_push(vmax: np.ndarray, imax: np.ndarray, vmin: np.ndarray, imin: np.ndarray,
-                w: Window, v: float, j: int) -> Window:
-    """u(D, t_k) = v enters as stream index j = k + N."""
-    nmax = push_max(vmax, imax, w.hmax, w.nmax, v, j)
-    nmin = push_min(vmin, imin, w.hmin, w.nmin, v, j)
-    return Window(w.hmax, nmax, w.hmin, nmin, w.hw, w.nw)
+def window_push(R: np.ndarray, smax: np.ndarray, smin: np.ndarray, w: Window,
+                v: float) -> Window:
+    """Step k: u(D, t_k) = v entered (already stored in the ring R, head at k mod L)."""
+    o = w.o + 1
+    if o == R.shape[0]:  # a block is complete: the window, in ring order from slot 0
+        _suffix_max_min(R, smax, smin)
+        return Window(0, -_INF, _INF, w.hw)
+    return Window(o, v if v > w.hmax else w.hmax, v if v < w.hmin else w.hmin, w.hw)
 
 
 @njit(cache=True, inline="always")
-def push_w(vw: np.ndarray, iw: np.ndarray, w: Window, absw: float, j: int) -> Window:
-    """|w| of stream index j enters the |w| deque."""
-    return Window(w.hmax, w.nmax, w.hmin, w.nmin, w.hw, push_max(vw, iw, w.hw, w.nw, absw, j))
+def push_w(wr: np.ndarray, sw: np.ndarray, w: Window, absw: float) -> Window:
+    """|w| of the stream index entering at this step (after :func:`window_push`)."""
+    L = wr.shape[0]
+    wr[w.o - 1 if w.o > 0 else L - 1] = absw  # stream k + N sits at slot (k + N) mod L
+    if w.o == 0:
+        _suffix_max(wr, sw)
+        return Window(0, w.hmax, w.hmin, -_INF)
+    return Window(w.o, w.hmax, w.hmin, absw if absw > w.hw else w.hw)
 
 
 @njit(cache=True, inline="always")
-def window_evict(imax: np.ndarray, imin: np.ndarray, iw: np.ndarray, w: Window, k: int,
-                 with_w: bool) -> Window:
-    """Step k: stream index k - 1 leaves the window."""
-    hmax, nmax = evict(imax, w.hmax, w.nmax, k)
-    hmin, nmin = evict(imin, w.hmin, w.nmin, k)
-    hw, nw = w.hw, w.nw
-    if with_w:
-        hw, nw = evict(iw, hw, nw, k)
-    return Window(hmax, nmax, hmin, nmin, hw, nw)
+def u_max(smax: np.ndarray, w: Window) -> float:
+    """max u over the window."""
+    s = smax[w.o]
+    return float(s if s >= w.hmax else w.hmax)
+
+
+@njit(cache=True, inline="always")
+def u_min(smin: np.ndarray, w: Window) -> float:
+    """min u over the window."""
+    s = smin[w.o]
+    return float(s if s <= w.hmin else w.hmin)
+
+
+@njit(cache=True, inline="always")
+def w_max(sw: np.ndarray, w: Window) -> float:
+    """max |w| over the window."""
+    s = sw[w.o]
+    return float(s if s >= w.hw else w.hw)

@@ -11,7 +11,7 @@ import pytest
 from certify.laws.registry import Law
 from certify.simulate.call import KernelCall, as_input
 from certify.simulate.discretize import FloatPlant
-from certify.simulate.run import Scheme, Signal, _kernel, prepare
+from certify.simulate.run import PARALLEL_MIN_STEPS, Scheme, Signal, _kernel, prepare
 from certify.simulate.state import Init, allocate_rec
 
 A = np.array([[-1.0, 1.0], [0.0, -0.5]])
@@ -48,10 +48,12 @@ def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) ->
     pr = prepare([FP, FP2], law, N=N, horizon=0.5, mu=1.0, scheme=scheme,
                  dt=0.1 if scheme is Scheme.LAX_FRIEDRICHS else None,
                  signals=Signal.SATURATION if kind == "plain" else Signal(0))
-    for nb in (1, 3):
+    big = PARALLEL_MIN_STEPS // pr.steps + 1  # a batch on the threads
+    for nb in (1, 3, big):
         X0, u0, po = _inputs(kind, nb)
         tr = pr.run(X0, u0, po)  # the first call resolves the entry point
-        call = _kernel(scheme, nb > 1)
+        call = pr.kernel_for(nb)
+        assert call is _kernel(scheme, nb == big)
         assert isinstance(call, KernelCall) and call.key is not None
         init = Init(as_input(X0, np.float64), as_input(u0, np.float64),
                     pr._plant_of(nb, po), 2 if nb > 1 else 1)
@@ -68,13 +70,14 @@ def test_dynamic_sharing_equals_the_serial_kernel(scheme: Scheme) -> None:
     law = Law.UNQUANTIZED if scheme is Scheme.CHARACTERISTICS4 else Law.FIXED
     pr = prepare([FP, FP2], law, N=N, horizon=2.0, mu=1.0, scheme=scheme,
                  dt=0.1 if scheme is Scheme.LAX_FRIEDRICHS else None)
-    nb = 37
+    nb = PARALLEL_MIN_STEPS // pr.steps + 7
+    assert pr.kernel_for(nb) is _kernel(scheme, True)
     rng = np.random.default_rng(3)
     X0 = rng.uniform(-1, 1, (nb, 2))
     u0 = rng.uniform(-1, 1, (nb, N + 1))
     po = rng.integers(0, 2, nb)
     batch = pr.run(X0, u0, po)
-    for b in range(nb):
+    for b in range(0, nb, 7):
         one = pr.run(X0[b:b + 1], u0[b:b + 1], po[b:b + 1])
         np.testing.assert_array_equal(batch.X[b], one.X[0])
         np.testing.assert_array_equal(batch.norm_max[b], one.norm_max[0])
