@@ -1,8 +1,8 @@
 """Borrowed array views for the kernels' time loops (no reference counting).
 
 numba reference-counts every array handed to a function, inlined or not, and cannot remove the
-counting when the function uses the array on some paths only (a deque pop, a switch log, the
-n = 2 special case); in the time loop that atomic counting costs more than the step itself
+counting when the function uses the array on some paths only (a read on one branch, a switch
+log, the n = 2 special case); in the time loop that atomic counting costs more than the step itself
 (measured: 5x).  :func:`borrowed` returns the same array without its owner (a NULL meminfo),
 which numba does not count.  The caller keeps the owner alive until the loop is done (arguments
 of the kernel are alive for the whole call; an array the function allocated is kept by a use
