@@ -413,11 +413,11 @@ def targets_section(quick: bool) -> None:
           " measurement)")
     nb = 100 if quick else 1000
     nthreads = numba.get_num_threads()
-    walls = {}
-    for th in (1, nthreads):
-        numba.set_num_threads(th)
-        run_ours(1000, nb)
-        walls[th] = min(run_ours(1000, nb).kernel_seconds for _ in range(2))
+    walls = {1: math.inf, nthreads: math.inf}
+    for _ in range(2 if quick else 3):  # interleaved rounds: a burst of load hits both alike
+        for th in (1, nthreads):
+            numba.set_num_threads(th)
+            walls[th] = min(walls[th], run_ours(1000, nb).kernel_seconds)
     numba.set_num_threads(nthreads)
     print(f"N = 1000, batch of {nb}: {steps * nb / walls[1]:.3e} steps/s on 1 thread,"
           f" {steps * nb / walls[nthreads]:.3e} on {nthreads}: x{walls[1] / walls[nthreads]:.2f}"
