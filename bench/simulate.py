@@ -326,8 +326,10 @@ def main() -> None:
     print(f"cores: {os.cpu_count()}; load average before the run: {load} (other processes"
           " share these cores: rates scale down accordingly); plant: paper Section 5;"
           f" horizon {H:g}")
-    run_ours(20, 2)  # JIT warm-up (cached compile) outside the timed region
-    run_ours(20, 1)  # the serial kernel too
+    # JIT warm-up (cached compile) outside the timed region: the threaded kernel (a batch of at
+    # least PARALLEL_MIN_STEPS trajectory-steps), then the serial one
+    run_ours(20, 100)
+    run_ours(20, 1)
     if a.only != "unquantized":
         targets_section(a.quick)
         quantized_section(a.quick, nb_batch)
