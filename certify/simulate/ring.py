@@ -55,7 +55,7 @@ def borrow_work(wk: Work) -> Work:
                 borrowed(wk.tmp), borrowed(wk.Icum), borrowed(wk.Y), borrowed(wk.wbuf))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # every N steps: at small N the call costs
 def full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
              dx: float) -> None:
     """S = sum_{i<count} dx G_i Q[(head+i) mod (N+1)] (summed in the order i = 0, 1, ...).

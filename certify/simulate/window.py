@@ -65,7 +65,7 @@ def borrow_suffixes(d: Suffixes) -> Suffixes:
     return Suffixes(borrowed(d.smax), borrowed(d.smin), borrowed(d.sw), borrowed(d.wr))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # every N + 1 steps
 def _suffix_max_min(R: np.ndarray, smax: np.ndarray, smin: np.ndarray) -> None:
     """smax[i] = max(R[i..]), smin[i] = min(R[i..])."""
     L = R.shape[0]
@@ -81,7 +81,7 @@ def _suffix_max_min(R: np.ndarray, smax: np.ndarray, smin: np.ndarray) -> None:
         smin[i] = lo
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # every N + 1 steps
 def _suffix_max(W: np.ndarray, sw: np.ndarray) -> None:
     """sw[i] = max(W[i..])."""
     L = W.shape[0]
