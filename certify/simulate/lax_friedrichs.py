@@ -21,7 +21,7 @@ from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.borrow import alive
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
-from certify.simulate.recording import Sample, finish, norm2, record
+from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, new_work, w_sup
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
 from certify.simulate.state import (
@@ -35,6 +35,7 @@ from certify.simulate.state import (
     borrow_rec,
     plant_view,
 )
+from certify.simulate.workers import claim, new_counter
 
 __all__ = ["run_lax_friedrichs"]
 
@@ -96,6 +97,8 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
     sw_t, sw_mu = rb.sw_t, rb.sw_mu
     nm = 0.0
     sat = 0
+    rs = 0  # the next recorded sample, at step rec_step(rs, ...)
+    next_rec = 0
     for k in range(plan.steps + 1):
         t = k * plan.dt
         unom = math.nan
@@ -121,9 +124,10 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
         norm = nx + sup_u
         if norm > nm or k == 0:
             nm = norm
-        if k % plan.rec_every == 0:
-            _record_lf(cx, w, pv, k // plan.rec_every, Sample(u[N], z.mu, norm, nx, sup_u,
-                                                                math.nan, sat), rb)
+        if k == next_rec:
+            _record_lf(cx, w, pv, rs, Sample(u[N], z.mu, norm, nx, sup_u, math.nan, sat), rb)
+            rs += 1
+            next_rec = rec_step(rs, plan.steps, plan.n_rec)
             sat = 0
     finish(rb, b, X, u, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
     alive(wk)
@@ -140,5 +144,10 @@ def _record_lf(cx: Ctx, wk: Work, pv: PlantView, r: int, s: Sample, rec: Rec) ->
 def run_lax_friedrichs(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """As :func:`certify.simulate.kernel.run_characteristics` (``mats`` Phi, Gam0, Gam1 for
     the step plan.dt; G and E on the dx grid)."""
-    for b in prange(init.X0.shape[0]):
-        _trajectory_lf(b, plan, mats, init, rec)
+    nb = init.X0.shape[0]
+    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+    for _ in prange(init.workers):
+        b = claim(counter)
+        while b < nb:
+            _trajectory_lf(b, plan, mats, init, rec)
+            b = claim(counter)
