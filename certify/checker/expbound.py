@@ -55,30 +55,33 @@ def _mul(a: Enc, b: Enc) -> Enc:
 
 
 def step(G: Mat, h: Fraction) -> Enc:
-    """Enclosure of e^{Gh} for |Gh| <= 1: Taylor sum up to the degree d at which the remainder
-    g^(d+1)/(d+1)! / (1 - g/(d+2)) is below 2^-K (g an upper bound of |Gh|)."""
+    """Enclosure of e^{Gh} for |Gh| <= 1 in fixed point: T_j = floor(T_{j-1} X / j), X = Gh, is
+    X^j / j! up to e_j, |e_j| <= |e_{j-1}| g / j + n ulps < 3n ulps (g >= |Gh|, g <= 1), summed
+    up to the degree d at which the remainder g^(d+1)/(d+1)! / (1 - g/(d+2)) is below 2^-K."""
     n = len(G)
-    gh = [[x * h for x in r] for r in G]
-    g = norm_bound(gh)
+    g = norm_bound(G) * h
     if g > 1:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
-    term, total = eye(n), eye(n)
+    Gi, dG = _scaled(G)
+    den, Xi = dG * h.denominator, [[x * h.numerator for x in r] for r in Gi]  # X = Xi / den
+    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]
+    total = [list(r) for r in term]
     fact, j, rem = 1, 0, Fraction(1)
     while rem * ONE > 1:
         j += 1
         fact *= j
-        term = [[Fraction(math.floor(x * ONE), ONE) for x in r] for r in matmul(term, gh)]
-        total = lin(total, term, Fraction(1, fact))
+        term = [[x // (den * j) for x in r] for r in _imul(term, Xi)]
+        total = [[a + b for a, b in zip(r, s, strict=True)] for r, s in zip(total, term,
+                                                                             strict=True)]
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
-    # rounded term j is off by <= j n 2^-K (2-norm, g <= 1), sum_j j / j! = e < 3; final floor n
-    return [[math.floor(x * ONE) for x in r] for r in total], math.ceil(rem * ONE) + 4 * n
+    return total, math.ceil(rem * ONE) + 3 * n * j + n
 
 
 def expm(G: Mat, t: Fraction) -> Enc:
     """Enclosure of e^{Gt}, t >= 0, by scaling and squaring."""
     n = len(G)
-    j = 0
-    while norm_bound(G) * t / (1 << j) > Fraction(1, 2):
+    j, nb = 0, norm_bound(G)
+    while nb * t / (1 << j) > Fraction(1, 2):
         j += 1
     e = step(G, t / (1 << j)) if t else ([[ONE * int(i == k) for k in range(n)]
                                           for i in range(n)], 0)
@@ -101,30 +104,21 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
     return lo2 > M * M * nv2 if strict else lo2 >= M * M * nv2
 
 
-def _psd_int(m: list[list[int]]) -> bool:
-    """is_psd for a symmetric integer matrix, fraction-free: the Schur complement is scaled by the
-    positive pivot (p a_ij - a_ik a_kj), which keeps positive semidefiniteness."""
+def _pd_int(m: list[list[int]]) -> bool:
+    """A symmetric integer matrix is positive definite (hence PSD) iff its leading principal
+    minors are > 0 (Sylvester); fraction-free Bareiss elimination computes them as its pivots
+    (exact divisions).  A singular PSD matrix is refused, which only makes a test harder."""
     n = len(m)
     a = [list(r) for r in m]
+    prev = 1
     for k in range(n):
         p = a[k][k]
-        if p < 0:
+        if p <= 0:
             return False
-        if p == 0:
-            if any(a[k][j] for j in range(k + 1, n)):
-                return False
-            continue
         for i in range(k + 1, n):
             for j in range(k + 1, n):
-                a[i][j] = p * a[i][j] - a[i][k] * a[k][j]
-        d = 0
-        for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                d = math.gcd(d, a[i][j])
-        if d > 1:
-            for i in range(k + 1, n):
-                for j in range(k + 1, n):
-                    a[i][j] //= d
+                a[i][j] = (p * a[i][j] - a[i][k] * a[k][j]) // prev
+        prev = p
     return True
 
 
@@ -170,13 +164,35 @@ def lyapunov(G: Mat, P: Mat, c_lo: Fraction, c_hi: Fraction, M: Fraction) -> boo
             and is_psd(lin(zero, lin(matmul(tr(G), P), matmul(P, G)), Fraction(-1))))
 
 
+def _tail_p(Em: IMat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...], M: Fraction) -> bool:
+    """The tail test in the P-norm (after the last segment): for t >= T,
+    |e^{Gt}| <= pi_norm + |P^(1/2)(e^{GT} - Pi)| / sqrt(c_lo) (|.|_P never increases), and
+    |P^(1/2)(e^{GT} - Pi)| <= sqrt(lambda_max(X^T P X)) + sqrt(c_hi) rad, X = E - Pi; tighter
+    than kappa |E - Pi| once E - Pi lies along the slow modes."""
+    pi_norm, c_lo, c_hi = c
+    mu = R.isqrt_iv(R.iv(c_lo))[0] * (M - pi_norm) - R.sqrt_up(c_hi) * Fraction(rad, ONE)
+    if mu <= 0:
+        return False
+    Ps, dP = _scaled(Pi)
+    Qs, dQ = _scaled(P)
+    X = [[Em[i][j] * dP - Ps[i][j] * ONE for j in range(len(Em))] for i in range(len(Em))]
+    xpx = _imul([list(c) for c in zip(*X, strict=True)], _imul(Qs, X))  # / (ONE dP)^2 dQ
+    d = math.floor(mu * mu * (ONE * dP) ** 2 * dQ)
+    return _pd_int([[(d if i == j else 0) - x for j, x in enumerate(r)] for i, r in enumerate(xpx)])
+
+
 def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     """True when the evidence proves |e^{Gt}| <= M for all t >= 0.
 
     ev: Pi (Pi^2 = Pi, G Pi = Pi G = 0), pi_norm (pi_norm^2 I - Pi^T Pi >= 0), P, c_lo, c_hi
     (Gh = G - Pi: -(Gh^T P + P Gh) >= 0, c_lo I <= P <= c_hi I, so |e^{Gh s}| <= sqrt(c_hi/c_lo)
     and e^{Gt} = Pi + e^{Gh (t - t_k)} (e^{G t_k} - Pi) for t >= t_k), segments [(h, count)].
-    Inside the loop matrices are integers over 2^K (E = Em / 2^K, |error|_2 <= rad / 2^K).
+    Inside the loop matrices are integers over 2^K (E = Em / 2^K).  K_up >= sup_u |e^{Gu}|
+    (|Pi + e^{Gh u}(I - Pi)| <= pi_norm + kappa |I - Pi|) carries every local error forward:
+    e^{G t_k} - E_k = sum_i e^{G (t_k - t_i)} local_i, so |error| <= K_up * sum_i |local_i|.
+    Piece [t_k, t_k + h]: the chord L of f(s) = e^{G(t_k + s)} has a convex norm, so
+    |L| <= max(|f(0)|, |f(h)|), and |f - L| <= h^2/8 sup |f''|, f''(u) = e^{Gu} G^2 f(0), at most
+    h^2/8 min(e^{|G| h}, K_up) |G^2 f(0)| (steps need not satisfy |G h| <= 1).
     """
     n = len(G)
     Pi, P = ev["Pi"], ev["P"]
@@ -198,50 +214,45 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
         return False
     one = ONE
     kappa = _up64(R.sqrt_up(c_hi / c_lo))
+    K_up = _up64(pi_norm + kappa * norm_bound(lin(eye(n), Pi, Fraction(-1))))
     Gi, dG = _scaled(G)
+    G2i = _imul(Gi, Gi)  # G^2 = G2i / dG^2
     Ps, dP = _scaled(Pi)
-    Pis = [[x * one for x in r] for r in Ps]
-    GGt = [[Gi[i][j] + Gi[j][i] for j in range(n)] for i in range(n)]
     g = _up64(norm_bound(G))
-    Em, rad = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
-    tk = Fraction(0)
+    Em, acc = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
+    need: Fraction | None = None  # the previous piece's bound on the current end point
+
+    def rad_of(a: int) -> int:  # K_up * a, rounded up
+        return -(-K_up.numerator * a // K_up.denominator)
+
+    def below(m: Fraction) -> bool:  # |Em / 2^K|_2 <= m: m^2 I - E^T E >= 0
+        ete = _imul([list(c) for c in zip(*Em, strict=True)], Em)
+        d = math.floor(m * m * one * one)
+        return m > 0 and _pd_int([[(d if i == j else 0) - x for j, x in enumerate(r)]
+                                   for i, r in enumerate(ete)])
+
+    def tail(rad: int) -> bool:  # |Pi| + kappa |E - Pi| <= M
+        dif = [[Em[i][j] * dP - Ps[i][j] * one for j in range(n)] for i in range(n)]
+        return pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M
+
     for h, count in segments:
-        if h <= 0 or count < 0:
+        if h <= 0 or count < 0 or g * h > R.MAX_EXP_ARG:
             return False
-        try:
-            S = step(G, h)
-        except ValueError:
-            return False
-        egh = _up64(R.exp_pt(g * h)[1])
-        hn, hd = h.numerator, h.denominator
+        S = expm(G, h)
+        egh = K_up if g * h > 64 else min(K_up, _up64(R.exp_pt(g * h)[1]))
         for _ in range(count):
-            nE = _inorm(Em)
-            # tail: |Pi| + kappa |E - Pi| <= M
-            dif = [[Em[i][j] * dP - Pis[i][j] for j in range(n)] for i in range(n)]
-            if pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M:
-                return True
-            # interval [t_k, t_k + h]: second-order test at s = 0 and s = h
-            r = h * h / 2 * g * g * egh * Fraction(nE, one)
-            m = M - egh * Fraction(rad, one) - r
-            if m <= 0:
+            rad = rad_of(acc)
+            if tail(rad):  # the previous piece's bound on this end point, then done
+                return need is None or below(need)
+            r = h * h / 8 * egh * (Fraction(_inorm(_imul(G2i, Em)), dG * dG * one)
+                                   + g * g * Fraction(rad, one))
+            En, local = _mul(S, (Em, 0))  # local >= |(e^{Gh} - S) E| + rounding, over 2^K
+            acc += local
+            m = M - r - Fraction(rad_of(acc), one)  # |E_j + error_j| + r <= M, j = k, k + 1
+            if not below(m if need is None else min(m, need)):
                 return False
-            ge = _imul(Gi, Em)
-            s0 = m * m - h * h * Fraction(sum(x * x for row in ge for x in row),
-                                          dG * dG * one * one)
-            ete = _imul([list(c) for c in zip(*Em, strict=True)], Em)
-            q = _imul([list(c) for c in zip(*Em, strict=True)], _imul(GGt, Em))
-            base = math.floor(s0 * one * one)
-            l0 = [[(base if i == j else 0) - ete[i][j] for j in range(n)] for i in range(n)]
-            base1 = math.floor(s0 * one * one * dG * hd)
-            l1 = [[(base1 if i == j else 0) - ete[i][j] * dG * hd - hn * q[i][j]
-                   for j in range(n)] for i in range(n)]
-            if not (_psd_int(l0) and _psd_int(l1)):
-                return False
-            Em, rad = _mul((Em, rad), S)
-            tk += h
-            # products amplify the radius like |e^{Gh}|^k (a non-normal G): before it can eat
-            # the margin, re-anchor on e^{G t_k} by scaling and squaring
-            if rad * 64 * kappa > m * one:
-                Em, rad = expm(G, tk)
-    dif = [[Em[i][j] * dP - Pis[i][j] for j in range(n)] for i in range(n)]
-    return pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M
+            Em, need = En, m
+    rad = rad_of(acc)
+    if need is not None and not below(need):
+        return False
+    return tail(rad) or _tail_p(Em, rad, Pi, P, (pi_norm, c_lo, c_hi), M)

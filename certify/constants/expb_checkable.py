@@ -102,40 +102,45 @@ def _fnorm(m: np.ndarray) -> float:
 
 def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
             budget: int) -> list[int] | None:
-    """Float sizing of the checker's test (expbound.proved): the step exponents j (h = 2^-j)
-    up to the first tail test that passes, or None when ``budget`` pieces do not reach it."""
+    """Float sizing of the checker's test (expbound.proved): the step exponents j (h = 2^-j,
+    j < 0 allowed) up to the first t_k where a tail test passes (the 2-norm one at any t_k, the
+    P-norm one as the end of the partition), or None when ``budget`` pieces do not reach it."""
     n = len(G)
     Gf = np.array([[float(x) for x in r] for r in G])
     Pif = np.array([[float(x) for x in r] for r in proof.Pi])
+    Pf = np.array([[float(x) for x in r] for r in proof.P])
     # sizing for min(M, 2^64) is safe for a larger M (a smaller bound is harder to prove) and
     # keeps binary64 finite for a huge user M_sigma (the checker's test uses the exact M)
     Mf = float(min(M, Fraction(1 << 64)))
     g = float(expbound.norm_bound(G)) * (1 + 1e-12)
     kappa = math.sqrt(float(proof.c_hi / proof.c_lo)) * (1 + 1e-12)
-    pin, GG, E = float(proof.pi_norm), Gf + Gf.T, np.eye(n)
-    jmin = max(0, math.ceil(math.log2(g * 1.001))) if g > 0 else 0
+    pin, E, G2 = float(proof.pi_norm), np.eye(n), Gf @ Gf
+    K = (pin + kappa * _fnorm(np.eye(n) - Pif)) * (1 + 1e-9)
+    # the tail tests ask for a little room below M - |Pi| (the checker adds its radius)
+    room = (Mf - pin) * (1 - 1 / 32)
+    p_goal = float(proof.c_lo) * room * room * (1 - 1e-6)
+    jmin = -16 + (math.ceil(math.log2(g)) if g > 0 else -48)  # |G h| <= 2^16
     j, hs = jmin, list[int]()
     cache: dict[int, np.ndarray] = {}
     for _ in range(budget):
-        # the checker adds its enclosure radius (up to ~1/64 of the margin before it
-        # re-anchors): ask the tail test for a little room below M - |Pi|
-        if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf - (Mf - pin) / 32:
+        D = E - Pif
+        if pin + kappa * _fnorm(D) * (1 + 1e-9) + 1e-15 < Mf - (Mf - pin) / 32 \
+                or np.linalg.eigvalsh(D.T @ Pf @ D)[-1] < p_goal:
             return hs
-        j = max(j - 1, jmin)
+        j, e_now, gn = max(j - 1, jmin), float(np.linalg.norm(E, 2)), _fnorm(G2 @ E)
         while True:
             h = 2.0**-j
-            r = h * h / 2 * g * g * math.exp(g * h) * _fnorm(E) * (1 + 1e-9)
-            s0 = (Mf - r) ** 2 - h * h * np.linalg.norm(Gf @ E) ** 2
-            ete = E.T @ E
-            lam = max(np.linalg.eigvalsh(ete)[-1], np.linalg.eigvalsh(ete + h * E.T @ GG @ E)[-1])
-            if s0 - lam > safety * Mf * Mf:
+            ku = K if g * h > 64 else min(K, math.exp(g * h))
+            m = (Mf - h * h / 8 * ku * gn * (1 + 1e-9)) * (1 - safety)
+            if j not in cache:
+                cache[j] = estimate_expm(Gf * h)
+            En = cache[j] @ E
+            if e_now <= m and float(np.linalg.norm(En, 2)) <= m:
                 break
             j += 1
-            if j >= 40:
+            if j >= 60:
                 return None
-        if j not in cache:
-            cache[j] = estimate_expm(Gf * 2.0**-j)
-        E = E @ cache[j]
+        E = En
         hs.append(j)
     return None
 
@@ -147,7 +152,7 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
             segs[-1][1] += 1
         else:
             segs.append([j, 1])
-    return tuple((Fraction(1, 1 << j), c) for j, c in segs)
+    return tuple((Fraction(2) ** -j, c) for j, c in segs)
 
 
 def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> float:

@@ -47,7 +47,7 @@ def test_bad_evidence_is_refused() -> None:
     assert not proved(G, F(2), {**EV, "segments": segs, "c_lo": F(2)})  # P - 2I not PSD
     assert not proved(G, F(2), {**EV, "segments": segs, "pi_norm": F(14, 10)})  # < |Pi|
     assert not proved(G, F(2), {**EV, "segments": segs, "Pi": [[F(1), F(0)], [F(0), F(0)]]})
-    assert not proved(G, F(2), {**EV, "segments": [(F(4), 10)]})  # step too long for Taylor
+    assert not proved(G, F(2), {**EV, "segments": [(F(4), 10)]})  # remainder too large
     assert not proved(G, F(2), {**EV, "segments": [(F(1, 8), 3)]})  # ends before the tail
 
 
@@ -74,8 +74,8 @@ def test_lyapunov_is_exact() -> None:
 
 def test_long_partition_of_a_non_normal_slow_loop() -> None:
     # G = A + BK + sigma I of the n2_slow_mode plant: eigenvalues -1/40 and -21/40, |e^{Gh}| > 1
-    # on every step, so 500 multiplied step enclosures grew the radius past M (the re-anchoring
-    # on e^{G t_k} keeps it near 2^-64); the partition is the generator's, here for M = 27/10
+    # on every step: the local errors are carried forward by K_up >= sup |e^{Gu}| (no product
+    # of step norms); the partition is the generator's, here for M = 27/10
     from certify.constants.exp_bound import enclose_exp_sup
     from certify.constants.expb_checkable import partition_proof
     from certify.constants.expb_spectrum import shifted
@@ -88,14 +88,41 @@ def test_long_partition_of_a_non_normal_slow_loop() -> None:
                             float(sup.horizon))
     assert proof is not None
     segs = list(proof.segments)
-    # the slow mode needs t > 50 even with the balanced tail P (kappa ~ 2; the plain
-    # P of Gh^T P + P Gh = -I needed t > 100), and over 200 multiplied step enclosures
-    assert sum(float(h) * c for h, c in segs) > 50
-    assert sum(c for _, c in segs) > 200
     parts = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
              "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi}
     assert proved(G, F(27, 10), {**parts, "segments": segs})
     assert not proved(G, F(26, 10), {**parts, "segments": segs})  # S = 2.6008...
+    # the 2-norm tail kappa |e^{GT}| <= M needs T > 50 for this slow mode; the partition ends
+    # far earlier on the P-norm tail test, which only the end of the partition may use: cut
+    # one piece off and the proof fails
+    assert sum(float(h) * c for h, c in segs) < 50
+    cut = segs[:-1] + ([(segs[-1][0], segs[-1][1] - 1)] if segs[-1][1] > 1 else [])
+    assert not proved(G, F(27, 10), {**parts, "segments": cut})
+
+
+def test_long_steps_beyond_one_over_norm_g() -> None:
+    # a stiff, non-normal loop (|G| ~ 110, S ~ 2.21 at t ~ 0.12, slow mode -1/10): the generator's
+    # steps reach |G h| >> 1 where the transient has died out; with a bound below S the same
+    # partition is refused
+    from certify.constants.exp_bound import enclose_exp_sup
+    from certify.constants.expb_checkable import partition_proof
+    from certify.constants.expb_spectrum import shifted
+
+    G = [[F(-50), F(100)], [F(0), F(-1, 10)]]
+    Gm = tuple(tuple(r) for r in G)
+    sup = enclose_exp_sup(Gm, F(0))
+    assert sup.tail is not None and sup.horizon is not None and sup.upper is not None
+    M = sup.upper * (1 + F(1, 10**6))
+    proof = partition_proof(shifted(Gm, F(0)), sup.tail, M, sup.lower, float(sup.horizon))
+    assert proof is not None
+    segs = list(proof.segments)
+    assert max(h for h, _ in segs) * 100 > 1
+    parts = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
+             "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi}
+    assert proved(G, M, {**parts, "segments": segs})
+    assert not proved(G, sup.lower * (1 - F(1, 10**6)), {**parts, "segments": segs})
+    # one long step over the peak is refused (its remainder bound exceeds M)
+    assert not proved(G, M, {**parts, "segments": [(F(1), 200)]})
 
 
 def test_jordan_chain_is_checked_exactly() -> None:
