@@ -46,7 +46,7 @@ class DissipativeProof:
 
 @dataclass(frozen=True)
 class PartitionProof:
-    """Spectral projector + Lyapunov tail + a time partition for the checker's Taylor test."""
+    """Spectral projector + Lyapunov tail + a time partition for the checker's chord test."""
 
     Pi: QMatrix
     pi_norm: Fraction

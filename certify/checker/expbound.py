@@ -6,11 +6,10 @@ With G = A + BK + sigma I the claim is |e^{Gt}| <= M for all t >= 0.  Matrix enc
 * ``counterexample`` {t, v}: |e^{Gt} v| > M |v| refutes the claim.
 * ``proof`` {Pi, pi_norm, P, c_lo, c_hi, segments}: a spectral projector and a Lyapunov matrix
   bound the tail, see :func:`proved`.  Until the tail test passes at some t_k, every
-  [t_k, t_k + h] of the
-  partition (segments: [h, count], ...) is covered by a second-order Taylor test: with
-  e^{Gs}E = E + sGE + R(s), |R| <= s^2/2 |G|^2 e^{|G|h} |E|, the matrix
-  m^2 I - E^T E - s E^T (G + G^T) E - s^2 |GE|^2 I is affine in s up to the scalar term, so it is
-  PSD on [0, h] iff it is PSD at s = 0 and s = h.
+  [t_k, t_k + h] of the partition (segments: [h, count], ...) is covered by the chord test:
+  max(|E_k|, |E_{k+1}|) + h^2/8 min(e^{|G|h}, K_up) |G^2 E_k| <= M (2-norms by exact
+  positive definiteness, h not limited by |G|); after the last segment the tail test may use
+  the P-norm of e^{G t_N} - Pi instead of kappa times its 2-norm.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@
 decision may stand.  Nothing here can make a claim true: a proposal that the checker's test
 rejects is dropped, and the caller then leaves the hypothesis undecided.
 
-* S <= bound: a partition of [0, T] for the checker's second-order Taylor test plus the sweep's
+* S <= bound: a partition of [0, T] for the checker's chord test plus the sweep's
   Lyapunov tail (sized in floats, then proved by ``expbound.proved``), one Lyapunov matrix for
   all t (imaginary-axis spectra), or the exact dissipative test.
 * S >= value: a rational time t and vector v (``expbound.refuted``).
@@ -16,7 +16,6 @@ rejects is dropped, and the caller then leaves the hypothesis undecided.
 from __future__ import annotations
 
 import math
-import warnings
 from fractions import Fraction
 
 import numpy as np
@@ -24,12 +23,15 @@ from flint import fmpq, fmpq_mat, fmpq_poly
 
 from certify.checker import expbound
 from certify.checker.exact import Mat
-from certify.constants.expb_lyapunov import Tail
+from certify.constants.expb_lyapunov import (
+    Tail,
+    estimate_balanced_lyapunov,
+    estimate_plain_lyapunov,
+)
 from certify.constants.expb_numbers import frac
 from certify.constants.expb_spectrum import nullspace
 from certify.evidence import JordanChain, LyapunovProof, PartitionProof, Witness
 from certify.numeric.float_expm import estimate_expm
-from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norm_evidence import prove_norm2
 
 __all__ = ["MAX_PIECES", "rational_matrix", "jordan_chain", "witness", "partition_proof",
@@ -119,7 +121,7 @@ def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
     # the tail tests ask for a little room below M - |Pi| (the checker adds its radius)
     room = (Mf - pin) * (1 - 1 / 32)
     p_goal = float(proof.c_lo) * room * room * (1 - 1e-6)
-    jmin = -16 + (math.ceil(math.log2(g)) if g > 0 else -48)  # |G h| <= 2^16
+    jmin = -8 + (math.ceil(math.log2(g)) if g > 0 else -56)  # |G h| <= 2^8
     j, hs = jmin, list[int]()
     cache: dict[int, np.ndarray] = {}
     for _ in range(budget):
@@ -135,7 +137,7 @@ def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
             if j not in cache:
                 cache[j] = estimate_expm(Gf * h)
             En = cache[j] @ E
-            if e_now <= m and float(np.linalg.norm(En, 2)) <= m:
+            if e_now <= m and np.all(np.isfinite(En)) and float(np.linalg.norm(En, 2)) <= m:
                 break
             j += 1
             if j >= 60:
@@ -202,7 +204,8 @@ def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
     n = F.nrows()
     Piq = _tuple(rational_matrix(Pi))
     Gh = np.array([[float(x) for x in r] for r in rational_matrix(F - Pi)])
-    cands = [c for c in (_eigen_lyapunov(Gh), _plain_lyapunov(Gh)) if c is not None]
+    cands = [c for c in (estimate_balanced_lyapunov(Gh), estimate_plain_lyapunov(Gh))
+             if c is not None]
     if not cands:
         return None
     Pf, w = min(cands, key=lambda c: float(c[1][-1] / c[1][0]))  # the smallest kappa
@@ -212,60 +215,6 @@ def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
     pn = Fraction(0) if not any(x for r in Piq for x in r) else prove_norm2(Piq)[1].upper
     return PartitionProof(Piq, pn, P, _dyadic(float(w[0] / w[-1]) * (1 - 1e-9), 80),
                           _dyadic(1 + 1e-9, 40), ())
-
-
-def _positive(Pf: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    Pf = (Pf + Pf.T) / 2
-    w = np.linalg.eigvalsh(Pf)
-    if not (np.all(np.isfinite(w)) and w[0] > 0):
-        return None
-    return Pf, w
-
-
-def _plain_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """P with Gh^T P + P Gh = -I (float guess)."""
-    try:
-        with warnings.catch_warnings():  # a float guess only
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return _positive(estimate_lyapunov(Gh.T, -np.eye(len(Gh))))
-    except (np.linalg.LinAlgError, ValueError):
-        return None
-
-
-def _eigen_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """P = Re(V^-H D V^-1) from the eigenvectors V of Gh and a positive diagonal D chosen by a
-    coordinate search to make sqrt(cond P) small: Gh^T P + P Gh = Re(V^-H 2 Re(Lambda) D V^-1)
-    <= 0.  With -I the slowest mode dominates P (kappa ~ 1/sqrt(decay)), which pushes the
-    checker's tail test far out (e.g. t ~ 1500 instead of ~ 200).  A float guess only: a
-    defective or ill-conditioned Gh just gives None or a poor P, and the checker's test
-    decides."""
-    n = len(Gh)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            _, V = np.linalg.eig(Gh)
-            V = V / np.linalg.norm(V, axis=0)
-            if not np.isfinite(np.linalg.cond(V)) or np.linalg.cond(V) > 1e8:
-                return None
-            Vi = np.linalg.inv(V)
-    except np.linalg.LinAlgError:
-        return None
-
-    def cond(ld: np.ndarray) -> float:
-        p = _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
-        return math.inf if p is None else float(p[1][-1] / p[1][0])
-
-    ld, step = np.zeros(n), 1.0
-    best = cond(ld)
-    while step > 1e-3 and math.isfinite(best):
-        trials = [(cond(t), t) for i in range(n) for s in (step, -step)
-                  for t in [ld + s * np.eye(n)[i]]]
-        c, t = min(trials, key=lambda x: x[0])
-        if c < best:
-            best, ld = c, t
-        else:
-            step /= 2
-    return _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
 
 
 def _dyadic(x: float, bits: int) -> Fraction:

@@ -13,7 +13,10 @@ __all__ = ["estimate_sup", "estimate_norm2"]
 
 
 def estimate_norm2(G: FloatMat) -> float:
-    """Float 2-norm (largest singular value); closed form for 2 x 2 (steering only)."""
+    """Float 2-norm (largest singular value); closed form for 2 x 2 (steering only); inf for a
+    matrix with an overflowed (inf or nan) entry, where the SVD would not converge."""
+    if not np.all(np.isfinite(G)):
+        return math.inf
     if G.shape == (2, 2):
         f2 = float(np.sum(G * G))
         det = float(G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])

@@ -3,6 +3,7 @@ one-P bound for semisimple imaginary-axis spectra, and the dissipative case."""
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 from fractions import Fraction
@@ -10,19 +11,82 @@ from fractions import Fraction
 import numpy as np
 from flint import arb, arb_mat, fmpq, fmpq_mat, fmpq_poly
 
-from certify.constants.expb_numbers import dyadic, float_matrix, frac, identity, mat_str, short_up
+from certify.constants.expb_numbers import (
+    FloatMat,
+    dyadic,
+    float_matrix,
+    frac,
+    identity,
+    mat_str,
+    short_up,
+)
 from certify.constants.expb_spectrum import nullspace, pivot_columns, poly_at
 from certify.numeric.balls import ball
 from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.psd import prove_pd, psd_exact
 
-__all__ = ["Tail", "prove_tail", "oscillatory_bound", "dissipative"]
+__all__ = ["Tail", "prove_tail", "oscillatory_bound", "dissipative", "estimate_plain_lyapunov",
+           "estimate_balanced_lyapunov"]
 
 
 def dissipative(F: fmpq_mat) -> bool:
     """-(F + F^T) is PSD exactly: |e^{Ft}| <= 1 for all t >= 0."""
     return psd_exact(-(F + F.transpose()))
+
+
+def _positive(Pf: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    Pf = (Pf + Pf.T) / 2
+    w = np.linalg.eigvalsh(Pf)
+    if not (np.all(np.isfinite(w)) and w[0] > 0):
+        return None
+    return Pf, w
+
+
+def estimate_plain_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """P with Gh^T P + P Gh = -I (float guess)."""
+    try:
+        with warnings.catch_warnings():  # a float guess only
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _positive(estimate_lyapunov(Gh.T, -np.eye(len(Gh))))
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+
+
+def estimate_balanced_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """P = Re(V^-H D V^-1) from the eigenvectors V of Gh and a positive diagonal D chosen by a
+    coordinate search to make sqrt(cond P) small: Gh^T P + P Gh = Re(V^-H 2 Re(Lambda) D V^-1)
+    <= 0.  With -I the slowest mode dominates P (kappa ~ 1/sqrt(decay)), which pushes the
+    checker's tail test far out (e.g. t ~ 1500 instead of ~ 200).  A float guess only: a
+    defective or ill-conditioned Gh just gives None or a poor P, and the checker's test
+    decides."""
+    n = len(Gh)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            _, V = np.linalg.eig(Gh)
+            V = V / np.linalg.norm(V, axis=0)
+            if not np.isfinite(np.linalg.cond(V)) or np.linalg.cond(V) > 1e8:
+                return None
+            Vi = np.linalg.inv(V)
+    except np.linalg.LinAlgError:
+        return None
+
+    def cond(ld: np.ndarray) -> float:
+        p = _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
+        return math.inf if p is None else float(p[1][-1] / p[1][0])
+
+    ld, step = np.zeros(n), 1.0
+    best = cond(ld)
+    while step > 1e-3 and math.isfinite(best):
+        trials = [(cond(t), t) for i in range(n) for s in (step, -step)
+                  for t in [ld + s * np.eye(n)[i]]]
+        c, t = min(trials, key=lambda x: x[0])
+        if c < best:
+            best, ld = c, t
+        else:
+            step /= 2
+    return _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
 
 
 @dataclass(frozen=True)
@@ -38,22 +102,25 @@ class Tail:
 
 
 def prove_tail(F: fmpq_mat, Pi: fmpq_mat, infl: Fraction) -> Tail | None:
-    """A rational Lyapunov certificate for Fh = F - Pi, checked by ball Cholesky."""
+    """A rational Lyapunov certificate for Fh = F - Pi, checked by ball Cholesky.  Float guesses,
+    the smaller sqrt(c_hi / c_lo) first (it lets the tail test pass earlier): the balanced P
+    (eigenvectors) and the plain one (Fh^T P + P Fh = -I)."""
+    Fhf = float_matrix(F - Pi)
+    cands = [c for c in (estimate_balanced_lyapunov(Fhf), estimate_plain_lyapunov(Fhf))
+             if c is not None]
+    for Pf, ev in sorted(cands, key=lambda c: float(c[1][-1] / c[1][0])):
+        tail = _certified_tail(F, Pi, Pf / ev[-1], float(ev[0] / ev[-1]), infl)
+        if tail is not None:
+            return tail
+    return None
+
+
+def _certified_tail(F: fmpq_mat, Pi: fmpq_mat, Pf: FloatMat, lo: float,
+                    infl: Fraction) -> Tail | None:
+    """Pf (float, largest eigenvalue 1, smallest lo) rounded to dyadics and proved."""
     n = F.nrows()
     Fh = F - Pi
-    Fhf = float_matrix(Fh)
-    try:
-        with warnings.catch_warnings():  # a float guess only: the ball Cholesky below decides
-            warnings.simplefilter("ignore", RuntimeWarning)
-            Pf = estimate_lyapunov(Fhf.T, -np.eye(n))
-    except (np.linalg.LinAlgError, ValueError):
-        return None
-    Pf = (Pf + Pf.T) / 2
-    ev = np.linalg.eigvalsh(Pf)
-    if not (np.all(np.isfinite(ev)) and ev[0] > 0):
-        return None
-    Pf = Pf / ev[-1]
-    lo, hi = float(ev[0] / ev[-1]), 1.0
+    hi = 1.0
     for bits in (40, 64):
         Pq = fmpq_mat(n, n, [fmpq(*dyadic(x, bits).as_integer_ratio()) for x in Pf.ravel()])
         Pq = (Pq + Pq.transpose()) * fmpq(1, 2)

@@ -13,6 +13,7 @@ from fractions import Fraction
 from math import isqrt
 
 import mpmath
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -491,3 +492,15 @@ def test_unbounded_witness_survives_precision_loss() -> None:
     r = run_check(parse_plant_bytes(json.dumps(doc).encode(), "g.json"))
     eb = r.check("exp_bound")
     assert eb.verdict is Truth.FALSE and "not semisimple" in eb.detail
+
+
+def test_estimate_of_an_overflowing_loop_is_infinite_not_a_crash() -> None:
+    # the float powers of e^{Fh} overflow to inf - inf = nan for this Hurwitz (triangular) F:
+    # the SVD of a nan matrix does not converge; the estimate says "unbounded" (inf) instead
+    # (found by a campaign-style draw at n = 32; steering only, the proof decides)
+    from certify.constants.expb_estimate import estimate_norm2, estimate_sup
+
+    F = np.array([[-1.0, 1e300, -1e300], [0.0, -1.0, 1e300], [0.0, 0.0, -1.0]])
+    with np.errstate(all="ignore"):
+        assert estimate_sup(F) == (math.inf, math.inf)
+    assert estimate_norm2(np.array([[math.nan, 0.0, 0.0]] * 3)) == math.inf
