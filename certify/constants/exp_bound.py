@@ -289,14 +289,13 @@ def prove_exp_bound(Acl: Matrix, sigma: Fraction, M_sigma: Fraction, *,
 
 
 def auto_M_sigma(Acl: Matrix, sigma: Fraction) -> tuple[Fraction, ExpSup] | None:
-    """A short rational M_sigma >= S (proved), within 1e-5 relative of S; None if unresolved."""
+    """A short rational M_sigma >= S (proved), within ~1e-8 relative of S; None if unresolved."""
     sup = enclose_exp_sup(Acl, sigma, rel_tol=Fraction(1, 10**7))
     if sup.upper is None or sup.kind not in (ExpSupKind.ATTAINED, ExpSupKind.ASYMPTOTIC):
         return None
-    # headroom above the proved bound, so that the independent checker's partition (a Taylor
-    # test per step, proofs/certificate-format.md) can re-prove it: 1e-8 when S is attained at
-    # a finite t (or S = 1, dissipative); 1e-5 when S is only approached as t -> oo, where the
-    # checker needs steps h ~ sqrt(headroom) all the way to its tail test (1e-8 would take
-    # millions of steps; 1e-5 about 15 000 on the plant of test_certificate_props)
-    room = Fraction(1, 10**5) if sup.kind is ExpSupKind.ASYMPTOTIC else Fraction(1, 10**8)
+    # headroom above the proved bound, so that the independent checker's partition (its chord
+    # test per step, proofs/certificate-format.md) can re-prove it: 1e-8, also when S is only
+    # approached as t -> oo (the chord remainder |F^2 e^{Ft}| decays with e^{Ft} - Pi there, so
+    # the steps grow again: about 30 pieces for the paper's example)
+    room = Fraction(1, 10**8)
     return Fraction(decimal_up(sup.upper * (1 + room), 12)), sup

@@ -157,31 +157,16 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
     return tuple((Fraction(2) ** -j, c) for j, c in segs)
 
 
-def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> float:
-    """Float estimate of the pieces the checker's test needs: h ~ sqrt(2 (M - S) / (g^2 M))."""
-    if M - S_upper <= 0:
-        return math.inf
-    g = float(expbound.norm_bound(G))
-    if g == 0:
-        return 1.0
-    # gap / M <= 1; computed exactly, then rounded (M may be beyond binary64, e.g. 1e399)
-    ratio = float(max((M - S_upper) / M, Fraction(1, 10**300)))
-    return horizon / math.sqrt(2 * ratio / (g * g * math.e))
-
-
 def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
                     horizon: float, budget: int = MAX_PIECES,
                     asymptotic: bool = False) -> PartitionProof | None:
     """A partition proof of S <= M accepted by the checker's test, or None.
 
-    When S is only approached as t -> oo (``asymptotic``), the slack M - |e^{Ft}| is about
-    M - S on the whole late part of [0, T], and the pieces needed are estimated first from
-    ``S_lower`` and the sweep's ``horizon`` so that a hopeless M (within ~1e-8 of S) fails
-    fast; an S attained at a finite t leaves the slack small only near that t.
+    ``S_lower``, ``horizon`` and ``asymptotic`` (S only approached as t -> oo) are kept for the
+    callers; the chord test's remainder |G^2 E| decays with e^{Ft} - Pi, so the pieces grow
+    like log(1 / (M - S)) in every case and no estimate is needed to give up early.
     """
     G = rational_matrix(F)
-    if asymptotic and _pieces_needed(G, M, S_lower, max(horizon, 1.0)) > 4 * budget:
-        return None
     base = _checker_tail(F, tail.Pi_q)
     if base is None:
         return None
