@@ -1,18 +1,29 @@
-"""Benchmark: rigorous enclose_exp_sup (eq. expABK) against the float estimate_exp_sup.
+"""Benchmark of eq. (expABK) (not a test: prints times measured in one run).
 
-Prints wall times for the paper's example and random stable closed loops of size n = 2, 8, 32
-(sigma = half the decay rate), next to the float-only estimate measured in the same run.
-Run: .venv/bin/python bench/exp_bound.py
+1. ``enclose_exp_sup`` (the check's own sweep) against the float ``estimate_exp_sup`` for the
+   paper's example and random stable closed loops of size n = 2, 8, 32 (sigma = half the decay).
+2. ``run_check`` on campaign-generated certified plants (``certify.strategies``, the campaign's
+   recipe with n fixed) for n = 2, 3, 4, 6, 8: CPU seconds per plant (median and max over the
+   seeds; CPU time, since the machine may be shared), how many are certified, and the pieces of
+   the exp_bound evidence the independent checker re-checks.
+
+Run: .venv/bin/python bench/exp_bound.py [--seeds S] [--sizes 2,3,4] [--sweep-only | --check-only]
 """
 
 from __future__ import annotations
 
+import argparse
+import os
+import statistics
+import sys
 import time
 from fractions import Fraction
 
 import numpy as np
 
-from certify.constants.exp_bound import enclose_exp_sup, estimate_exp_sup
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from certify.constants.exp_bound import enclose_exp_sup, estimate_exp_sup  # noqa: E402
 
 Matrix = tuple[tuple[Fraction, ...], ...]
 
@@ -39,7 +50,7 @@ def _time(f: object, *args: object, repeat: int = 1) -> tuple[float, object]:
     return best, out
 
 
-def main() -> None:
+def sweep_table() -> None:
     cases: list[tuple[str, Matrix, Fraction]] = [
         ("paper A+BK, sigma=1", ((Fraction(-1), Fraction(1)), (Fraction(0), Fraction(-2))),
          Fraction(1)),
@@ -58,6 +69,53 @@ def main() -> None:
               f"{sup.kind.value:>10s}  [{float(sup.lower):.10g}, "  # type: ignore[union-attr]
               f"{float(sup.upper) if sup.upper is not None else float('inf'):.10g}]"  # type: ignore[union-attr]
               f"  est {est:.10g}")
+    print()
+
+
+def _pieces(result: object) -> int:
+    ev = getattr(result, "evidence", None)
+    up = getattr(getattr(ev, "exp_bound", None), "upper", None)
+    return sum(c for _, c in getattr(up, "segments", ()))
+
+
+def check_table(sizes: list[int], seeds: int) -> None:
+    """run_check on the campaign's certified-by-construction plants (first attempt per seed)."""
+    from certify.check import run_check
+    from certify.strategies import docs as dk
+    from certify.strategies.certified import draw_base, finish
+    from certify.strategies.source import rng_source
+
+    print(f"{'n':>3s} {'plants':>6s} {'certified':>9s} {'median s':>9s} {'max s':>8s} "
+          f"{'pieces (max)':>12s}   run_check CPU seconds on certified-by-construction plants")
+    for n in sizes:
+        times, certified, pieces = [], 0, 0
+        for seed in range(seeds):
+            src = rng_source(seed, n)
+            base = draw_base(src, n=n, D_max=Fraction(1))
+            if isinstance(base, str):
+                continue
+            plant = dk.plant_from_doc(finish(base, src).doc)
+            t0 = time.process_time()
+            r = run_check(plant)
+            times.append(time.process_time() - t0)
+            certified += r.verdict.value == "certified"
+            pieces = max(pieces, _pieces(r))
+        if times:
+            print(f"{n:3d} {len(times):6d} {certified:9d} {statistics.median(times):9.3f} "
+                  f"{max(times):8.3f} {pieces:12d}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", type=int, default=8)
+    ap.add_argument("--sizes", default="2,3,4,6,8")
+    ap.add_argument("--sweep-only", action="store_true")
+    ap.add_argument("--check-only", action="store_true")
+    args = ap.parse_args()
+    if not args.check_only:
+        sweep_table()
+    if not args.sweep_only:
+        check_table([int(x) for x in args.sizes.split(",")], args.seeds)
 
 
 if __name__ == "__main__":

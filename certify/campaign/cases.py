@@ -40,7 +40,7 @@ MAX_STEPS = 4000
 
 
 class Profile(enum.Enum):
-    DEFAULT = "default"  # certified by construction, n = 1..2, D <= 1, N0 in [1e-12, 1e6]
+    DEFAULT = "default"  # certified by construction, n = 1..4, D <= 1, N0 in [1e-12, 1e6]
     SMALL_N0 = "small-n0"  # as DEFAULT with N0 in [1e-12, 1e-4] (rediscovers E4)
     WIDE = "wide"  # certified by construction, n = 1..6, D <= 5
     ANY = "any"  # any valid plant (the check decides; most are not certified)
@@ -62,9 +62,9 @@ def _base(seed: int, group: int, profile: Profile) -> Base | str:
     src = RngSource(np.random.default_rng([seed, group, GROUP_TAG]))
     wide = profile is Profile.WIDE
     try:
-        # n <= 2 by default: run_check's certified M_sigma (the exp_bound partition proof)
-        # costs ~0.2 s at n = 2, ~1 s at n = 3 and tens of seconds at n = 4 (CPU)
-        return draw_base_retrying(src, n=src.integer(1, 6 if wide else 2),
+        # n <= 4 by default: run_check's certified M_sigma (the exp_bound partition proof)
+        # costs ~0.1 s CPU at n = 2 and ~0.2 s (at most ~1 s) at n = 4 (bench/exp_bound.py)
+        return draw_base_retrying(src, n=src.integer(1, 6 if wide else 4),
                                   D_max=Fraction(5 if wide else 1))
     except ConstructionError as exc:
         return str(exc)

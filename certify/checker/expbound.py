@@ -21,6 +21,7 @@ from . import rational as R  # noqa: N812 - R is the interval library, as in the
 from .exact import Mat, eye, fro2, is_psd, lin, matmul, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
+PD_BITS = 64  # significant bits the positive definiteness test keeps (see _pd_int)
 ONE = 1 << K_BITS
 IMat = list[list[int]]
 Enc = tuple[IMat, int]
@@ -106,9 +107,12 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
 def _pd_int(m: list[list[int]]) -> bool:
     """A symmetric integer matrix is positive definite (hence PSD) iff its leading principal
     minors are > 0 (Sylvester); fraction-free Bareiss elimination computes them as its pivots
-    (exact divisions).  A singular PSD matrix is refused, which only makes a test harder."""
+    (exact divisions).  The entries are first cut to PD_BITS bits: m = 2^s r + d with
+    0 <= d_ij < 2^s gives |d|_2 <= |d|_F <= n 2^s, so r - n I > 0 proves m > 0 (and keeps the
+    minors short).  A singular PSD matrix is refused, which only makes a test harder."""
     n = len(m)
-    a = [list(r) for r in m]
+    s = max(0, max(abs(x) for r in m for x in r).bit_length() - PD_BITS)
+    a = [[(x >> s) - (n if i == j and s else 0) for j, x in enumerate(r)] for i, r in enumerate(m)]
     prev = 1
     for k in range(n):
         p = a[k][k]
@@ -234,10 +238,12 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
         dif = [[Em[i][j] * dP - Ps[i][j] * one for j in range(n)] for i in range(n)]
         return pi_norm + kappa * (Fraction(_inorm(dif), one * dP) + Fraction(rad, one)) <= M
 
+    steps: dict[Fraction, Enc] = {}  # e^{Gh}; e^{G 2h} = (e^{Gh})^2 when e^{Gh} is known
     for h, count in segments:
         if h <= 0 or count < 0 or g * h > R.MAX_EXP_ARG:
             return False
-        S = expm(G, h)
+        S = steps[h] = steps.get(h) or (_mul(steps[h / 2], steps[h / 2]) if h / 2 in steps
+                                        else expm(G, h))
         egh = K_up if g * h > 64 else min(K_up, _up64(R.exp_pt(g * h)[1]))
         for _ in range(count):
             rad = rad_of(acc)

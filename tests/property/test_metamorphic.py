@@ -42,8 +42,9 @@ from certify.strategies import (
 )
 from certify.validate import ValidationOptions, validate_plant
 
-# n <= 2: run_check's certified M_sigma costs ~1 s at n = 3 and far more at n = 4
-PLANTS = certified_plants(n_max=2, D_max=Fraction(1))
+# n <= 4 (the campaign's default profile): run_check with its certified M_sigma costs
+# ~0.1-0.8 s CPU per plant there (bench/exp_bound.py)
+PLANTS = certified_plants(n_max=4, D_max=Fraction(1))
 #: relative tolerance under a signed permutation without a rounding flip.  The permuted plant's
 #: step matrices (expm, quadrature) are computed with sums in another order: differences of a
 #: few ulp per step, amplified at most by the closed loop's transient over <= 4000 steps

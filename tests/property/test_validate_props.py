@@ -19,11 +19,11 @@ from certify.result import Verdict
 from certify.strategies import certified_plants, plant_from_doc
 from certify.validate import ClaimStatus, ValidationOptions, validate_plant
 
-# ci: n <= 2, D <= 1 (the campaign's default profile) keep one example under a second; the
-# soak profile draws the full range n <= 6, D <= 5 (the campaign's "wide" profile), where
+# ci: n <= 4, D <= 1 (the campaign's default profile; run_check costs ~0.1-0.8 s CPU there);
+# the soak profile draws the full range n <= 6, D <= 5 (the campaign's "wide" profile), where
 # the candidate finding E12-i9b lives (proofs/errata.md, tests/regression)
 SOAK = os.environ.get("HYPOTHESIS_PROFILE") == "soak"
-PLANTS = certified_plants(n_max=6 if SOAK else 2, D_max=Fraction(5 if SOAK else 1))
+PLANTS = certified_plants(n_max=6 if SOAK else 4, D_max=Fraction(5 if SOAK else 1))
 
 
 def _e4_regime(result) -> bool:
