@@ -214,3 +214,33 @@ def test_prove_exp_bound_agrees_with_the_enclosure(c: Case) -> None:
     chk = prove_exp_bound(c.Acl, c.sigma, below)
     assert chk.truth is Truth.FALSE
     assert chk.margin_upper is not None and chk.margin_upper < 0
+
+
+@settings(max_examples=examples(10))
+@given(cases())
+@example(_jordan_like)
+def test_checker_partition_is_sound_against_the_reference(c: Case) -> None:
+    # the independent checker's chord test (long steps, K-propagated errors, P-norm tail):
+    # the generator's partition for M = S (1 + 1e-8) is accepted, and the same evidence never
+    # proves a bound below the mpmath reference S (the plant's closed form)
+    from certify.checker.expbound import proved
+    from certify.constants.expb_checkable import partition_proof, rational_matrix
+    from certify.constants.expb_spectrum import shifted
+
+    sup = enclose_exp_sup(c.Acl, c.sigma)
+    if sup.tail is None or sup.horizon is None or sup.upper is None:
+        return  # dissipative or oscillatory: no partition (decided exactly elsewhere)
+    with mpmath.workdps(30):
+        R = Fraction(mpmath.nstr(reference_sup(c), 28, min_fixed=-40, max_fixed=40))
+    F = shifted(c.Acl, c.sigma)
+    M = sup.upper * (1 + Fraction(1, 10**8))
+    proof = partition_proof(F, sup.tail, M, sup.lower, float(sup.horizon),
+                            asymptotic=sup.kind is ExpSupKind.ASYMPTOTIC)
+    assert proof is not None
+    ev = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
+          "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi,
+          "segments": list(proof.segments)}
+    G = rational_matrix(F)
+    assert proved(G, M, ev)
+    # the reference is accurate to ~1e-20 relative: 1e-12 below it is false by a wide margin
+    assert not proved(G, R * (1 - Fraction(1, 10**12)), ev)
