@@ -1,6 +1,7 @@
 """Benchmark of ``certify check`` (not a test: prints times and ratios measured in one run).
 
-For the paper example and random stabilized plants with n = 2, 8, 32:
+For the paper example, random stabilized plants with n = 2, 8, 32 and a certified chain of
+2x2 blocks with n = 32 (``chain_plant``):
 - the whole process (``certify check FILE --format text`` in a fresh interpreter),
 - the rigorous constants (``run_check`` in-process, including the certified M_sigma),
 - a float-only computation of the same constants (numpy/scipy, same formulas in the float
@@ -58,6 +59,27 @@ def random_plant(n: int, seed: int) -> dict:
         "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
                    "nu": "auto", "mu0": 1, "tau": 1},
         "initial": {"X0": ["1"] * n, "u0": "1"},
+    }
+
+
+def chain_plant(n: int) -> dict:
+    """A certified all-"auto" plant of any even size: 2x2 non-normal blocks [[-1 - b/16, 3],
+    [0, -2 - b/16]] coupled by 1/4 into one chain driven at its last state (S ~ 2, F + F^T
+    indefinite, so exp_bound needs the partition proof, not the exact dissipative test)."""
+    A = [["0"] * n for _ in range(n)]
+    for b in range(n // 2):
+        i = 2 * b
+        A[i][i], A[i][i + 1] = str(-1 - Fraction(b, 16)), "3"
+        A[i + 1][i + 1] = str(-2 - Fraction(b, 16))
+        if i + 2 < n:
+            A[i + 1][i + 2] = "1/4"
+    return {
+        "format": "certify/plant@1", "name": f"chain n={n}", "A": A,
+        "B": ["0"] * (n - 1) + ["1"], "K": ["0"] * (n - 1) + ["-1/2"], "D": "1/2",
+        "quantizer": {"mode": "state", "type": "uniform", "M": 2, "Delta": "1e-12"},
+        "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
+                   "nu": "auto", "mu0": 1, "tau": 1},
+        "initial": {"X0": ["1/1000"] * n, "u0": "0"},
     }
 
 
@@ -153,6 +175,10 @@ def main() -> None:
         with open(path, "w") as fh:
             json.dump(random_plant(n, seed=n), fh)
         cases.append((f"random n={n}", path))
+    path = os.path.join(tmp, "chain_32.json")
+    with open(path, "w") as fh:
+        json.dump(chain_plant(32), fh)
+    cases.append(("chain n=32", path))
     print(f"{'case':<16} {'process s':>10} {'rigorous s':>11} {'float s':>9} {'ratio':>8}  verdict")
     for name, path in cases:
         plant = read_plant(path)

@@ -4,12 +4,9 @@ With G = A + BK + sigma I the claim is |e^{Gt}| <= M for all t >= 0.  Matrix enc
 (mid, rad): a dyadic rational matrix and a bound on the 2-norm of the error.  Evidence:
 
 * ``counterexample`` {t, v}: |e^{Gt} v| > M |v| refutes the claim.
-* ``proof`` {Pi, pi_norm, P, c_lo, c_hi, segments}: a spectral projector and a Lyapunov matrix
-  bound the tail, see :func:`proved`.  Until the tail test passes at some t_k, every
-  [t_k, t_k + h] of the partition (segments: [h, count], ...) is covered by the chord test:
-  max(|E_k|, |E_{k+1}|) + h^2/8 min(e^{|G|h}, K_up) |G^2 E_k| <= M (2-norms by exact
-  positive definiteness, h not limited by |G|); after the last segment the tail test may use
-  the P-norm of e^{G t_N} - Pi instead of kappa times its 2-norm.
+* ``proof`` {Pi, pi_norm, P, c_lo, c_hi, segments}: a projector and a Lyapunov matrix bound
+  the tail; until its test passes, each piece of the partition passes the chord test of
+  :func:`proved` (proofs/certificate-format.md).
 """
 
 from __future__ import annotations
@@ -105,11 +102,9 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
 
 
 def _pd_int(m: list[list[int]]) -> bool:
-    """A symmetric integer matrix is positive definite (hence PSD) iff its leading principal
-    minors are > 0 (Sylvester); fraction-free Bareiss elimination computes them as its pivots
-    (exact divisions).  The entries are first cut to PD_BITS bits: m = 2^s r + d with
-    0 <= d_ij < 2^s gives |d|_2 <= |d|_F <= n 2^s, so r - n I > 0 proves m > 0 (and keeps the
-    minors short).  A singular PSD matrix is refused, which only makes a test harder."""
+    """Symmetric integer m > 0 (hence PSD) iff its leading principal minors are > 0: Bareiss
+    elimination computes them as its pivots (exact divisions).  Entries cut to PD_BITS bits:
+    m = 2^s r + d, 0 <= d_ij < 2^s, |d|_2 <= n 2^s, so r - n I > 0 proves m > 0."""
     n = len(m)
     s = max(0, max(abs(x) for r in m for x in r).bit_length() - PD_BITS)
     a = [[(x >> s) - (n if i == j and s else 0) for j, x in enumerate(r)] for i, r in enumerate(m)]
@@ -118,9 +113,11 @@ def _pd_int(m: list[list[int]]) -> bool:
         p = a[k][k]
         if p <= 0:
             return False
+        row = a[k][k + 1:]
         for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                a[i][j] = (p * a[i][j] - a[i][k] * a[k][j]) // prev
+            aik = a[i][k]
+            a[i][k + 1:] = [(p * x - aik * y) // prev for x, y in zip(a[i][k + 1:], row,
+                                                                        strict=True)]
         prev = p
     return True
 
