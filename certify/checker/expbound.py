@@ -4,9 +4,8 @@ With G = A + BK + sigma I the claim is |e^{Gt}| <= M for all t >= 0.  Matrix enc
 (mid, rad): a dyadic rational matrix and a bound on the 2-norm of the error.  Evidence:
 
 * ``counterexample`` {t, v}: |e^{Gt} v| > M |v| refutes the claim.
-* ``proof`` {Pi, pi_norm, P, c_lo, c_hi, segments}: a projector and a Lyapunov matrix bound
-  the tail; until its test passes, each piece of the partition passes the chord test of
-  :func:`proved` (proofs/certificate-format.md).
+* ``proof`` {Pi, pi_norm, P, c_lo, c_hi, segments}: a projector and a Lyapunov matrix bound the
+  tail; before, each piece passes the chord test of :func:`proved` (certificate-format.md).
 """
 
 from __future__ import annotations
@@ -15,10 +14,10 @@ import math
 from fractions import Fraction
 
 from . import rational as R  # noqa: N812 - R is the interval library, as in the docs
-from .exact import Mat, eye, fro2, is_psd, lin, matmul, tr
+from .exact import Mat, eye, fro2, is_psd, is_psd_int, lin, matmul, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
-PD_BITS = 64  # significant bits the positive definiteness test keeps (see _pd_int)
+PD_BITS = 64  # significant bits the PSD tests of the partition keep (see _psd_cut)
 ONE = 1 << K_BITS
 IMat = list[list[int]]
 Enc = tuple[IMat, int]
@@ -68,8 +67,7 @@ def step(G: Mat, h: Fraction) -> Enc:
         j += 1
         fact *= j
         term = [[x // (den * j) for x in r] for r in _imul(term, Xi)]
-        total = [[a + b for a, b in zip(r, s, strict=True)] for r, s in zip(total, term,
-                                                                             strict=True)]
+        total = [list(map(int.__add__, r, q)) for r, q in zip(total, term, strict=True)]
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
     return total, math.ceil(rem * ONE) + 3 * n * j + n
 
@@ -101,25 +99,13 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
     return lo2 > M * M * nv2 if strict else lo2 >= M * M * nv2
 
 
-def _pd_int(m: list[list[int]]) -> bool:
-    """Symmetric integer m > 0 (hence PSD) iff its leading principal minors are > 0: Bareiss
-    elimination computes them as its pivots (exact divisions).  Entries cut to PD_BITS bits:
-    m = 2^s r + d, 0 <= d_ij < 2^s, |d|_2 <= n 2^s, so r - n I > 0 proves m > 0."""
-    n = len(m)
-    s = max(0, max(abs(x) for r in m for x in r).bit_length() - PD_BITS)
-    a = [[(x >> s) - (n if i == j and s else 0) for j, x in enumerate(r)] for i, r in enumerate(m)]
-    prev = 1
-    for k in range(n):
-        p = a[k][k]
-        if p <= 0:
-            return False
-        row = a[k][k + 1:]
-        for i in range(k + 1, n):
-            aik = a[i][k]
-            a[i][k + 1:] = [(p * x - aik * y) // prev for x, y in zip(a[i][k + 1:], row,
-                                                                        strict=True)]
-        prev = p
-    return True
+def _psd_cut(d: int, q: list[list[int]]) -> bool:
+    """d I - q >= 0 (q symmetric, integer), tested on m = d I - q cut to PD_BITS bits:
+    m = 2^s r + e with 0 <= e_ij < 2^s, |e|_2 <= n 2^s, so r - n I >= 0 proves m >= 0."""
+    m = [[(d if i == j else 0) - x for j, x in enumerate(r)] for i, r in enumerate(q)]
+    n, s = len(m), max(0, max(abs(x) for r in m for x in r).bit_length() - PD_BITS)
+    return is_psd_int([[(x >> s) - (n if i == j and s else 0) for j, x in enumerate(r)]
+                       for i, r in enumerate(m)])
 
 
 def _up64(q: Fraction) -> Fraction:
@@ -165,20 +151,18 @@ def lyapunov(G: Mat, P: Mat, c_lo: Fraction, c_hi: Fraction, M: Fraction) -> boo
 
 
 def _tail_p(Em: IMat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...], M: Fraction) -> bool:
-    """The tail test in the P-norm (after the last segment): for t >= T,
-    |e^{Gt}| <= pi_norm + |P^(1/2)(e^{GT} - Pi)| / sqrt(c_lo) (|.|_P never increases), and
-    |P^(1/2)(e^{GT} - Pi)| <= sqrt(lambda_max(X^T P X)) + sqrt(c_hi) rad, X = E - Pi; tighter
-    than kappa |E - Pi| once E - Pi lies along the slow modes."""
+    """The P-norm tail test (end of the partition): for t >= T, |e^{Gt}| <= pi_norm +
+    |P^(1/2)(e^{GT} - Pi)| / sqrt(c_lo) <= pi_norm + (sqrt(lambda_max(X^T P X)) + sqrt(c_hi)
+    rad) / sqrt(c_lo), X = E - Pi (|.|_P never increases along x' = (G - Pi) x)."""
     pi_norm, c_lo, c_hi = c
     mu = R.isqrt_iv(R.iv(c_lo))[0] * (M - pi_norm) - R.sqrt_up(c_hi) * Fraction(rad, ONE)
     if mu <= 0:
         return False
-    Ps, dP = _scaled(Pi)
-    Qs, dQ = _scaled(P)
+    (Ps, dP), (Qs, dQ) = _scaled(Pi), _scaled(P)
     X = [[Em[i][j] * dP - Ps[i][j] * ONE for j in range(len(Em))] for i in range(len(Em))]
     xpx = _imul([list(c) for c in zip(*X, strict=True)], _imul(Qs, X))  # / (ONE dP)^2 dQ
     d = math.floor(mu * mu * (ONE * dP) ** 2 * dQ)
-    return _pd_int([[(d if i == j else 0) - x for j, x in enumerate(r)] for i, r in enumerate(xpx)])
+    return _psd_cut(d, xpx)
 
 
 def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
@@ -187,12 +171,10 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     ev: Pi (Pi^2 = Pi, G Pi = Pi G = 0), pi_norm (pi_norm^2 I - Pi^T Pi >= 0), P, c_lo, c_hi
     (Gh = G - Pi: -(Gh^T P + P Gh) >= 0, c_lo I <= P <= c_hi I, so |e^{Gh s}| <= sqrt(c_hi/c_lo)
     and e^{Gt} = Pi + e^{Gh (t - t_k)} (e^{G t_k} - Pi) for t >= t_k), segments [(h, count)].
-    Inside the loop matrices are integers over 2^K (E = Em / 2^K).  K_up >= sup_u |e^{Gu}|
-    (|Pi + e^{Gh u}(I - Pi)| <= pi_norm + kappa |I - Pi|) carries every local error forward:
-    e^{G t_k} - E_k = sum_i e^{G (t_k - t_i)} local_i, so |error| <= K_up * sum_i |local_i|.
-    Piece [t_k, t_k + h]: the chord L of f(s) = e^{G(t_k + s)} has a convex norm, so
-    |L| <= max(|f(0)|, |f(h)|), and |f - L| <= h^2/8 sup |f''|, f''(u) = e^{Gu} G^2 f(0), at most
-    h^2/8 min(e^{|G| h}, K_up) |G^2 f(0)| (steps need not satisfy |G h| <= 1).
+    Matrices are integers over 2^K (E = Em / 2^K).  K_up = pi_norm + kappa |I - Pi| >=
+    sup_u |e^{Gu}| carries the local errors forward: e^{G t_k} - E_k = sum_i e^{G (t_k - t_i)}
+    local_i.  Piece [t_k, t_k + h]: the chord L of f(s) = e^{G(t_k + s)} has a convex norm,
+    |L| <= max(|f(0)|, |f(h)|), and |f - L| <= h^2/8 sup |f''| (f''(u) = e^{Gu} G^2 f(0)).
     """
     n = len(G)
     Pi, P = ev["Pi"], ev["P"]
@@ -228,8 +210,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     def below(m: Fraction) -> bool:  # |Em / 2^K|_2 <= m: m^2 I - E^T E >= 0
         ete = _imul([list(c) for c in zip(*Em, strict=True)], Em)
         d = math.floor(m * m * one * one)
-        return m > 0 and _pd_int([[(d if i == j else 0) - x for j, x in enumerate(r)]
-                                   for i, r in enumerate(ete)])
+        return m > 0 and _psd_cut(d, ete)
 
     def tail(rad: int) -> bool:  # |Pi| + kappa |E - Pi| <= M
         dif = [[Em[i][j] * dP - Ps[i][j] * one for j in range(n)] for i in range(n)]
