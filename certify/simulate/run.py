@@ -12,15 +12,16 @@ import enum
 import math
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
-from typing import Any
+from functools import cached_property, lru_cache
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
 from certify.laws.registry import Law
+from certify.simulate.call import KernelCall, as_input
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import (
     FloatPlant,
@@ -43,6 +44,7 @@ from certify.simulate.state import (
     Signal,
     allocate_rec,
 )
+from certify.simulate.workers import n_workers
 
 __all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary", "summarize",
            "Signal", "SAT_COLUMNS"]
@@ -50,6 +52,10 @@ __all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
 NO_SIGNALS = Signal(0)
+# a batch runs on numba's threads when it has at least this many trajectory-steps (~1 ms of
+# work); below, waking the thread pool costs more than it saves (and on a loaded machine the
+# whole call waits until the other thread gets a core): the serial kernel, same outputs
+PARALLEL_MIN_STEPS = 30_000
 
 
 class Scheme(enum.Enum):
@@ -60,7 +66,7 @@ class Scheme(enum.Enum):
 
 @dataclass(frozen=True)
 class Trajectories:
-    """Recorded samples (every ``rec_every`` steps) of each trajectory b."""
+    """Recorded samples (at the grid steps (r steps) // (R - 1), r < R) of each trajectory b."""
 
     law: Law
     scheme: Scheme
@@ -101,15 +107,6 @@ class Trajectories:
 _TRAJ_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Trajectories)
                   if f.default is not dataclasses.MISSING}
 _TRAJ_DEFAULTS["notes"] = ()
-
-
-def _new_trajectories(**values: Any) -> Trajectories:
-    """``Trajectories(**values)`` without the frozen dataclass's per-field ``__setattr__``
-    (a third of a short run's fixed cost); every field is given or has its default."""
-    tr = object.__new__(Trajectories)
-    tr.__dict__.update(_TRAJ_DEFAULTS)
-    tr.__dict__.update(values)
-    return tr
 
 
 def _stack_keys(keys: tuple[PlantKey, ...], N: int, h: float | None,
@@ -162,16 +159,25 @@ def _params(fps: Sequence[FloatPlant], consts: Sequence[SwitchingConstants | Non
     return qpar, z
 
 
-def _kernel(scheme: Scheme, many: bool) -> Callable[[Plan, Mats, Init, Rec], None]:
+_CALLS: dict[tuple[Scheme, bool], KernelCall] = {}
+
+
+def _kernel(scheme: Scheme, many: bool) -> KernelCall:
     """The compiled entry point (the serial one for a single trajectory: no thread pool)."""
+    call = _CALLS.get((scheme, many))
+    if call is not None:
+        return call
     if scheme is Scheme.CHARACTERISTICS4:
         from certify.simulate import kernel4
-        return kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial
-    if scheme is Scheme.CHARACTERISTICS:
+        disp = kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial
+    elif scheme is Scheme.CHARACTERISTICS:
         from certify.simulate import kernel
-        return kernel.run_characteristics if many else kernel.run_characteristics_serial
-    from certify.simulate.lax_friedrichs import run_lax_friedrichs
-    return run_lax_friedrichs
+        disp = kernel.run_characteristics if many else kernel.run_characteristics_serial
+    else:
+        from certify.simulate.lax_friedrichs import run_lax_friedrichs
+        disp = run_lax_friedrichs
+    call = _CALLS[(scheme, many)] = KernelCall(disp)
+    return call
 
 
 def _short_weights() -> F64:
@@ -223,7 +229,8 @@ class Prepared:
 
     @property
     def rec_every(self) -> int:
-        return self.plan.rec_every
+        """The largest spacing of the recorded samples, in steps (the others are one less)."""
+        return max(1, -(-self.plan.steps // self.plan.n_rec)) if self.plan.n_rec else 1
 
     @property
     def want_w(self) -> bool:
@@ -232,7 +239,7 @@ class Prepared:
     def _plant_of(self, nb: int, plant_of: npt.NDArray[np.int64] | None) -> I64:
         if plant_of is None:
             return np.zeros(nb, dtype=np.int64)
-        po = np.ascontiguousarray(plant_of, dtype=np.int64)
+        po = as_input(np.asarray(plant_of), np.int64)
         if po.shape != (nb,) or (nb and not 0 <= int(po.min()) <= int(po.max())
                                  < self.n_plants):
             raise ValueError("plant_of must give a prepared plant for every trajectory")
@@ -247,69 +254,90 @@ class Prepared:
         if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
             raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
                              f"{self.N + 1})")
-        init = Init(np.ascontiguousarray(X0, dtype=np.float64),
-                    np.ascontiguousarray(u0_nodes, dtype=np.float64),
-                    self._plant_of(nb, plant_of))
+        init = Init(as_input(X0, np.float64), as_input(u0_nodes, np.float64),
+                    self._plant_of(nb, plant_of), n_workers(nb) if nb > 1 else 1)
         rec = allocate_rec(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
                            self.plan.flags)
-        tk, tc = self._call(init, rec, progress, cpu_time)
+        if progress and nb > 1:
+            tk, tc = self._call_chunks(init, rec, cpu_time)
+        else:
+            tk, tc = self._call(init, rec, cpu_time)
         return self._trajectories(rec, nb, tk, tc)
 
-    def _call(self, init: Init, rec: Rec, progress: bool,
-              cpu_time: bool) -> tuple[float, float]:
-        """The compiled call(s): (wall, CPU seconds).  Chunks of trajectories only to drive a
-        progress bar; one call otherwise."""
-        nb = init.X0.shape[0]
-        nchunks = min(nb, 20) if progress and nb > 1 else 1
-        bar = None
-        if nchunks > 1:
-            from tqdm import tqdm
+    def kernel_for(self, nb: int) -> KernelCall:
+        """The kernel a batch of ``nb`` runs on: on numba's threads from
+        :data:`PARALLEL_MIN_STEPS` trajectory-steps, else the serial one."""
+        return _kernel(self.scheme, nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS)
 
-            bar = tqdm(total=nb, unit="traj", file=sys.stderr, leave=False)
-        tk = tc = 0.0
-        for c in range(nchunks):
-            lo, hi = nb * c // nchunks, nb * (c + 1) // nchunks
-            ini = init if nchunks == 1 else Init._make(a[lo:hi] for a in init)
-            out = rec if nchunks == 1 else Rec._make(a[lo:hi] for a in rec)
-            kern = _kernel(self.scheme, hi - lo > 1)
-            c0 = time.process_time() if cpu_time else 0.0
+    def _call(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
+        """The compiled call: (wall, CPU seconds)."""
+        kern = self.kernel_for(init.X0.shape[0])
+        if not cpu_time:
             w0 = time.perf_counter()
-            kern(self.plan, self.mats, ini, out)
-            tk += time.perf_counter() - w0
-            if cpu_time:
-                tc += time.process_time() - c0
-            if bar is not None:
+            kern(self.plan, self.mats, init, rec)
+            return time.perf_counter() - w0, 0.0
+        c0 = time.process_time()
+        w0 = time.perf_counter()
+        kern(self.plan, self.mats, init, rec)
+        tk = time.perf_counter() - w0
+        return tk, time.process_time() - c0
+
+    def _call_chunks(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
+        """Chunks of trajectories, only to drive a progress bar."""
+        from tqdm import tqdm
+
+        nb = init.X0.shape[0]
+        nchunks = min(nb, 20)
+        tk = tc = 0.0
+        with tqdm(total=nb, unit="traj", file=sys.stderr, leave=False) as bar:
+            for c in range(nchunks):
+                lo, hi = nb * c // nchunks, nb * (c + 1) // nchunks
+                ini = Init(init.X0[lo:hi], init.U0[lo:hi], init.plant_of[lo:hi],
+                           n_workers(hi - lo) if hi - lo > 1 else 1)
+                dk, dc = self._call(ini, Rec._make(a[lo:hi] for a in rec), cpu_time)
+                tk += dk
+                tc += dc
                 bar.update(hi - lo)
-        if bar is not None:
-            bar.close()
         return tk, tc
+
+    @cached_property
+    def _fixed_fields(self) -> dict[str, Any]:
+        """The :class:`Trajectories` fields every run shares (and the defaults)."""
+        d = dict(_TRAJ_DEFAULTS)
+        d.update(law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
+                 steps=self.steps, t=self.t, constants=self.constants,
+                 mu_fixed=self.mu_fixed)
+        return d
 
     def _trajectories(self, rec: Rec, nb: int, tk: float, tc: float) -> Trajectories:
         t0 = rec.t0
-        sw_t: list[list[float]] = [[] for _ in range(nb)]
-        sw_mu: list[list[float]] = [[] for _ in range(nb)]
-        notes: tuple[str, ...] = ()
-        if self.law not in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):
+        tr = object.__new__(Trajectories)  # no frozen-dataclass __setattr__ per field
+        d = tr.__dict__
+        d.update(self._fixed_fields)
+        if self.law is not Law.SWITCHED_STATE and self.law is not Law.SWITCHED_INPUT:
             t0.fill(np.nan)  # no event, no switch (the fixed and unquantized laws)
-        elif nb:
+            d["switch_times"] = [[]] if nb == 1 else [[] for _ in range(nb)]
+            d["switch_mu"] = [[]] if nb == 1 else [[] for _ in range(nb)]
+        else:
             if nb == 1:  # a scalar test: the mask costs more than a short run's step loop
                 t0[0] = np.nan if t0[0] < 0 else t0[0]
             else:
                 t0[t0 < 0] = np.nan
             sw_t, sw_mu, truncated = _switch_logs(rec, nb, self.maxsw)
+            d["switch_times"] = sw_t
+            d["switch_mu"] = sw_mu
             if truncated:
-                notes = ("switch log truncated",)
+                d["notes"] = ("switch log truncated",)
+        d.update(X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm, w_sup=rec.w_sup, t0=t0,
+                 norm_max=rec.norm_max, X_end=rec.X_end, u_end=rec.u_end,
+                 kernel_seconds=tk, kernel_cpu_seconds=tc)
         f = self.plan.flags
-        return _new_trajectories(
-            law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
-            steps=self.steps, t=self.t, X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm,
-            w_sup=rec.w_sup, t0=t0, norm_max=rec.norm_max, switch_times=sw_t,
-            switch_mu=sw_mu, X_end=rec.X_end, u_end=rec.u_end, constants=self.constants,
-            mu_fixed=self.mu_fixed, notes=notes, kernel_seconds=tk, kernel_cpu_seconds=tc,
-            x_norm=rec.x_norm if f & X_NORM else None,
-            u_sup=rec.u_sup if f & U_SUP else None,
-            w_inf=rec.w_inf if f & W_SUP else None,
-            saturated=rec.sat.view(np.bool_) if f & SATURATION else None)
+        if f & ~W_DIRECT:
+            d.update(x_norm=rec.x_norm if f & X_NORM else None,
+                     u_sup=rec.u_sup if f & U_SUP else None,
+                     w_inf=rec.w_inf if f & W_SUP else None,
+                     saturated=rec.sat.view(np.bool_) if f & SATURATION else None)
+        return tr
 
 
 def _grid(scheme: Scheme, law: Law, fps: Sequence[FloatPlant], N: int,
@@ -345,14 +373,15 @@ def prepare(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
 
     Memoised for a few plants (campaigns call it again and again with the same arguments): the
     result is immutable and its arrays read-only."""
-    if len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1:
+    if len(fps) != 1 and (len({fp.n for fp in fps}) != 1 or len({fp.D for fp in fps}) != 1):
         raise ValueError("one batch holds plants of the same n and D")
     cs = tuple(constants) if constants is not None else (None,) * len(fps)
     req = _PrepareRequest(law, N, float(horizon), cs, tuple(mu0), tuple(tau), tuple(event_rhs),
-                          mu, scheme, dt, samples, want_w, Signal(signals))
+                          mu, scheme, dt, samples, want_w,
+                          signals if type(signals) is Signal else Signal(signals))
     if len(fps) > 4:
         return _prepare(tuple(fps), req)
-    keys = tuple((plant_key(fp), fp.M, fp.step, fp.paper_floor, fp.layer) for fp in fps)
+    keys = tuple([(plant_key(fp), fp.M, fp.step, fp.paper_floor, fp.layer) for fp in fps])
     return _prepare_memo(keys, req)
 
 
@@ -369,9 +398,9 @@ class _Key:
                           layer=layer)
 
 
-@dataclass(frozen=True)
-class _PrepareRequest:
-    """Everything :func:`prepare` needs besides the plants (hashable: the memo's key)."""
+class _PrepareRequest(NamedTuple):
+    """Everything :func:`prepare` needs besides the plants (hashable: the memo's key; a named
+    tuple, whose construction and hashing cost a fraction of a frozen dataclass's)."""
 
     law: Law
     N: int
@@ -394,15 +423,35 @@ def _prepare_memo(keys: tuple[tuple[PlantKey, float, float, bool, float], ...],
     return _prepare(tuple(_Key(k).plant() for k in keys), req)
 
 
+def _record_grid(steps: int, samples: int, step_dt: float) -> tuple[int, F64]:
+    """(n_rec, the recorded times): samples r = 0..n_rec at the grid steps (r steps) // n_rec
+    (:func:`certify.simulate.recording.rec_step`), at most ``samples`` + 1 of them, the final
+    time included.  Uniform, every e steps, when some e in [ceil(steps / samples), twice that]
+    divides the step count (the smallest such e: the grid of earlier versions); otherwise
+    (a prime step count, say) spaced ceil(steps / samples) steps apart or one step less,
+    where the divisor search used to end at e = steps: the two end points only."""
+    every = max(1, math.ceil(steps / samples))
+    e = every
+    while e <= 2 * every and steps % e:
+        e += 1
+    if e <= 2 * every:  # uniform: t_r = r (e dt), as always
+        t = np.arange(steps // e + 1, dtype=np.float64) * (e * step_dt)
+        t.setflags(write=False)
+        return steps // e, t
+    n_rec = -(-steps // every)  # ceil(steps / every)
+    r = np.arange(n_rec + 1, dtype=np.int64)
+    t = ((r * steps) // n_rec).astype(np.float64) * step_dt
+    t.setflags(write=False)
+    return n_rec, t
+
+
 def _prepare(fps: tuple[FloatPlant, ...], req: _PrepareRequest) -> Prepared:
     law, N, horizon, cs, mu, scheme = req.law, req.N, req.horizon, req.cs, req.mu, req.scheme
     samples, signals = req.samples, req.signals
     dt = req.dt
     dx, step_dt = _grid(scheme, law, fps, N, dt)
     steps = int(round(horizon / step_dt))
-    rec_every = max(1, math.ceil(steps / samples))
-    while steps % rec_every:
-        rec_every += 1  # record the final time as well
+    n_rec, t = _record_grid(steps, samples, step_dt)
     qpar, zpar = _params(fps, cs, law, mu, req.mu0, req.tau, req.event_rhs)
     m = _stack(fps, N, None if scheme is not Scheme.LAX_FRIEDRICHS else step_dt,
                cubic=scheme is Scheme.CHARACTERISTICS4)
@@ -416,13 +465,9 @@ def _prepare(fps: tuple[FloatPlant, ...], req: _PrepareRequest) -> Prepared:
         maxsw += int(max(horizon / zpar[p, 3] + horizon / zpar[p, 5] for p in range(len(fps))))
         # (T = inf, no zoom in, adds nothing)
     flags = int(signals) | (W_DIRECT if req.want_w else 0)
-    plan = Plan(law=int(law), steps=steps, rec_every=rec_every, dx=dx, dt=step_dt,
-                flags=flags)
-    R = steps // rec_every + 1
-    t = np.arange(R, dtype=np.float64) * (rec_every * step_dt)
-    t.setflags(write=False)
+    plan = Plan(law=int(law), steps=steps, n_rec=n_rec, dx=dx, dt=step_dt, flags=flags)
     return Prepared(law=law, scheme=scheme, N=N, n=fps[0].n, n_plants=len(fps), plan=plan,
-                    mats=mats, samples_recorded=R, maxsw=maxsw, t=t, constants=cs[0],
+                    mats=mats, samples_recorded=n_rec + 1, maxsw=maxsw, t=t, constants=cs[0],
                     mu_fixed=mu, signals=signals)
 
 
