@@ -6,7 +6,7 @@
 decision may stand.  Nothing here can make a claim true: a proposal that the checker's test
 rejects is dropped, and the caller then leaves the hypothesis undecided.
 
-* S <= bound: a partition of [0, T] for the checker's second-order Taylor test plus the sweep's
+* S <= bound: a partition of [0, T] for the checker's chord test plus the sweep's
   Lyapunov tail (sized in floats, then proved by ``expbound.proved``), one Lyapunov matrix for
   all t (imaginary-axis spectra), or the exact dissipative test.
 * S >= value: a rational time t and vector v (``expbound.refuted``).
@@ -16,7 +16,6 @@ rejects is dropped, and the caller then leaves the hypothesis undecided.
 from __future__ import annotations
 
 import math
-import warnings
 from fractions import Fraction
 
 import numpy as np
@@ -24,12 +23,15 @@ from flint import fmpq, fmpq_mat, fmpq_poly
 
 from certify.checker import expbound
 from certify.checker.exact import Mat
-from certify.constants.expb_lyapunov import Tail
+from certify.constants.expb_lyapunov import (
+    Tail,
+    estimate_balanced_lyapunov,
+    estimate_plain_lyapunov,
+)
 from certify.constants.expb_numbers import frac
 from certify.constants.expb_spectrum import nullspace
 from certify.evidence import JordanChain, LyapunovProof, PartitionProof, Witness
 from certify.numeric.float_expm import estimate_expm
-from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norm_evidence import prove_norm2
 
 __all__ = ["MAX_PIECES", "rational_matrix", "jordan_chain", "witness", "partition_proof",
@@ -102,40 +104,45 @@ def _fnorm(m: np.ndarray) -> float:
 
 def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
             budget: int) -> list[int] | None:
-    """Float sizing of the checker's test (expbound.proved): the step exponents j (h = 2^-j)
-    up to the first tail test that passes, or None when ``budget`` pieces do not reach it."""
+    """Float sizing of the checker's test (expbound.proved): the step exponents j (h = 2^-j,
+    j < 0 allowed) up to the first t_k where a tail test passes (the 2-norm one at any t_k, the
+    P-norm one as the end of the partition), or None when ``budget`` pieces do not reach it."""
     n = len(G)
     Gf = np.array([[float(x) for x in r] for r in G])
     Pif = np.array([[float(x) for x in r] for r in proof.Pi])
+    Pf = np.array([[float(x) for x in r] for r in proof.P])
     # sizing for min(M, 2^64) is safe for a larger M (a smaller bound is harder to prove) and
     # keeps binary64 finite for a huge user M_sigma (the checker's test uses the exact M)
     Mf = float(min(M, Fraction(1 << 64)))
     g = float(expbound.norm_bound(G)) * (1 + 1e-12)
     kappa = math.sqrt(float(proof.c_hi / proof.c_lo)) * (1 + 1e-12)
-    pin, GG, E = float(proof.pi_norm), Gf + Gf.T, np.eye(n)
-    jmin = max(0, math.ceil(math.log2(g * 1.001))) if g > 0 else 0
+    pin, E, G2 = float(proof.pi_norm), np.eye(n), Gf @ Gf
+    K = (pin + kappa * _fnorm(np.eye(n) - Pif)) * (1 + 1e-9)
+    # the tail tests ask for a little room below M - |Pi| (the checker adds its radius)
+    room = (Mf - pin) * (1 - 1 / 32)
+    p_goal = float(proof.c_lo) * room * room * (1 - 1e-6)
+    jmin = -8 + (math.ceil(math.log2(g)) if g > 0 else -56)  # |G h| <= 2^8
     j, hs = jmin, list[int]()
     cache: dict[int, np.ndarray] = {}
     for _ in range(budget):
-        # the checker adds its enclosure radius (up to ~1/64 of the margin before it
-        # re-anchors): ask the tail test for a little room below M - |Pi|
-        if pin + kappa * _fnorm(E - Pif) * (1 + 1e-9) + 1e-15 < Mf - (Mf - pin) / 32:
+        D = E - Pif
+        if pin + kappa * _fnorm(D) * (1 + 1e-9) + 1e-15 < Mf - (Mf - pin) / 32 \
+                or np.linalg.eigvalsh(D.T @ Pf @ D)[-1] < p_goal:
             return hs
-        j = max(j - 1, jmin)
+        j, e_now, gn = max(j - 1, jmin), float(np.linalg.norm(E, 2)), _fnorm(G2 @ E)
         while True:
             h = 2.0**-j
-            r = h * h / 2 * g * g * math.exp(g * h) * _fnorm(E) * (1 + 1e-9)
-            s0 = (Mf - r) ** 2 - h * h * np.linalg.norm(Gf @ E) ** 2
-            ete = E.T @ E
-            lam = max(np.linalg.eigvalsh(ete)[-1], np.linalg.eigvalsh(ete + h * E.T @ GG @ E)[-1])
-            if s0 - lam > safety * Mf * Mf:
+            ku = K if g * h > 64 else min(K, math.exp(g * h))
+            m = (Mf - h * h / 8 * ku * gn * (1 + 1e-9)) * (1 - safety)
+            if j not in cache:
+                cache[j] = estimate_expm(Gf * h)
+            En = cache[j] @ E
+            if e_now <= m and np.all(np.isfinite(En)) and float(np.linalg.norm(En, 2)) <= m:
                 break
             j += 1
-            if j >= 40:
+            if j >= 60:
                 return None
-        if j not in cache:
-            cache[j] = estimate_expm(Gf * 2.0**-j)
-        E = E @ cache[j]
+        E = En
         hs.append(j)
     return None
 
@@ -147,19 +154,7 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
             segs[-1][1] += 1
         else:
             segs.append([j, 1])
-    return tuple((Fraction(1, 1 << j), c) for j, c in segs)
-
-
-def _pieces_needed(G: Mat, M: Fraction, S_upper: Fraction, horizon: float) -> float:
-    """Float estimate of the pieces the checker's test needs: h ~ sqrt(2 (M - S) / (g^2 M))."""
-    if M - S_upper <= 0:
-        return math.inf
-    g = float(expbound.norm_bound(G))
-    if g == 0:
-        return 1.0
-    # gap / M <= 1; computed exactly, then rounded (M may be beyond binary64, e.g. 1e399)
-    ratio = float(max((M - S_upper) / M, Fraction(1, 10**300)))
-    return horizon / math.sqrt(2 * ratio / (g * g * math.e))
+    return tuple((Fraction(2) ** -j, c) for j, c in segs)
 
 
 def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
@@ -167,14 +162,11 @@ def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
                     asymptotic: bool = False) -> PartitionProof | None:
     """A partition proof of S <= M accepted by the checker's test, or None.
 
-    When S is only approached as t -> oo (``asymptotic``), the slack M - |e^{Ft}| is about
-    M - S on the whole late part of [0, T], and the pieces needed are estimated first from
-    ``S_lower`` and the sweep's ``horizon`` so that a hopeless M (within ~1e-8 of S) fails
-    fast; an S attained at a finite t leaves the slack small only near that t.
+    ``S_lower``, ``horizon`` and ``asymptotic`` (S only approached as t -> oo) are kept for the
+    callers; the chord test's remainder |G^2 E| decays with e^{Ft} - Pi, so the pieces grow
+    like log(1 / (M - S)) in every case and no estimate is needed to give up early.
     """
     G = rational_matrix(F)
-    if asymptotic and _pieces_needed(G, M, S_lower, max(horizon, 1.0)) > 4 * budget:
-        return None
     base = _checker_tail(F, tail.Pi_q)
     if base is None:
         return None
@@ -197,7 +189,8 @@ def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
     n = F.nrows()
     Piq = _tuple(rational_matrix(Pi))
     Gh = np.array([[float(x) for x in r] for r in rational_matrix(F - Pi)])
-    cands = [c for c in (_eigen_lyapunov(Gh), _plain_lyapunov(Gh)) if c is not None]
+    cands = [c for c in (estimate_balanced_lyapunov(Gh), estimate_plain_lyapunov(Gh))
+             if c is not None]
     if not cands:
         return None
     Pf, w = min(cands, key=lambda c: float(c[1][-1] / c[1][0]))  # the smallest kappa
@@ -207,60 +200,6 @@ def _checker_tail(F: fmpq_mat, Pi: fmpq_mat) -> PartitionProof | None:
     pn = Fraction(0) if not any(x for r in Piq for x in r) else prove_norm2(Piq)[1].upper
     return PartitionProof(Piq, pn, P, _dyadic(float(w[0] / w[-1]) * (1 - 1e-9), 80),
                           _dyadic(1 + 1e-9, 40), ())
-
-
-def _positive(Pf: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    Pf = (Pf + Pf.T) / 2
-    w = np.linalg.eigvalsh(Pf)
-    if not (np.all(np.isfinite(w)) and w[0] > 0):
-        return None
-    return Pf, w
-
-
-def _plain_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """P with Gh^T P + P Gh = -I (float guess)."""
-    try:
-        with warnings.catch_warnings():  # a float guess only
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return _positive(estimate_lyapunov(Gh.T, -np.eye(len(Gh))))
-    except (np.linalg.LinAlgError, ValueError):
-        return None
-
-
-def _eigen_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """P = Re(V^-H D V^-1) from the eigenvectors V of Gh and a positive diagonal D chosen by a
-    coordinate search to make sqrt(cond P) small: Gh^T P + P Gh = Re(V^-H 2 Re(Lambda) D V^-1)
-    <= 0.  With -I the slowest mode dominates P (kappa ~ 1/sqrt(decay)), which pushes the
-    checker's tail test far out (e.g. t ~ 1500 instead of ~ 200).  A float guess only: a
-    defective or ill-conditioned Gh just gives None or a poor P, and the checker's test
-    decides."""
-    n = len(Gh)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            _, V = np.linalg.eig(Gh)
-            V = V / np.linalg.norm(V, axis=0)
-            if not np.isfinite(np.linalg.cond(V)) or np.linalg.cond(V) > 1e8:
-                return None
-            Vi = np.linalg.inv(V)
-    except np.linalg.LinAlgError:
-        return None
-
-    def cond(ld: np.ndarray) -> float:
-        p = _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
-        return math.inf if p is None else float(p[1][-1] / p[1][0])
-
-    ld, step = np.zeros(n), 1.0
-    best = cond(ld)
-    while step > 1e-3 and math.isfinite(best):
-        trials = [(cond(t), t) for i in range(n) for s in (step, -step)
-                  for t in [ld + s * np.eye(n)[i]]]
-        c, t = min(trials, key=lambda x: x[0])
-        if c < best:
-            best, ld = c, t
-        else:
-            step /= 2
-    return _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
 
 
 def _dyadic(x: float, bits: int) -> Fraction:
