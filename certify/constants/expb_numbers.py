@@ -27,10 +27,12 @@ def float_matrix(F: fmpq_mat) -> FloatMat:
     """F in floats (estimates only); an entry beyond float range becomes +-inf, never an
     OverflowError (callers test ``np.isfinite`` and give the estimate up)."""
     n = F.nrows()
-    return np.array([[_float(frac(F[i, j])) for j in range(n)] for i in range(n)])
+    return np.array([[steer_float(frac(F[i, j])) for j in range(n)] for i in range(n)])
 
 
-def _float(q: Fraction) -> float:
+def steer_float(q: Fraction) -> float:
+    """q as a float for steering and estimates only (never to decide): beyond float range
+    +-inf, never an OverflowError."""
     try:
         return float(q)
     except OverflowError:

@@ -18,6 +18,7 @@ from certify.constants.expb_numbers import (
     holder_up,
     identity,
     short_up,
+    steer_float,
     split_ball,
 )
 from certify.numeric.balls import ball, decimal_down, le, lower_q
@@ -156,7 +157,8 @@ def run_sweep(sw: Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
     n = sw.Fa.nrows()
     ident = arb_mat(identity(n))
     samples = [sw.tighten(sw.sample(Fraction(0), ident, arb(0), arb(0)))]  # Hölder: |I| <= 1
-    j_nu = math.floor(math.log2(1 / float(sw.nu))) if sw.nu > 0 else 0
+    # log2(1/nu) to within one, from the bit lengths (steering only; no float overflow)
+    j_nu = sw.nu.denominator.bit_length() - sw.nu.numerator.bit_length() if sw.nu > 0 else 0
     # h nu > 1 is allowed: then the factor K (not e^{h nu}) bounds |e^{Fu}| in the remainder
     j_cap = max(j_nu + 4, 12)
     j_prev, raises = j_nu - 4, 0
@@ -179,7 +181,7 @@ def run_sweep(sw: Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
             B, raises = raise_bound(cur), raises + 1
             continue
         # steering only (floats): the largest h with (h^2/8) e d <= slack/2
-        slack, dd = float(B - cur.g), float(cur.d)
+        slack, dd = steer_float(B - cur.g), steer_float(cur.d)
         ratio = 4 * slack / (math.e * dd) if dd > 0 else math.inf
         if not ratio > 0:
             j_h = j_cap - 61

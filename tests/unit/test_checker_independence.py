@@ -17,9 +17,11 @@ ALLOWED = {"__future__", "fractions", "json", "hashlib", "math", "re", "dataclas
 #: own parser and interval sin/cos/tan, u0expr.py); these bounds keep it reviewable in a sitting
 #: (+20: the exact refutation by a Jordan chain, expbound.jordan; x^p at x = 0 for N0 = 0;
 #: +20: values beyond 1e400, exp arguments it refuses, exact operations on exact points;
-#: refutations beyond exp's range from e^x >= e^(2^20), within the same 1000)
-MAX_CODE_LINES = 1000
-MAX_LINES = 1350  # +20 with the code lines above; +10 for those refutations
+#: refutations beyond exp's range from e^x >= e^(2^20), within the same 1000;
+#: +15: the partition's chord test with K_up-propagated errors and the P-norm tail, which
+#: replaced the |Gh| <= 1 Taylor test and made the evidence of n = 4..8 plants cheap to check)
+MAX_CODE_LINES = 1015
+MAX_LINES = 1370  # +20 with the code lines above; +10 for those refutations; +20 the chord test
 
 
 def _code_lines(path: Path) -> int:
