@@ -18,8 +18,8 @@ from certify.constants.expb_numbers import (
     holder_up,
     identity,
     short_up,
-    steer_float,
     split_ball,
+    steer_float,
 )
 from certify.numeric.balls import ball, decimal_down, le, lower_q
 from certify.numeric.norms import enclose_norm2
