@@ -33,7 +33,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--plant", metavar="FILE", help="one plant over many initial conditions "
                    "(random, and every 10th case a short search for the worst)")
     p.add_argument("--profile", choices=PROFILES, default="default",
-                   help="generated plants: default (certified by construction, n <= 2, "
+                   help="generated plants: default (certified by construction, n <= 4, "
                    "D <= 1), small-n0, wide (n <= 6, D <= 5), any (not necessarily certified)")
     p.add_argument("--workers", type=int, default=None, metavar="K",
                    help="worker processes (default: all cores)")
