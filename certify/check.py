@@ -15,6 +15,7 @@ undecided, so the certificate (a formatting of the result) never disagrees with 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
@@ -29,7 +30,6 @@ from certify.constants.exact_values import exact_values
 from certify.constants.exp_bound_proof import decide_exp_bound
 from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
 from certify.design_help.notes import practical_notes
-from certify.design_help.numbers import safe_float
 from certify.design_help.suggestions import suggestions_for
 from certify.design_help.tau import choose_auto_tau
 from certify.evidence import CheckEvidence, ExpBoundEvidence, NormEvidence, U0SupEvidence
@@ -45,6 +45,7 @@ from certify.numeric.balls import (
     workprec,
 )
 from certify.numeric.exact import closed_loop
+from certify.numeric.float_view import safe_float
 from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
@@ -280,23 +281,16 @@ def _enclosure(name: str, value: arb, reason: str, exact: Fraction | None,
     return Enclosure(name, ref, lo, hi, float(value.mid()), exact=exact)
 
 
+@functools.cache
 def library_versions() -> tuple[tuple[str, str], ...]:
-    """Versions of Python and the numerics libraries (recorded in the certificate)."""
+    """Versions of Python and the numerics libraries (recorded in the certificate; read once
+    per process)."""
     from certify.versions import distribution_version, python_version
 
     out = [("python", python_version())]
     for lib in ("python-flint", "mpmath", "numpy", "scipy", "sympy"):
         out.append((lib, distribution_version(lib) or "absent"))
     return tuple(out)
-
-
-_VERSIONS: list[tuple[tuple[str, str], ...]] = []
-
-
-def _versions() -> tuple[tuple[str, str], ...]:
-    if not _VERSIONS:
-        _VERSIONS.append(library_versions())
-    return _VERSIONS[0]
 
 
 def _u0_evidence(plant: Plant, prec: int) -> U0SupEvidence | None:
@@ -415,7 +409,7 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
         plant=plant, theorem=plant.theorem, params=params, param_sources=sources,
         constants=constants, checks=checks, verdict=verdict, reason=reason,
         precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
-        libraries=_versions(),
+        libraries=library_versions(),
     )
     return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)),
                                practical=practical_notes(result))

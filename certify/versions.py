@@ -9,14 +9,12 @@ same answer comes from the ``*.dist-info`` directories on ``sys.path`` (what
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import sys
 
 __all__ = ["python_version", "distribution_version"]
-
-_FOUND: dict[str, str] = {}  # normalized name -> its .dist-info directory (first on sys.path)
-_SCANNED: list[bool] = []
 
 
 def python_version() -> str:
@@ -28,7 +26,10 @@ def _normalize(name: str) -> str:
     return re.sub(r"[-_.]+", "_", name).lower()
 
 
-def _scan() -> None:
+@functools.cache
+def _dist_infos() -> dict[str, str]:
+    """Normalized distribution name -> its .dist-info directory (the first on sys.path)."""
+    found: dict[str, str] = {}
     for entry in sys.path:
         try:
             names = os.listdir(entry or ".")
@@ -37,8 +38,8 @@ def _scan() -> None:
         for fn in names:
             if fn.endswith(".dist-info"):
                 key = _normalize(fn[: -len(".dist-info")].partition("-")[0])
-                _FOUND.setdefault(key, os.path.join(entry or ".", fn))
-    _SCANNED.append(True)
+                found.setdefault(key, os.path.join(entry or ".", fn))
+    return found
 
 
 def _metadata_version(dist_info: str) -> str | None:
@@ -56,9 +57,7 @@ def _metadata_version(dist_info: str) -> str | None:
 
 def distribution_version(name: str) -> str | None:
     """The installed version of distribution ``name`` (None when it is not installed)."""
-    if not _SCANNED:
-        _scan()
-    path = _FOUND.get(_normalize(name))
+    path = _dist_infos().get(_normalize(name))
     version = _metadata_version(path) if path is not None else None
     if version is not None:
         return version

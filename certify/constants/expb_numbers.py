@@ -3,7 +3,6 @@ rounding, short upper bounds, norm bounds of ball matrices, matrices as text."""
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 import numpy as np
@@ -11,6 +10,7 @@ from flint import arb, arb_mat, fmpq, fmpq_mat
 from numpy.typing import NDArray
 
 from certify.numeric.balls import decimal_up, upper_q
+from certify.numeric.float_view import safe_float
 from certify.numeric.norms import frobenius_upper, holder_upper
 
 __all__ = ["FloatMat", "frac", "float_matrix", "identity", "dyadic", "short_up", "mat_str",
@@ -27,16 +27,7 @@ def float_matrix(F: fmpq_mat) -> FloatMat:
     """F in floats (estimates only); an entry beyond float range becomes +-inf, never an
     OverflowError (callers test ``np.isfinite`` and give the estimate up)."""
     n = F.nrows()
-    return np.array([[steer_float(frac(F[i, j])) for j in range(n)] for i in range(n)])
-
-
-def steer_float(q: Fraction) -> float:
-    """q as a float for steering and estimates only (never to decide): beyond float range
-    +-inf, never an OverflowError."""
-    try:
-        return float(q)
-    except OverflowError:
-        return math.inf if q > 0 else -math.inf
+    return np.array([[safe_float(frac(F[i, j])) for j in range(n)] for i in range(n)])
 
 
 def identity(n: int) -> fmpq_mat:

@@ -19,9 +19,9 @@ from certify.constants.expb_numbers import (
     identity,
     short_up,
     split_ball,
-    steer_float,
 )
 from certify.numeric.balls import ball, decimal_down, le, lower_q
+from certify.numeric.float_view import safe_float
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
 
@@ -181,7 +181,7 @@ def run_sweep(sw: Sweep, B: Fraction, rel_tol: Fraction, allow_raise: bool,
             B, raises = raise_bound(cur), raises + 1
             continue
         # steering only (floats): the largest h with (h^2/8) e d <= slack/2
-        slack, dd = steer_float(B - cur.g), steer_float(cur.d)
+        slack, dd = safe_float(B - cur.g), safe_float(cur.d)
         ratio = 4 * slack / (math.e * dd) if dd > 0 else math.inf
         if not ratio > 0:
             j_h = j_cap - 61

@@ -9,17 +9,10 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+from certify.numeric.float_view import safe_float
 from certify.result import CheckResult
 
 __all__ = ["safe_float", "log10_q", "const_mid", "const_log10", "fmt_g", "sci"]
-
-
-def safe_float(q: Fraction | int | float) -> float:
-    """``float(q)``, with +-inf for magnitudes beyond binary64 instead of OverflowError."""
-    try:
-        return float(q)
-    except OverflowError:
-        return math.inf if q > 0 else -math.inf
 
 
 def log10_q(q: Fraction) -> float:

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 from certify.constants.exp_bound import ExpSupKind, enclose_exp_sup, prove_exp_bound
 from certify.numeric.truth import Truth
+from certify.strategies.linalg import inverse, matmul
 from tests.reference.profile import examples
 
 Matrix = tuple[tuple[Fraction, ...], ...]
@@ -33,26 +34,6 @@ class Case:
     V: list[list[Fraction]]
     Vinv: list[list[Fraction]]
     blocks: list[Block]
-
-
-def _inverse(V: list[list[Fraction]]) -> list[list[Fraction]]:
-    n = len(V)
-    A = [row[:] + [Fraction(int(i == j)) for j in range(n)] for i, row in enumerate(V)]
-    for c in range(n):
-        p = next(r for r in range(c, n) if A[r][c] != 0)
-        A[c], A[p] = A[p], A[c]
-        piv = A[c][c]
-        A[c] = [x / piv for x in A[c]]
-        for r in range(n):
-            if r != c and A[r][c] != 0:
-                f = A[r][c]
-                A[r] = [x - f * y for x, y in zip(A[r], A[c], strict=True)]
-    return [row[n:] for row in A]
-
-
-def _mm(X: list[list[Fraction]], Y: list[list[Fraction]]) -> list[list[Fraction]]:
-    return [[sum((X[i][k] * Y[k][j] for k in range(len(Y))), Fraction(0))
-             for j in range(len(Y[0]))] for i in range(len(X))]
 
 
 def _block_diag(blocks: list[Block], n: int) -> list[list[Fraction]]:
@@ -92,8 +73,8 @@ def cases(draw: st.DrawFn) -> Case:
     E = [[draw(st.fractions(min_value=-bound, max_value=bound, max_denominator=8 * n))
           for _ in range(n)] for _ in range(n)]
     V = [[E[i][j] + (1 if i == j else 0) for j in range(n)] for i in range(n)]
-    Vinv = _inverse(V)
-    F = _mm(_mm(V, _block_diag(blocks, n)), Vinv)
+    Vinv = inverse(V)
+    F = matmul(matmul(V, _block_diag(blocks, n)), Vinv)
     sigma = draw(st.sampled_from([Fraction(0), Fraction(1, 4)]))
     Acl = tuple(tuple(F[i][j] - (sigma if i == j else 0) for j in range(n)) for i in range(n))
     return Case(Acl, sigma, V, Vinv, blocks)
