@@ -33,31 +33,31 @@ def as_input(a: npt.NDArray[Any], dtype: type) -> npt.NDArray[Any]:
 
 
 class KernelCall:
-    """``KernelCall(dispatcher)(plan, mats, init, rec)`` runs the compiled kernel."""
+    """``KernelCall(dispatcher)(*args)`` runs the compiled kernel and returns its int result."""
 
     def __init__(self, dispatcher: Any) -> None:
         self.dispatcher = dispatcher
-        self.entry: Callable[..., None] | None = None
+        self.entry: Callable[..., int] | None = None
         self.key: tuple[Any, ...] | None = None
 
     def arg_types(self, *args: Any) -> tuple[Any, ...]:
         """The numba types of ``args`` (slow: ~0.1 ms; the first call and tests only)."""
         return tuple(self.dispatcher.typeof_pyval(a) for a in args)
 
-    def _resolve(self, args: tuple[Any, ...]) -> Callable[..., None] | None:
+    def _resolve(self, args: tuple[Any, ...]) -> Callable[..., int] | None:
         key = self.arg_types(*args)
         found = self.dispatcher.overloads.get(key)
         if found is None:
             return None
         self.key = key
-        entry: Callable[..., None] | None = getattr(found, "entry_point", None)
+        entry: Callable[..., int] | None = getattr(found, "entry_point", None)
         return entry
 
-    def __call__(self, *args: Any) -> None:
+    def __call__(self, *args: Any) -> int:
         entry = self.entry
         if entry is not None:
-            entry(*args)
-            return
-        self.dispatcher(*args)  # compiles or loads the cached version, and runs it
+            return int(entry(*args))
+        got = self.dispatcher(*args)  # compiles or loads the cached version, and runs it
         # the entry point from now on; the dispatcher itself if numba offers none
         self.entry = self._resolve(args) or self.dispatcher
+        return int(got)

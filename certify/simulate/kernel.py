@@ -31,6 +31,7 @@ from certify.laws.quantizer import estimate_q_mu_inv
 from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
+from certify.simulate.packed import close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import (
     Work,
@@ -52,6 +53,7 @@ from certify.simulate.state import (
     PlantView,
     Rec,
     borrow_rec,
+    plant_index,
     plant_view,
 )
 from certify.simulate.window import (
@@ -168,7 +170,7 @@ def grid_time(cx: Ctx, X: np.ndarray, umax: float, umin: float, z: Zoom, t: floa
 @njit(cache=True, error_model="numpy")
 def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
     """One trajectory b of :func:`run_characteristics`."""
-    p = init.plant_of[b]
+    p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
@@ -235,19 +237,35 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_characteristics(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
-    """Run ``plan.steps`` steps of every trajectory b (outputs filled in place)."""
-    nb = init.X0.shape[0]
-    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, lo: int, hi: int) -> None:
+    """Trajectories lo..hi-1 on numba's threads, shared out dynamically
+    (:mod:`certify.simulate.workers`)."""
+    counter = new_counter()
     for _ in prange(init.workers):
-        b = claim(counter)
-        while b < nb:
+        b = lo + claim(counter)
+        while b < hi:
             _trajectory(b, plan, mats, init, rec)
-            b = claim(counter)
+            b = lo + claim(counter)
 
 
 @njit(cache=True, error_model="numpy")
-def run_characteristics_serial(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def run_characteristics(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of: np.ndarray,
+        workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
+    """Run ``plan.steps`` steps of trajectories rows[0]..rows[1]-1 (outputs filled in place).
+    Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
+    largest switch count."""
+    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    _batch(plan, mats, init, rec, rows[0], rows[1])  # (a parfor cannot take unpack's tuples)
+    return close_batch(plan, rec, rows[0], rows[1])
+
+
+@njit(cache=True, error_model="numpy")
+def run_characteristics_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
+        plant_of: np.ndarray, workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
     """:func:`run_characteristics` on one thread (no thread-pool start-up)."""
-    for b in range(init.X0.shape[0]):
+    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    for b in range(rows[0], rows[1]):
         _trajectory(b, plan, mats, init, rec)
+    return close_batch(plan, rec, rows[0], rows[1])

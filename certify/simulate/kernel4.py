@@ -29,6 +29,7 @@ from numba import njit, prange
 
 from certify.simulate.borrow import alive, borrowed
 from certify.simulate.context import Ctx, make_context
+from certify.simulate.packed import close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, full_sum, new_work, w_nodes, w_sup
 from certify.simulate.schedule import zoom_start
@@ -41,6 +42,7 @@ from certify.simulate.state import (
     PlantView,
     Rec,
     borrow_rec,
+    plant_index,
     plant_view,
 )
 from certify.simulate.window import (
@@ -240,7 +242,7 @@ def _lin_terms(rhs: float, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
 
 @njit(cache=True, error_model="numpy")
 def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
-    p = init.plant_of[b]
+    p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
@@ -323,21 +325,36 @@ def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Windo
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_characteristics4(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
-    """Every trajectory b; ``mats.Gam4[p, o + 2, m]`` are the cubic input weights (offset o of
-    the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`.  Outputs
-    filled in place."""
-    nb = init.X0.shape[0]
-    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, lo: int, hi: int) -> None:
+    """Trajectories lo..hi-1 on numba's threads, shared out dynamically
+    (:mod:`certify.simulate.workers`)."""
+    counter = new_counter()
     for _ in prange(init.workers):
-        b = claim(counter)
-        while b < nb:
+        b = lo + claim(counter)
+        while b < hi:
             _trajectory4(b, plan, mats, init, rec)
-            b = claim(counter)
+            b = lo + claim(counter)
 
 
 @njit(cache=True, error_model="numpy")
-def run_characteristics4_serial(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def run_characteristics4(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of: np.ndarray,
+        workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
+    """Trajectories rows[0]..rows[1]-1; ``mats.Gam4[p, o + 2, m]`` are the cubic input weights
+    (offset o of the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`.
+    Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
+    largest switch count."""
+    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    _batch(plan, mats, init, rec, rows[0], rows[1])  # (a parfor cannot take unpack's tuples)
+    return close_batch(plan, rec, rows[0], rows[1])
+
+
+@njit(cache=True, error_model="numpy")
+def run_characteristics4_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
+        plant_of: np.ndarray, workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
     """:func:`run_characteristics4` on one thread (no thread-pool start-up)."""
-    for b in range(init.X0.shape[0]):
+    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    for b in range(rows[0], rows[1]):
         _trajectory4(b, plan, mats, init, rec)
+    return close_batch(plan, rec, rows[0], rows[1])

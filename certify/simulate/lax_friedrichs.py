@@ -21,6 +21,7 @@ from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.borrow import alive
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
+from certify.simulate.packed import close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, new_work, w_sup
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
@@ -33,6 +34,7 @@ from certify.simulate.state import (
     PlantView,
     Rec,
     borrow_rec,
+    plant_index,
     plant_view,
 )
 from certify.simulate.workers import claim, new_counter
@@ -78,7 +80,7 @@ def _control(cx: Ctx, z: Zoom, u: np.ndarray, un: np.ndarray, X: np.ndarray, K: 
 
 @njit(cache=True)
 def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
-    p = init.plant_of[b]
+    p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
@@ -141,13 +143,25 @@ def _record_lf(cx: Ctx, wk: Work, pv: PlantView, r: int, s: Sample, rec: Rec) ->
 
 
 @njit(cache=True, parallel=True)
-def run_lax_friedrichs(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
-    """As :func:`certify.simulate.kernel.run_characteristics` (``mats`` Phi, Gam0, Gam1 for
-    the step plan.dt; G and E on the dx grid)."""
-    nb = init.X0.shape[0]
-    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, lo: int, hi: int) -> None:
+    """Trajectories lo..hi-1 on numba's threads, shared out dynamically
+    (:mod:`certify.simulate.workers`)."""
+    counter = new_counter()
     for _ in prange(init.workers):
-        b = claim(counter)
-        while b < nb:
+        b = lo + claim(counter)
+        while b < hi:
             _trajectory_lf(b, plan, mats, init, rec)
-            b = claim(counter)
+            b = lo + claim(counter)
+
+
+@njit(cache=True)
+def run_lax_friedrichs(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of: np.ndarray,
+        workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
+    """As :func:`certify.simulate.kernel.run_characteristics` (``mats`` Phi, Gam0, Gam1 for
+    the step plan.dt; G and E on the dx grid).
+    Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
+    largest switch count."""
+    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    _batch(plan, mats, init, rec, rows[0], rows[1])  # (a parfor cannot take unpack's tuples)
+    return close_batch(plan, rec, rows[0], rows[1])

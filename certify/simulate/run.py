@@ -7,15 +7,13 @@ the Lax-Friedrichs kernel (:mod:`certify.simulate.lax_friedrichs`, the paper's s
 
 from __future__ import annotations
 
-import dataclasses
-import enum
 import math
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property, lru_cache
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -30,20 +28,10 @@ from certify.simulate.discretize import (
     plant_key,
     steps_for_key,
 )
-from certify.simulate.state import (
-    SAT_COLUMNS,
-    SATURATION,
-    U_SUP,
-    W_DIRECT,
-    W_SUP,
-    X_NORM,
-    Init,
-    Mats,
-    Plan,
-    Rec,
-    Signal,
-    allocate_rec,
-)
+from certify.simulate.packed import NO_PLANTS, pack_constants, rec_offsets
+from certify.simulate.recent import IdentityMemo
+from certify.simulate.state import SAT_COLUMNS, W_DIRECT, Mats, Plan, Signal
+from certify.simulate.trajectories import Header, Scheme, Trajectories, packed_trajectories
 from certify.simulate.workers import n_workers
 
 __all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary", "summarize",
@@ -56,57 +44,6 @@ NO_SIGNALS = Signal(0)
 # work); below, waking the thread pool costs more than it saves (and on a loaded machine the
 # whole call waits until the other thread gets a core): the serial kernel, same outputs
 PARALLEL_MIN_STEPS = 30_000
-
-
-class Scheme(enum.Enum):
-    CHARACTERISTICS = "characteristics"  # second order, every law (the default)
-    CHARACTERISTICS4 = "characteristics4"  # fourth order, the unquantized law only
-    LAX_FRIEDRICHS = "lax-friedrichs"  # the paper's scheme, first order
-
-
-@dataclass(frozen=True)
-class Trajectories:
-    """Recorded samples (at the grid steps (r steps) // (R - 1), r < R) of each trajectory b."""
-
-    law: Law
-    scheme: Scheme
-    dt: float
-    dx: float
-    N: int
-    steps: int
-    t: F64  # (R,)
-    X: F64  # (batch, R, n)
-    U: F64  # (batch, R): U(t) = u(D, t)
-    mu: F64  # (batch, R)
-    norm: F64  # (batch, R): |X| + ||u||_inf
-    w_sup: F64  # (batch, R): ||w||_inf (eq. backstepping_direct_transformation), NaN if off
-    t0: F64  # (batch,): NaN when the event never held (or the law has none)
-    norm_max: F64  # (batch,): max over every grid time
-    switch_times: list[list[float]]
-    switch_mu: list[list[float]]
-    X_end: F64
-    u_end: F64  # (batch, N+1) node values at the final time
-    constants: SwitchingConstants | None
-    mu_fixed: float | None = None
-    notes: tuple[str, ...] = field(default=())
-    kernel_seconds: float = 0.0  # wall time of the compiled loop alone (for benchmarks)
-    # CPU time of the process (all threads) over that loop: measured by run(cpu_time=True) only
-    # (a system call, a few us: the whole cost of a short run)
-    kernel_cpu_seconds: float = 0.0
-    # the optional signals (``signals=``), None when not asked for; (batch, R) each
-    x_norm: F64 | None = None  # |X(t)|
-    u_sup: F64 | None = None  # ||u(t)||_inf
-    w_inf: F64 | None = None  # ||w(t)||_inf (sliding update; Lax-Friedrichs: from the buffer)
-    saturated: npt.NDArray[np.bool_] | None = None  # (batch, R, 3): SAT_COLUMNS
-
-    @property
-    def horizon(self) -> float:
-        return self.steps * self.dt
-
-
-_TRAJ_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Trajectories)
-                  if f.default is not dataclasses.MISSING}
-_TRAJ_DEFAULTS["notes"] = ()
 
 
 def _stack_keys(keys: tuple[PlantKey, ...], N: int, h: float | None,
@@ -185,15 +122,6 @@ def _short_weights() -> F64:
     return SHORT_W
 
 
-def _switch_logs(rec: Rec, nb: int, maxsw: int) -> tuple[list[list[float]],
-                                                          list[list[float]], bool]:
-    """The switch times and mu per trajectory, and whether a log was truncated."""
-    counts = rec.sw_n.tolist()
-    sw_t = [rec.sw_t[b, :min(c, maxsw)].tolist() for b, c in enumerate(counts)]
-    sw_mu = [rec.sw_mu[b, :min(c, maxsw)].tolist() for b, c in enumerate(counts)]
-    return sw_t, sw_mu, any(c > maxsw for c in counts)
-
-
 @dataclass(frozen=True, eq=False)
 class Prepared:
     """Everything of a simulation that does not depend on the initial data: the step matrices,
@@ -245,6 +173,33 @@ class Prepared:
             raise ValueError("plant_of must give a prepared plant for every trajectory")
         return po
 
+    @cached_property
+    def header(self) -> Header:
+        """The fields every run's :class:`Trajectories` shares."""
+        return Header(law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
+                      steps=self.steps, t=self.t, constants=self.constants,
+                      mu_fixed=self.mu_fixed, R=self.samples_recorded, n=self.n,
+                      maxsw=self.maxsw, flags=self.plan.flags)
+
+    @cached_property
+    def cst(self) -> F64:
+        """:attr:`plan` and :attr:`mats` packed for the kernels (:mod:`certify.simulate.packed`)."""
+        return pack_constants(self.plan, self.mats)
+
+    def out_size(self, nb: int) -> int:
+        """Length of the one output array of a run of ``nb`` trajectories."""
+        size = self._sizes.get(nb)
+        if size is None:
+            size = rec_offsets(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
+                               self.plan.flags)[-1]
+            if len(self._sizes) < 16:
+                self._sizes[nb] = size
+        return size
+
+    @cached_property
+    def _sizes(self) -> dict[int, int]:
+        return {}
+
     def run(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
             progress: bool = False, cpu_time: bool = False) -> Trajectories:
         """Trajectories from X0 (batch, n) and u0 at the nodes (batch, N + 1); ``plant_of[b]``
@@ -254,90 +209,70 @@ class Prepared:
         if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
             raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
                              f"{self.N + 1})")
-        init = Init(as_input(X0, np.float64), as_input(u0_nodes, np.float64),
-                    self._plant_of(nb, plant_of), n_workers(nb) if nb > 1 else 1)
-        rec = allocate_rec(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
-                           self.plan.flags)
+        a = _Args(as_input(X0, np.float64), as_input(u0_nodes, np.float64),
+                  NO_PLANTS if plant_of is None else self._plant_of(nb, plant_of),
+                  n_workers(nb) if nb > 1 else 1, np.empty(self.out_size(nb)))
         if progress and nb > 1:
-            tk, tc = self._call_chunks(init, rec, cpu_time)
-        else:
-            tk, tc = self._call(init, rec, cpu_time)
-        return self._trajectories(rec, nb, tk, tc)
+            most, tk, tc = self._call_chunks(a, cpu_time)
+        elif cpu_time:
+            most, tk, tc = self._call(a, 0, nb, True)
+        else:  # the common case, every step of _call written out (a short run's overhead)
+            kern = self._kernels[nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS]
+            entry = kern.entry or kern
+            rows = (0, nb, self.samples_recorded, self.maxsw)
+            w0 = time.perf_counter()
+            most = entry(self.cst, a.X0, a.U0, a.plant_of, a.workers, a.out, rows)
+            tk, tc = time.perf_counter() - w0, 0.0
+        return packed_trajectories(self.header, a.out, nb, most, (tk, tc))
+
+    @cached_property
+    def _kernels(self) -> tuple[KernelCall, KernelCall]:
+        return _kernel(self.scheme, False), _kernel(self.scheme, True)
 
     def kernel_for(self, nb: int) -> KernelCall:
         """The kernel a batch of ``nb`` runs on: on numba's threads from
         :data:`PARALLEL_MIN_STEPS` trajectory-steps, else the serial one."""
-        return _kernel(self.scheme, nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS)
+        return self._kernels[nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS]
 
-    def _call(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
-        """The compiled call: (wall, CPU seconds)."""
-        kern = self.kernel_for(init.X0.shape[0])
-        if not cpu_time:
-            w0 = time.perf_counter()
-            kern(self.plan, self.mats, init, rec)
-            return time.perf_counter() - w0, 0.0
-        c0 = time.process_time()
+    def _call(self, a: _Args, lo: int, hi: int, cpu_time: bool) -> tuple[int, float, float]:
+        """The compiled call for trajectories lo..hi-1: (largest switch count, wall, CPU
+        seconds)."""
+        kern = self.kernel_for(hi - lo)
+        rows = (lo, hi, self.samples_recorded, self.maxsw)
+        c0 = time.process_time() if cpu_time else 0.0
         w0 = time.perf_counter()
-        kern(self.plan, self.mats, init, rec)
+        most = kern(self.cst, a.X0, a.U0, a.plant_of, a.workers, a.out, rows)
         tk = time.perf_counter() - w0
-        return tk, time.process_time() - c0
+        return most, tk, time.process_time() - c0 if cpu_time else 0.0
 
-    def _call_chunks(self, init: Init, rec: Rec, cpu_time: bool) -> tuple[float, float]:
+    def _call_chunks(self, a: _Args, cpu_time: bool) -> tuple[int, float, float]:
         """Chunks of trajectories, only to drive a progress bar."""
         from tqdm import tqdm
 
-        nb = init.X0.shape[0]
+        nb = a.X0.shape[0]
         nchunks = min(nb, 20)
+        most = 0
         tk = tc = 0.0
         with tqdm(total=nb, unit="traj", file=sys.stderr, leave=False) as bar:
             for c in range(nchunks):
                 lo, hi = nb * c // nchunks, nb * (c + 1) // nchunks
-                ini = Init(init.X0[lo:hi], init.U0[lo:hi], init.plant_of[lo:hi],
-                           n_workers(hi - lo) if hi - lo > 1 else 1)
-                dk, dc = self._call(ini, Rec._make(a[lo:hi] for a in rec), cpu_time)
+                part = a._replace(workers=n_workers(hi - lo) if hi - lo > 1 else 1)
+                m, dk, dc = self._call(part, lo, hi, cpu_time)
+                most = max(most, m)
                 tk += dk
                 tc += dc
                 bar.update(hi - lo)
-        return tk, tc
+        return most, tk, tc
 
-    @cached_property
-    def _fixed_fields(self) -> dict[str, Any]:
-        """The :class:`Trajectories` fields every run shares (and the defaults)."""
-        d = dict(_TRAJ_DEFAULTS)
-        d.update(law=self.law, scheme=self.scheme, dt=self.step_dt, dx=self.dx, N=self.N,
-                 steps=self.steps, t=self.t, constants=self.constants,
-                 mu_fixed=self.mu_fixed)
-        return d
 
-    def _trajectories(self, rec: Rec, nb: int, tk: float, tc: float) -> Trajectories:
-        t0 = rec.t0
-        tr = object.__new__(Trajectories)  # no frozen-dataclass __setattr__ per field
-        d = tr.__dict__
-        d.update(self._fixed_fields)
-        if self.law is not Law.SWITCHED_STATE and self.law is not Law.SWITCHED_INPUT:
-            t0.fill(np.nan)  # no event, no switch (the fixed and unquantized laws)
-            d["switch_times"] = [[]] if nb == 1 else [[] for _ in range(nb)]
-            d["switch_mu"] = [[]] if nb == 1 else [[] for _ in range(nb)]
-        else:
-            if nb == 1:  # a scalar test: the mask costs more than a short run's step loop
-                t0[0] = np.nan if t0[0] < 0 else t0[0]
-            else:
-                t0[t0 < 0] = np.nan
-            sw_t, sw_mu, truncated = _switch_logs(rec, nb, self.maxsw)
-            d["switch_times"] = sw_t
-            d["switch_mu"] = sw_mu
-            if truncated:
-                d["notes"] = ("switch log truncated",)
-        d.update(X=rec.X, U=rec.U, mu=rec.mu, norm=rec.norm, w_sup=rec.w_sup, t0=t0,
-                 norm_max=rec.norm_max, X_end=rec.X_end, u_end=rec.u_end,
-                 kernel_seconds=tk, kernel_cpu_seconds=tc)
-        f = self.plan.flags
-        if f & ~W_DIRECT:
-            d.update(x_norm=rec.x_norm if f & X_NORM else None,
-                     u_sup=rec.u_sup if f & U_SUP else None,
-                     w_inf=rec.w_inf if f & W_SUP else None,
-                     saturated=rec.sat.view(np.bool_) if f & SATURATION else None)
-        return tr
+class _Args(NamedTuple):
+    """A run's arrays as the kernels take them (:mod:`certify.simulate.packed`)."""
+
+    X0: F64
+    U0: F64
+    plant_of: I64
+    workers: int
+    out: F64
 
 
 def _grid(scheme: Scheme, law: Law, fps: Sequence[FloatPlant], N: int,
@@ -506,10 +441,23 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     tqdm bar on stderr over chunks of trajectories (a single trajectory is one compiled call
     of a few ms).
     """
-    _check_arguments(fps, law, constants, mu0, tau, event_rhs)
-    return prepare(fps, law, N=N, horizon=horizon, constants=constants, mu0=mu0, tau=tau,
-                   event_rhs=event_rhs, mu=mu, scheme=scheme, dt=dt, samples=samples,
-                   want_w=want_w, signals=signals).run(X0, u0_nodes, plant_of, progress)
+    # the identity-keyed memo first (certify.simulate.recent): law and scheme are enum members
+    # (singletons), the plants and constants are kept alive by the entry
+    cids = None if constants is None else tuple(map(id, constants))
+    key = (id(law), N, horizon, id(scheme), dt, samples, want_w, signals, mu,
+           tuple(map(id, fps)), cids, tuple(mu0), tuple(tau), tuple(event_rhs))
+    pr = _RECENT.get(key, fps)
+    if pr is None:
+        _check_arguments(fps, law, constants, mu0, tau, event_rhs)
+        pr = prepare(fps, law, N=N, horizon=horizon, constants=constants, mu0=mu0, tau=tau,
+                     event_rhs=event_rhs, mu=mu, scheme=scheme, dt=dt, samples=samples,
+                     want_w=want_w, signals=signals)
+        if len(fps) <= 4:
+            _RECENT.put(key, fps, (law, scheme, tuple(constants or ())), pr)
+    return pr.run(X0, u0_nodes, plant_of, progress)
+
+
+_RECENT: IdentityMemo[Prepared] = IdentityMemo(8)
 
 
 @dataclass(frozen=True)

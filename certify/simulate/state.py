@@ -27,7 +27,7 @@ from certify.simulate.borrow import borrowed
 
 __all__ = ["Signal", "Plan", "Mats", "Init", "Rec", "allocate_rec", "SAT_COLUMNS",
            "W_DIRECT", "X_NORM", "U_SUP", "W_SUP", "SATURATION", "PlantView", "plant_view",
-           "borrow_rec"]
+           "borrow_rec", "plant_index"]
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
@@ -93,13 +93,20 @@ class Mats(NamedTuple):
 
 
 class Init(NamedTuple):
-    """Initial data: X0 (batch, n), u0 at the nodes (batch, N + 1), the plant of each; and the
-    parallel kernels' number of workers (:mod:`certify.simulate.workers`)."""
+    """Initial data: X0 (batch, n), u0 at the nodes (batch, N + 1), the plant of each (empty:
+    plant 0 for all, :func:`plant_index`); and the parallel kernels' number of workers
+    (:mod:`certify.simulate.workers`)."""
 
     X0: F64
     U0: F64
     plant_of: I64
     workers: int = 1
+
+
+@njit(cache=True, inline="always")
+def plant_index(init: Init, b: int) -> int:
+    """The plant of trajectory b (0 when ``plant_of`` is empty: one plant for all)."""
+    return init.plant_of[b] if init.plant_of.shape[0] else 0
 
 
 class Rec(NamedTuple):

@@ -1,5 +1,6 @@
 """The kernels are called through their compiled entry point, without numba's per-call typing
-(certify.simulate.call): sound only if every path hands them the types of the first call.
+(certify.simulate.call), with their arguments packed (certify.simulate.packed): sound only if
+every path hands them the types of the first call.
 And the parallel kernels share trajectories out dynamically: same outputs as the serial one."""
 
 from __future__ import annotations
@@ -12,7 +13,8 @@ from certify.laws.registry import Law
 from certify.simulate.call import KernelCall, as_input
 from certify.simulate.discretize import FloatPlant
 from certify.simulate.run import PARALLEL_MIN_STEPS, Scheme, Signal, _kernel, prepare
-from certify.simulate.state import Init, allocate_rec
+from certify.simulate.packed import NO_PLANTS
+from certify.simulate.trajectories import packed_trajectories
 
 A = np.array([[-1.0, 1.0], [0.0, -0.5]])
 FP = FloatPlant(A=A, B=np.array([0.0, 1.0]), K=np.array([0.0, -3.0]), D=1.0, M=2.0,
@@ -55,14 +57,17 @@ def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) ->
         call = pr.kernel_for(nb)
         assert call is _kernel(scheme, nb == big)
         assert isinstance(call, KernelCall) and call.key is not None
-        init = Init(as_input(X0, np.float64), as_input(u0, np.float64),
-                    pr._plant_of(nb, po), 2 if nb > 1 else 1)
-        rec = allocate_rec(nb, pr.samples_recorded, 2, N + 1, pr.maxsw, pr.plan.flags)
-        assert call.arg_types(pr.plan, pr.mats, init, rec) == call.key
+        out = np.empty(pr.out_size(nb))
+        args = (pr.cst, as_input(X0, np.float64), as_input(u0, np.float64),
+                NO_PLANTS if po is None else pr._plant_of(nb, po), 2 if nb > 1 else 1, out,
+                (0, nb, pr.samples_recorded, pr.maxsw))
+        assert call.arg_types(*args) == call.key
         # and through the entry point the same numbers as through numba's dispatcher
-        call.dispatcher(pr.plan, pr.mats, init, rec)
-        np.testing.assert_array_equal(rec.X, tr.X)
-        np.testing.assert_array_equal(rec.u_end, tr.u_end)
+        call.dispatcher(*args)
+        again = packed_trajectories(pr.header, out, nb, 0, (0.0, 0.0))
+        np.testing.assert_array_equal(again.X, tr.X)
+        np.testing.assert_array_equal(again.u_end, tr.u_end)
+        np.testing.assert_array_equal(again.norm_max, tr.norm_max)
 
 
 @pytest.mark.parametrize("scheme", list(Scheme))

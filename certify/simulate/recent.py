@@ -1,0 +1,63 @@
+"""The last few prepared simulations, found again by the identity of the arguments.
+
+:func:`certify.simulate.run.simulate` called again and again with the same plant objects and
+settings (a benchmark, a campaign over initial conditions) would rebuild the key of
+:func:`certify.simulate.run.prepare`'s memo each time: the plants' matrices as bytes, a tuple of
+every argument, hashed afresh (~4 us, as much as a short run).  :class:`IdentityMemo` keys on
+``id()`` of the plant and constants objects instead, keeps those objects alive (an id is never
+reused while its entry exists) and, because a plant's arrays can be changed in place, compares
+their contents with those the entry was made from on every hit (a change is a miss: the slow,
+content-keyed path decides).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Generic, NamedTuple, TypeVar
+
+from certify.simulate.discretize import FloatPlant
+
+__all__ = ["IdentityMemo", "plant_contents"]
+
+T = TypeVar("T")
+
+
+def plant_contents(fps: Sequence[FloatPlant]) -> tuple[bytes, ...]:
+    """The bytes of every plant's A, B and K (what an in-place change would alter)."""
+    if len(fps) == 1:  # the common case, without a generator (~0.3 us in all)
+        fp = fps[0]
+        return (fp.A.tobytes(), fp.B.tobytes(), fp.K.tobytes())
+    return tuple(b for fp in fps for b in (fp.A.tobytes(), fp.B.tobytes(), fp.K.tobytes()))
+
+
+class _Entry(NamedTuple, Generic[T]):
+    value: T
+    pinned: tuple[object, ...]  # the objects whose ids are in the key
+    contents: tuple[bytes, ...]
+
+
+class IdentityMemo(Generic[T]):
+    """At most ``size`` values, the oldest dropped first."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self._d: dict[tuple[object, ...], _Entry[T]] = {}
+
+    def get(self, key: tuple[object, ...], fps: Sequence[FloatPlant]) -> T | None:
+        """The value stored under ``key`` if the plants still hold the same numbers."""
+        hit = self._d.get(key)
+        if hit is None:
+            return None
+        if hit.contents != plant_contents(fps):
+            del self._d[key]
+            return None
+        return hit.value
+
+    def put(self, key: tuple[object, ...], fps: Sequence[FloatPlant],
+            pinned: tuple[object, ...], value: T) -> None:
+        if len(self._d) >= self.size:
+            self._d.pop(next(iter(self._d)))
+        self._d[key] = _Entry(value, tuple(fps) + pinned, plant_contents(fps))
+
+    def clear(self) -> None:
+        self._d.clear()
