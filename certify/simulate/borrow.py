@@ -4,21 +4,22 @@ numba reference-counts every array handed to a function, inlined or not, and can
 counting when the function uses the array on some paths only (a read on one branch, a switch
 log, the n = 2 special case); in the time loop that atomic counting costs more than the step itself
 (measured: 5x).  :func:`borrowed` returns the same array without its owner (a NULL meminfo),
-which numba does not count.  The caller keeps the owner alive until the loop is done (arguments
-of the kernel are alive for the whole call; an array the function allocated is kept by a use
-after the loop, :func:`alive`).
+which numba does not count.  The caller keeps the owner alive until the loop is done: the
+kernels borrow only from their arguments, alive for the whole call (:func:`carved` cuts the
+step matrices, the outputs and the workers' scratch buffers out of the two flat argument arrays
+of :mod:`certify.simulate.packed`).
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from numba import njit, types
+from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 from numba.np.arrayobj import populate_array
 
-__all__ = ["borrowed", "alive", "carved"]
+__all__ = ["borrowed", "carved"]
 
 
 T = TypeVar("T")
@@ -90,9 +91,3 @@ if TYPE_CHECKING:
         return arr
 else:
     carved = _carved
-
-
-@njit(cache=True)
-def alive(*owners: Any) -> int:
-    """A use of the owners after the loop (so that numba does not free them earlier)."""
-    return len(owners)

@@ -23,11 +23,16 @@ import numpy.typing as npt
 __all__ = ["KernelCall", "as_input"]
 
 
+# numpy's flag bits (ndarray.flags.num): C-contiguous, aligned, writeable
+_REQUIRED = 0x0001 | 0x0100 | 0x0400
+_DTYPES: dict[type, np.dtype[Any]] = {np.float64: np.dtype(np.float64),
+                                     np.int64: np.dtype(np.int64)}
+
+
 def as_input(a: npt.NDArray[Any], dtype: type) -> npt.NDArray[Any]:
-    """``a`` when it already is a C-contiguous, aligned, writable array of ``dtype``, else a
-    copy that is (the one numba type the kernels are compiled for)."""
-    f = a.flags
-    if a.dtype == dtype and f.c_contiguous and f.aligned and f.writeable:
+    """``a`` when it already is a C-contiguous, aligned, writable array of ``dtype`` (native
+    byte order), else a copy that is (the one numba type the kernels are compiled for)."""
+    if a.dtype is _DTYPES[dtype] and a.flags.num & _REQUIRED == _REQUIRED:
         return a
     return np.array(a, dtype=dtype, order="C")
 

@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q_mu_inv
-from certify.simulate.borrow import alive, borrowed
+from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
 from certify.simulate.packed import close_batch, unpack
@@ -37,10 +37,10 @@ from certify.simulate.ring import (
     Work,
     borrow_work,
     full_sum,
-    new_work,
     requantize,
     w_nodes,
     w_sup,
+    work_in,
 )
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
 from certify.simulate.sliding import add_in, slide, w_entering
@@ -60,8 +60,8 @@ from certify.simulate.window import (
     Suffixes,
     Window,
     borrow_suffixes,
-    new_suffixes,
     push_w,
+    suffixes_in,
     u_max,
     u_min,
     w_max,
@@ -168,18 +168,21 @@ def grid_time(cx: Ctx, X: np.ndarray, umax: float, umin: float, z: Zoom, t: floa
 
 
 @njit(cache=True, error_model="numpy")
-def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
+                scratch: np.ndarray) -> None:
     """One trajectory b of :func:`run_characteristics`."""
     p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
-    wk = new_work(init.X0.shape[1], N1)
-    dq = new_suffixes(N1)
+    n = init.X0.shape[1]
+    wk = work_in(scratch, n, N1)  # the worker's region of the outputs (certify.simulate.packed)
+    dq = suffixes_in(scratch[3 * N1 + 9 * n:], N1)
     z = zoom_start(cx.zp)
     win = _start(cx, wk, dq, pv, init, z)
-    # the loop works on borrowed views (no reference counting): wk and dq stay alive to the end
+    # the loop works on borrowed views (no reference counting): wk and dq are views of the
+    # output array, a kernel argument
     w, d = borrow_work(wk), borrow_suffixes(dq)
     R, Q, X, Xn, tmp, S, Sp, SR, SRp = w.R, w.Q, w.X, w.Xn, w.tmp, w.S, w.Sp, w.SR, w.SRp
     smax, smin, sw, wr = d
@@ -233,18 +236,18 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             next_rec = rec_step(r, plan.steps, plan.n_rec)
             sat = 0
     finish(rb, b, X, R, head, nm, z.t0, z.nsw)
-    alive(wk, dq)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, lo: int, hi: int) -> None:
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
+           hi: int) -> None:
     """Trajectories lo..hi-1 on numba's threads, shared out dynamically
     (:mod:`certify.simulate.workers`)."""
     counter = new_counter()
-    for _ in prange(init.workers):
+    for w in prange(init.workers):
         b = lo + claim(counter)
         while b < hi:
-            _trajectory(b, plan, mats, init, rec)
+            _trajectory(b, plan, mats, init, rec, scratch[w])
             b = lo + claim(counter)
 
 
@@ -255,8 +258,9 @@ def run_characteristics(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_o
     """Run ``plan.steps`` steps of trajectories rows[0]..rows[1]-1 (outputs filled in place).
     Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
     largest switch count."""
-    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
-    _batch(plan, mats, init, rec, rows[0], rows[1])  # (a parfor cannot take unpack's tuples)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    # (a parfor cannot take unpack's tuples: they are _batch's arguments)
+    _batch(plan, mats, init, rec, scratch, rows[0], rows[1])
     return close_batch(plan, rec, rows[0], rows[1])
 
 
@@ -265,7 +269,7 @@ def run_characteristics_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
         plant_of: np.ndarray, workers: int, out: np.ndarray,
         rows: tuple[int, int, int, int]) -> int:
     """:func:`run_characteristics` on one thread (no thread-pool start-up)."""
-    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
     for b in range(rows[0], rows[1]):
-        _trajectory(b, plan, mats, init, rec)
+        _trajectory(b, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, rows[0], rows[1])

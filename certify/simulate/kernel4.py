@@ -27,11 +27,11 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from certify.simulate.borrow import alive, borrowed
+from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.packed import close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
-from certify.simulate.ring import Work, borrow_work, full_sum, new_work, w_nodes, w_sup
+from certify.simulate.ring import Work, borrow_work, full_sum, w_nodes, w_sup, work_in
 from certify.simulate.schedule import zoom_start
 from certify.simulate.sliding import add_in, slide, w_entering
 from certify.simulate.state import (
@@ -49,8 +49,8 @@ from certify.simulate.window import (
     Suffixes,
     Window,
     borrow_suffixes,
-    new_suffixes,
     push_w,
+    suffixes_in,
     u_max,
     u_min,
     w_max,
@@ -113,8 +113,10 @@ def _piece(a: int, L: int, N: int, head: int, N1: int, R: np.ndarray, kG: np.nda
 
 
 class Steady(NamedTuple):
-    """The steady state (k > N + 1, N >= 5): centred stencil (o = -1), one piece [0, N] with the
-    corrected nodes 0, 1, 2, N - 2, N - 1 (weights (w - 1) dx K G_i) and w_N = 3/8."""
+    """The steady state (k > N + 1): centred stencil (o = -1), one piece [0, N] with the
+    corrected nodes 0, 1, 2, N - 2, N - 1 (weights (w - 1) dx K G_i) and w_N = 3/8 for N >= 5;
+    for N = 3, 4 the piece's Simpson-type weights (:data:`SHORT_W` row N) on nodes 0..N - 1,
+    the coefficients of the nodes N - 2, N - 1 already among 0, 1, 2 being 0."""
 
     g1: np.ndarray
     ck0: float
@@ -127,13 +129,17 @@ class Steady(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def _steady(pv: PlantView, N: int, dx: float, steps: int) -> Steady:
+def _steady(pv: PlantView, N: int, dx: float, short: np.ndarray) -> Steady:
     kG = pv.kG
-    big = N >= 5
-    return Steady(pv.Gam4[1], (_END0 - 1.0) * dx * kG[0], (_END1 - 1.0) * dx * kG[1],
-                  (_END2 - 1.0) * dx * kG[2], (_END2 - 1.0) * dx * kG[N - 2] if big else 0.0,
-                  (_END1 - 1.0) * dx * kG[N - 1] if big else 0.0,
-                  1.0 / (1.0 - dx * _END0 * kG[N]), N + 2 if big else steps + 1)
+    if N >= 5:
+        return Steady(pv.Gam4[1], (_END0 - 1.0) * dx * kG[0], (_END1 - 1.0) * dx * kG[1],
+                      (_END2 - 1.0) * dx * kG[2], (_END2 - 1.0) * dx * kG[N - 2],
+                      (_END1 - 1.0) * dx * kG[N - 1], 1.0 / (1.0 - dx * _END0 * kG[N]), N + 2)
+    w = short[N]  # N = 3, 4 (the scheme needs N >= 3)
+    last = (w[3] - 1.0) * dx * kG[3] if N == 4 else 0.0  # node N - 1 = 3 of N = 4
+    return Steady(pv.Gam4[1], (w[0] - 1.0) * dx * kG[0], (w[1] - 1.0) * dx * kG[1],
+                  (w[2] - 1.0) * dx * kG[2], 0.0, last, 1.0 / (1.0 - dx * w[N] * kG[N]),
+                  N + 2)
 
 
 @njit(cache=True, inline="always")
@@ -241,18 +247,21 @@ def _lin_terms(rhs: float, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
 
 
 @njit(cache=True, error_model="numpy")
-def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
+                 scratch: np.ndarray) -> None:
     p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
-    wk = new_work(init.X0.shape[1], N1)
-    dq = new_suffixes(N1)
+    n = init.X0.shape[1]
+    wk = work_in(scratch, n, N1)  # the worker's region of the outputs (certify.simulate.packed)
+    dq = suffixes_in(scratch[3 * N1 + 9 * n:], N1)
     mu = zoom_start(cx.zp).mu  # the unquantized law: recorded as given
     win = _start4(cx, wk, dq, pv, init)
-    st = _steady(pv, N, cx.dx, plan.steps)
-    # borrowed views in the loop (certify.simulate.borrow): wk and dq stay alive to the end
+    st = _steady(pv, N, cx.dx, mats.short)
+    # borrowed views in the loop (certify.simulate.borrow): wk and dq are views of the
+    # output array, a kernel argument
     w, d = borrow_work(wk), borrow_suffixes(dq)
     R, X, Xn, S, Sp, tmp = w.R, w.X, w.Xn, w.S, w.Sp, w.tmp
     smax, smin, sw, wr = d
@@ -307,7 +316,6 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             r += 1
             next_rec = rec_step(r, plan.steps, plan.n_rec)
     finish(rb, b, X, R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
-    alive(wk, dq)
 
 
 @njit(cache=True)
@@ -325,14 +333,15 @@ def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Windo
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, lo: int, hi: int) -> None:
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
+           hi: int) -> None:
     """Trajectories lo..hi-1 on numba's threads, shared out dynamically
     (:mod:`certify.simulate.workers`)."""
     counter = new_counter()
-    for _ in prange(init.workers):
+    for w in prange(init.workers):
         b = lo + claim(counter)
         while b < hi:
-            _trajectory4(b, plan, mats, init, rec)
+            _trajectory4(b, plan, mats, init, rec, scratch[w])
             b = lo + claim(counter)
 
 
@@ -344,8 +353,9 @@ def run_characteristics4(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_
     (offset o of the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`.
     Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
     largest switch count."""
-    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
-    _batch(plan, mats, init, rec, rows[0], rows[1])  # (a parfor cannot take unpack's tuples)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    # (a parfor cannot take unpack's tuples: they are _batch's arguments)
+    _batch(plan, mats, init, rec, scratch, rows[0], rows[1])
     return close_batch(plan, rec, rows[0], rows[1])
 
 
@@ -354,7 +364,7 @@ def run_characteristics4_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
         plant_of: np.ndarray, workers: int, out: np.ndarray,
         rows: tuple[int, int, int, int]) -> int:
     """:func:`run_characteristics4` on one thread (no thread-pool start-up)."""
-    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
     for b in range(rows[0], rows[1]):
-        _trajectory4(b, plan, mats, init, rec)
+        _trajectory4(b, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, rows[0], rows[1])

@@ -18,12 +18,11 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q_mu
-from certify.simulate.borrow import alive
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
 from certify.simulate.packed import close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
-from certify.simulate.ring import Work, borrow_work, new_work, w_sup
+from certify.simulate.ring import Work, borrow_work, w_sup, work_in
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
 from certify.simulate.state import (
     SATURATION,
@@ -79,13 +78,14 @@ def _control(cx: Ctx, z: Zoom, u: np.ndarray, un: np.ndarray, X: np.ndarray, K: 
 
 
 @njit(cache=True)
-def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
+                   scratch: np.ndarray) -> None:
     p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
-    wk = new_work(init.X0.shape[1], N1)
+    wk = work_in(scratch, init.X0.shape[1], N1)  # the worker's region (certify.simulate.packed)
     for i in range(N1):
         wk.R[i] = init.U0[b, i]
     for a in range(wk.X.shape[0]):
@@ -132,7 +132,6 @@ def _trajectory_lf(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None
             next_rec = rec_step(rs, plan.steps, plan.n_rec)
             sat = 0
     finish(rb, b, X, u, 0, nm, z.t0, z.nsw)  # a plain array: node i at index i
-    alive(wk)
 
 
 @njit(cache=True)
@@ -143,14 +142,15 @@ def _record_lf(cx: Ctx, wk: Work, pv: PlantView, r: int, s: Sample, rec: Rec) ->
 
 
 @njit(cache=True, parallel=True)
-def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, lo: int, hi: int) -> None:
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
+           hi: int) -> None:
     """Trajectories lo..hi-1 on numba's threads, shared out dynamically
     (:mod:`certify.simulate.workers`)."""
     counter = new_counter()
-    for _ in prange(init.workers):
+    for w in prange(init.workers):
         b = lo + claim(counter)
         while b < hi:
-            _trajectory_lf(b, plan, mats, init, rec)
+            _trajectory_lf(b, plan, mats, init, rec, scratch[w])
             b = lo + claim(counter)
 
 
@@ -162,6 +162,7 @@ def run_lax_friedrichs(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of
     the step plan.dt; G and E on the dx grid).
     Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
     largest switch count."""
-    plan, mats, init, rec = unpack(cst, X0, U0, plant_of, workers, out, rows)
-    _batch(plan, mats, init, rec, rows[0], rows[1])  # (a parfor cannot take unpack's tuples)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    # (a parfor cannot take unpack's tuples: they are _batch's arguments)
+    _batch(plan, mats, init, rec, scratch, rows[0], rows[1])
     return close_batch(plan, rec, rows[0], rows[1])

@@ -31,7 +31,7 @@ from certify.simulate.schedule import is_switched
 from certify.simulate.state import SATURATION, U_SUP, W_SUP, X_NORM, Init, Mats, Plan, Rec
 
 __all__ = ["HEAD", "pack_constants", "rec_offsets", "rec_offsets_c", "unpack", "close_batch",
-           "NO_PLANTS", "mats_size"]
+           "NO_PLANTS", "mats_size", "scratch_size"]
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
@@ -81,6 +81,17 @@ def rec_offsets(nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> tup
 
 
 rec_offsets_c = njit(cache=True, inline="always")(rec_offsets)
+
+
+def scratch_size(n: int, N1: int) -> int:
+    """Floats of one worker's scratch region after the outputs: a trajectory's buffers
+    (:func:`certify.simulate.ring.work_in`, 3 N1 + 9 n) and sliding extrema
+    (:func:`certify.simulate.window.suffixes_in`, 4 N1), rounded up to whole 64-byte cache
+    lines plus one (two workers never write the same line)."""
+    return ((7 * N1 + 9 * n + 7) // 8 + 1) * 8
+
+
+scratch_size_c = njit(cache=True, inline="always")(scratch_size)
 
 
 def mats_size(P: int, n: int, N1: int) -> int:
@@ -143,21 +154,25 @@ def _rec(out: F64, nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> 
 # would otherwise turn their slice assignments into parallel loops (and fails on the views)
 @njit(cache=True)
 def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
-           rows: tuple[int, int, int, int]) -> tuple[Plan, Mats, Init, Rec]:
-    """The four tuples of a call; ``rows`` = (first trajectory, end, recorded samples R,
-    switch log length).  The outputs of trajectories first..end-1 are initialised as the
-    kernels expect (w_sup NaN, the saturation bits, the switch logs and counts 0)."""
+           rows: tuple[int, int, int, int]) -> tuple[Plan, Mats, Init, Rec, F64]:
+    """The four tuples of a call and the workers' scratch regions (workers, size); ``rows`` =
+    (first trajectory, end, recorded samples R, switch log length).  The outputs of
+    trajectories first..end-1 are initialised as the kernels expect (w_sup NaN, the
+    saturation bits, the switch logs and counts 0)."""
     plan = Plan(int(cst[0]), int(cst[1]), int(cst[2]), cst[4], cst[5], int(cst[3]))
     nb = X0.shape[0]
     init = Init(X0, U0, plant_of, workers)
-    rec = _rec(out, nb, rows[2], X0.shape[1], U0.shape[1], rows[3], plan.flags)
+    n, N1 = X0.shape[1], U0.shape[1]
+    rec = _rec(out, nb, rows[2], n, N1, rows[3], plan.flags)
+    end = rec_offsets_c(nb, rows[2], n, N1, rows[3], plan.flags)[16]
+    scratch = carved(out, end, (workers, scratch_size_c(n, N1)), np.float64)
     lo, hi = rows[0], rows[1]
     rec.w_sup[lo:hi] = math.nan
     rec.sat[lo:hi] = 0
     rec.sw_t[lo:hi] = 0.0
     rec.sw_mu[lo:hi] = 0.0
     rec.sw_n[lo:hi] = 0
-    return plan, _mats(cst), init, rec
+    return plan, _mats(cst), init, rec, scratch
 
 
 @njit(cache=True)

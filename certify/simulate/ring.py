@@ -13,7 +13,8 @@ from numba import njit
 from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.borrow import borrowed
 
-__all__ = ["Work", "new_work", "borrow_work", "full_sum", "requantize", "w_sup", "w_nodes"]
+__all__ = ["Work", "new_work", "work_in", "borrow_work", "full_sum", "requantize", "w_sup",
+           "w_nodes"]
 
 
 class Work(NamedTuple):
@@ -38,8 +39,15 @@ class Work(NamedTuple):
 
 @njit(cache=True)
 def new_work(n: int, N1: int) -> Work:
-    """One allocation, cut into the buffers (a batch of short runs pays per allocation)."""
-    a = np.empty(3 * N1 + 9 * n)
+    """One allocation, cut into the buffers."""
+    return work_in(np.empty(3 * N1 + 9 * n), n, N1)
+
+
+@njit(cache=True, inline="always")
+def work_in(a: np.ndarray, n: int, N1: int) -> Work:
+    """The buffers cut out of ``a`` (at least 3 N1 + 9 n floats; the kernels pass a
+    worker's scratch region of the call's output array, reused by its trajectories: nothing
+    allocated per trajectory)."""
     v = 3 * N1
     return Work(a[0:N1], a[N1:2 * N1], a[v:v + n], a[v + n:v + 2 * n], a[v + 2 * n:v + 3 * n],
                 a[v + 3 * n:v + 4 * n], a[v + 4 * n:v + 5 * n], a[v + 5 * n:v + 6 * n],

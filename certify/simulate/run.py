@@ -28,7 +28,7 @@ from certify.simulate.discretize import (
     plant_key,
     steps_for_key,
 )
-from certify.simulate.packed import NO_PLANTS, pack_constants, rec_offsets
+from certify.simulate.packed import NO_PLANTS, pack_constants, rec_offsets, scratch_size
 from certify.simulate.recent import IdentityMemo
 from certify.simulate.state import SAT_COLUMNS, W_DIRECT, Mats, Plan, Signal
 from certify.simulate.trajectories import Header, Scheme, Trajectories, packed_trajectories
@@ -186,18 +186,20 @@ class Prepared:
         """:attr:`plan` and :attr:`mats` packed for the kernels (:mod:`certify.simulate.packed`)."""
         return pack_constants(self.plan, self.mats)
 
-    def out_size(self, nb: int) -> int:
-        """Length of the one output array of a run of ``nb`` trajectories."""
-        size = self._sizes.get(nb)
+    def out_size(self, nb: int, workers: int = 1) -> int:
+        """Length of the one output array of a run of ``nb`` trajectories on ``workers``
+        workers: the outputs, then each worker's scratch buffers."""
+        key = (nb, workers)
+        size = self._sizes.get(key)
         if size is None:
             size = rec_offsets(nb, self.samples_recorded, self.n, self.N + 1, self.maxsw,
-                               self.plan.flags)[-1]
+                               self.plan.flags)[-1] + workers * scratch_size(self.n, self.N + 1)
             if len(self._sizes) < 16:
-                self._sizes[nb] = size
+                self._sizes[key] = size
         return size
 
     @cached_property
-    def _sizes(self) -> dict[int, int]:
+    def _sizes(self) -> dict[tuple[int, int], int]:
         return {}
 
     def run(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
@@ -209,21 +211,22 @@ class Prepared:
         if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
             raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
                              f"{self.N + 1})")
-        a = _Args(as_input(X0, np.float64), as_input(u0_nodes, np.float64),
-                  NO_PLANTS if plant_of is None else self._plant_of(nb, plant_of),
-                  n_workers(nb) if nb > 1 else 1, np.empty(self.out_size(nb)))
+        workers = n_workers(nb) if nb > 1 else 1
+        X0c, U0c = as_input(X0, np.float64), as_input(u0_nodes, np.float64)
+        po = NO_PLANTS if plant_of is None else self._plant_of(nb, plant_of)
+        out = np.empty(self.out_size(nb, workers))
         if progress and nb > 1:
-            most, tk, tc = self._call_chunks(a, cpu_time)
+            most, tk, tc = self._call_chunks(_Args(X0c, U0c, po, workers, out), cpu_time)
         elif cpu_time:
-            most, tk, tc = self._call(a, 0, nb, True)
+            most, tk, tc = self._call(_Args(X0c, U0c, po, workers, out), 0, nb, True)
         else:  # the common case, every step of _call written out (a short run's overhead)
             kern = self._kernels[nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS]
             entry = kern.entry or kern
             rows = (0, nb, self.samples_recorded, self.maxsw)
             w0 = time.perf_counter()
-            most = entry(self.cst, a.X0, a.U0, a.plant_of, a.workers, a.out, rows)
+            most = entry(self.cst, X0c, U0c, po, workers, out, rows)
             tk, tc = time.perf_counter() - w0, 0.0
-        return packed_trajectories(self.header, a.out, nb, most, (tk, tc))
+        return packed_trajectories(self.header, out, nb, most, (tk, tc))
 
     @cached_property
     def _kernels(self) -> tuple[KernelCall, KernelCall]:

@@ -94,19 +94,17 @@ class Header(NamedTuple):
 class _Source:
     """One run's output array; the layout of its fields is computed when first needed."""
 
-    __slots__ = ("head", "out", "nb", "_offsets")
-    head: Header
-    out: F64
-    nb: int
-    _offsets: tuple[int, ...]
+    __slots__ = ("head", "out", "nb", "offsets")
+
+    def __init__(self, head: Header, out: F64, nb: int) -> None:
+        self.head = head
+        self.out = out
+        self.nb = nb
+        self.offsets = rec_offsets(nb, head.R, head.n, head.N + 1, head.maxsw, head.flags)
 
     def part(self, i: int, shape: tuple[int, ...]) -> F64:
         """Field i of :func:`certify.simulate.packed.rec_offsets`, with this shape."""
-        try:
-            o = self._offsets
-        except AttributeError:
-            h = self.head
-            o = self._offsets = rec_offsets(self.nb, h.R, h.n, h.N + 1, h.maxsw, h.flags)
+        o = self.offsets
         return self.out[o[i]:o[i + 1]].reshape(shape)
 
     def series(self, i: int) -> F64:
@@ -159,8 +157,11 @@ class _Lazy:
     def __get__(self, obj: Any, owner: type | None = None) -> Any:
         if obj is None:
             return self
-        v = self.make(obj.__dict__["_src"])
-        obj.__dict__[self.name] = v
+        d = obj.__dict__
+        src = d.get("_src")
+        if src is None:  # the first field read: the run's (head, output array, batch)
+            src = d["_src"] = _Source(*d["_run"])
+        v = d[self.name] = self.make(src)
         return v
 
 
@@ -183,12 +184,12 @@ def _plain(values: dict[str, Any]) -> Trajectories:
 def packed_trajectories(head: Header, out: F64, nb: int, most_switches: int,
                         seconds: tuple[float, float]) -> PackedTrajectories:
     """The result of one run (``seconds``: the compiled loop's wall and CPU time)."""
-    src = object.__new__(_Source)  # (no __init__ call: a short run's overhead)
-    src.head, src.out, src.nb = head, out, nb
     tr = object.__new__(PackedTrajectories)  # no frozen-dataclass __setattr__ per field
     d = tr.__dict__
-    d["_src"] = src
-    d["kernel_seconds"], d["kernel_cpu_seconds"] = seconds
+    d["_run"] = (head, out, nb)
+    d["kernel_seconds"] = seconds[0]
+    if seconds[1]:
+        d["kernel_cpu_seconds"] = seconds[1]
     if most_switches > head.maxsw:
         d["notes"] = ("switch log truncated",)
     return tr

@@ -26,7 +26,7 @@ from numba import njit
 
 from certify.simulate.borrow import borrowed
 
-__all__ = ["Window", "Suffixes", "new_suffixes", "borrow_suffixes", "window_start",
+__all__ = ["Window", "Suffixes", "new_suffixes", "suffixes_in", "borrow_suffixes", "window_start",
            "window_push", "w_start", "push_w", "u_max", "u_min", "w_max"]
 
 _INF = np.inf
@@ -55,8 +55,13 @@ class Suffixes(NamedTuple):
 @njit(cache=True)
 def new_suffixes(L: int) -> Suffixes:
     """One allocation, cut into the four arrays of L slots."""
-    v = np.empty(4 * L)
-    return Suffixes(v[0:L], v[L:2 * L], v[2 * L:3 * L], v[3 * L:])
+    return suffixes_in(np.empty(4 * L), L)
+
+
+@njit(cache=True, inline="always")
+def suffixes_in(v: np.ndarray, L: int) -> Suffixes:
+    """The four arrays of L slots cut out of ``v`` (at least 4 L floats)."""
+    return Suffixes(v[0:L], v[L:2 * L], v[2 * L:3 * L], v[3 * L:4 * L])
 
 
 @njit(cache=True, inline="always")

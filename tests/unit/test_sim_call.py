@@ -57,9 +57,10 @@ def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) ->
         call = pr.kernel_for(nb)
         assert call is _kernel(scheme, nb == big)
         assert isinstance(call, KernelCall) and call.key is not None
-        out = np.empty(pr.out_size(nb))
+        workers = 2 if nb > 1 else 1
+        out = np.empty(pr.out_size(nb, workers))
         args = (pr.cst, as_input(X0, np.float64), as_input(u0, np.float64),
-                NO_PLANTS if po is None else pr._plant_of(nb, po), 2 if nb > 1 else 1, out,
+                NO_PLANTS if po is None else pr._plant_of(nb, po), workers, out,
                 (0, nb, pr.samples_recorded, pr.maxsw))
         assert call.arg_types(*args) == call.key
         # and through the entry point the same numbers as through numba's dispatcher

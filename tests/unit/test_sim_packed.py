@@ -26,7 +26,7 @@ ALL = Signal.X_NORM | Signal.U_SUP | Signal.W_SUP | Signal.SATURATION
 
 @njit(cache=False)
 def _mats_copies(cst, X0, U0, out, rows):  # type: ignore[no-untyped-def]
-    _, m, _, _ = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
+    _, m, _, _, _ = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
     return (m.Phi.copy(), m.Gam0.copy(), m.Gam1.copy(), m.E.copy(), m.G.copy(), m.B.copy(),
             m.K.copy(), m.KeAD.copy(), m.Gam4.copy(), m.kG.copy(), m.short.copy(),
             m.qpar.copy(), m.zpar.copy())
@@ -35,7 +35,7 @@ def _mats_copies(cst, X0, U0, out, rows):  # type: ignore[no-untyped-def]
 @njit(cache=False)
 def _mark_outputs(cst, X0, U0, out, rows):  # type: ignore[no-untyped-def]
     """Field j of the outputs (as the kernels see them) set to j + 1."""
-    _, _, _, r = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
+    _, _, _, r, _ = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
     r.X[:] = 1.0
     r.U[:] = 2.0
     r.mu[:] = 3.0
