@@ -445,9 +445,10 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     of a few ms).
     """
     # the identity-keyed memo first (certify.simulate.recent): law and scheme are enum members
-    # (singletons), the plants and constants are kept alive by the entry
+    # (singletons; an enum's hash is a Python-level call), the plants and constants are kept
+    # alive by the entry
     cids = None if constants is None else tuple(map(id, constants))
-    key = (id(law), N, horizon, id(scheme), dt, samples, want_w, signals, mu,
+    key = (id(law), N, horizon, id(scheme), dt, samples, want_w, int(signals), mu,
            tuple(map(id, fps)), cids, tuple(mu0), tuple(tau), tuple(event_rhs))
     pr = _RECENT.get(key, fps)
     if pr is None:
