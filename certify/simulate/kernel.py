@@ -128,7 +128,7 @@ def _resync(cx: Ctx, z: Zoom, requant: bool, wk: Work, G: np.ndarray, head: int)
         full_sum(wk.SRp, G, wk.R, head, cx.N, cx.dx)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _start(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init, z: Zoom) -> Window:
     """Initial state, buffers, sums and window of trajectory cx.b."""
     b, N1 = cx.b, cx.N + 1

@@ -318,7 +318,7 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
     finish(rb, b, X, R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Window:
     for a in range(wk.X.shape[0]):
         wk.X[a] = init.X0[cx.b, a]

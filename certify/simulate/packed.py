@@ -150,9 +150,9 @@ def _rec(out: F64, nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> 
                carved(out, o[15], (nb, N1), f))
 
 
-# unpack and close_batch are not inlined: in the parallel kernels numba's parfor analysis
-# would otherwise turn their slice assignments into parallel loops (and fails on the views)
-@njit(cache=True)
+# (the kernels' entry points are not parallel functions: they call one, with the tuples as
+# its arguments, which numba's parfor lowering needs)
+@njit(cache=True, inline="always")
 def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
            rows: tuple[int, int, int, int]) -> tuple[Plan, Mats, Init, Rec, F64]:
     """The four tuples of a call and the workers' scratch regions (workers, size); ``rows`` =
@@ -175,7 +175,7 @@ def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
     return plan, _mats(cst), init, rec, scratch
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def close_batch(plan: Plan, rec: Rec, lo: int, hi: int) -> int:
     """t0 = NaN where the event never held (every t0 for the laws without one); returns the
     largest switch count of trajectories lo..hi-1 (a log longer than its room is truncated)."""

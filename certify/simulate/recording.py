@@ -73,7 +73,7 @@ def record(rec: Rec, flags: int, b: int, r: int, X: np.ndarray, s: Sample) -> No
             rec.sat[b, r, c] = (s.sat >> c) & 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always")
 def finish(rec: Rec, b: int, X: np.ndarray, R: np.ndarray, head: int, nm: float,
            t0: float, nsw: int) -> None:
     """Final state and node values (node i at ring slot (head + i) mod (N + 1)), the largest

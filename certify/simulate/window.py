@@ -98,7 +98,7 @@ def _suffix_max(W: np.ndarray, sw: np.ndarray) -> None:
         sw[i] = hi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def window_start(d: Suffixes, R: np.ndarray) -> Window:
     """Step 0: the window is block 0, the initial node values R[0..N] (ring head 0)."""
     _suffix_max_min(R, d.smax, d.smin)
