@@ -14,10 +14,8 @@ undecided, so the certificate (a formatting of the result) never disagrees with 
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
@@ -49,6 +47,7 @@ from certify.numeric.float_view import safe_float
 from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
+from certify.record import Record, replace
 from certify.result import Basis, CheckItem, CheckResult, Enclosure, Verdict
 from certify.spec.plant import AUTO, Plant, U0Expression
 
@@ -68,8 +67,8 @@ CHECK_ORDER = (
     "M_gt_Delta", "delta_over_M", "Omega_lt_1",
 )
 
-@dataclass(frozen=True)
-class _Exact:
+
+class _Exact(Record):
     stabilizable: CheckItem
     hurwitz: CheckItem
     norm_A_positive: CheckItem
@@ -133,8 +132,7 @@ def _decay_rate_estimate(Acl: tuple[tuple[Fraction, ...], ...]) -> float:
     return float(-np.max(np.linalg.eigvals(m).real))
 
 
-@dataclass(frozen=True)
-class _Resolved:
+class _Resolved(Record):
     """The exact design after the "auto" choices, and what the choice already computed."""
 
     design: ExactDesign
@@ -160,7 +158,7 @@ def _resolve_design(plant: Plant, pair: PairConstants, hurwitz: Truth,
     except (ArithmeticError, ValueError):  # the estimate left float range: a plain choice
         tau = Fraction(1)
         notes.append("tau = auto: 1 (the rule's estimate left float range)")
-    return dataclasses.replace(r, design=dataclasses.replace(d, tau=tau))
+    return replace(r, design=replace(d, tau=tau))
 
 
 def _resolve_search(plant: Plant, pair: PairConstants, hurwitz: Truth,
@@ -242,7 +240,7 @@ def _auto_headroom(plant: Plant, resolved: _Resolved, item: CheckItem, proof: Ex
         return design, item, proof
     for k in (4, 3, 2):
         M = Fraction(decimal_up(sup.upper * (1 + Fraction(1, 10**k)), 12))
-        trial = dataclasses.replace(design, M_sigma=M)
+        trial = replace(design, M_sigma=M)
         it, pr = _exp_bound_item(plant, trial, Truth.TRUE, sup)
         if it.verdict is not Truth.UNKNOWN:
             notes.append(f"M_sigma = auto: raised to {M} (1e-{k} above the certified supremum) "
@@ -353,7 +351,7 @@ def _exact_margins(items: dict[str, CheckItem], exact: dict[str, Fraction],
     m = items["M_gt_Delta"]
     if "Delta_P" in exact and m.margin_lower is not None:
         d = M - exact["Delta_P"]
-        items["M_gt_Delta"] = dataclasses.replace(m, margin_lower=d, margin_upper=d)
+        items["M_gt_Delta"] = replace(m, margin_lower=d, margin_upper=d)
 
 
 def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int = START_PREC,
@@ -411,5 +409,5 @@ def run_check(plant: Plant, *, prec_cap: int = DEFAULT_PREC_CAP, start_prec: int
         precision_bits=decided_prec, evidence=evidence, notes=tuple(notes),
         libraries=library_versions(),
     )
-    return dataclasses.replace(result, suggestions=tuple(suggestions_for(result, search)),
-                               practical=practical_notes(result))
+    return replace(result, suggestions=tuple(suggestions_for(result, search)),
+                   practical=practical_notes(result))

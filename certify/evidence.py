@@ -8,8 +8,9 @@ whose evidence the checker could not re-check does not decide its claim "true".
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
+
+from certify.record import Record
 
 __all__ = [
     "QVector",
@@ -31,21 +32,18 @@ QVector = tuple[Fraction, ...]
 QMatrix = tuple[tuple[Fraction, ...], ...]
 
 
-@dataclass(frozen=True)
-class NormEvidence:
+class NormEvidence(Record):
     """|M|_2 <= upper (upper^2 I - M^T M is PSD, exactly) and |M v| / |v| <= |M|_2."""
 
     upper: Fraction
     vector: QVector
 
 
-@dataclass(frozen=True)
-class DissipativeProof:
+class DissipativeProof(Record):
     """-(G + G^T) is PSD exactly: |e^{Gt}| <= 1 for t >= 0 (S = 1, attained at t = 0)."""
 
 
-@dataclass(frozen=True)
-class PartitionProof:
+class PartitionProof(Record):
     """Spectral projector + Lyapunov tail + a time partition for the checker's chord test."""
 
     Pi: QMatrix
@@ -56,8 +54,7 @@ class PartitionProof:
     segments: tuple[tuple[Fraction, int], ...]  # (h, count): count pieces of length h
 
 
-@dataclass(frozen=True)
-class LyapunovProof:
+class LyapunovProof(Record):
     """One P for all t: G^T P + P G <= 0, c_lo I <= P <= c_hi I, so S <= sqrt(c_hi / c_lo)."""
 
     P: QMatrix
@@ -65,8 +62,7 @@ class LyapunovProof:
     c_hi: Fraction
 
 
-@dataclass(frozen=True)
-class Witness:
+class Witness(Record):
     """|e^{Gt} v| >= value |v| (checked with the checker's own enclosure of e^{Gt})."""
 
     t: Fraction
@@ -74,8 +70,7 @@ class Witness:
     value: Fraction
 
 
-@dataclass(frozen=True)
-class JordanChain:
+class JordanChain(Record):
     """p(G)^2 v = 0 and p(G) v != 0 with p(x) = x^2 + c (c > 0) or p(x) = x (c None).
 
     The roots of p are simple and on the imaginary axis, and v has a Jordan chain of length 2
@@ -90,8 +85,7 @@ ExpUpper = DissipativeProof | PartitionProof | LyapunovProof
 ExpLower = Witness | JordanChain
 
 
-@dataclass(frozen=True)
-class ExpBoundEvidence:
+class ExpBoundEvidence(Record):
     """Evidence for eq. (expABK) with G = A + BK + sigma I and S = sup_t |e^{Gt}|.
 
     ``upper`` proves S <= ``bound``; ``lower`` shows S >= its value (or S = inf).
@@ -108,16 +102,14 @@ class ExpBoundEvidence:
         return M_sigma - self.bound, M_sigma - self.lower.value
 
 
-@dataclass(frozen=True)
-class U0SupEvidence:
+class U0SupEvidence(Record):
     """The pieces [breaks] and the point ``at`` behind the enclosure of sup_{[0, D]} |u0|."""
 
     breaks: QVector
     at: Fraction
 
 
-@dataclass(frozen=True)
-class CheckEvidence:
+class CheckEvidence(Record):
     norm_A: NormEvidence
     norm_Acl: NormEvidence
     exp_bound: ExpBoundEvidence

@@ -10,12 +10,12 @@ reports and the certificate always say the same thing.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
 from fractions import Fraction
 
 from certify.design_help.note import PracticalNote
 from certify.evidence import CheckEvidence
 from certify.numeric.truth import Truth
+from certify.record import Record
 from certify.spec.plant import Plant
 
 __all__ = ["Verdict", "Enclosure", "CheckItem", "CheckResult", "Basis"]
@@ -40,8 +40,7 @@ class Basis(enum.Enum):
     SKIPPED = "skipped"  # not decidable because an earlier hypothesis failed
 
 
-@dataclass(frozen=True)
-class Enclosure:
+class Enclosure(Record):
     """One constant of the paper: a rigorous [lower, upper] or a reason it is meaningless."""
 
     name: str
@@ -57,8 +56,7 @@ class Enclosure:
         return self.lower is not None
 
 
-@dataclass(frozen=True)
-class CheckItem:
+class CheckItem(Record):
     """One hypothesis of the theorem, decided three-valued.
 
     ``margin`` is an enclosure of (right side - left side) of the hypothesis written as
@@ -75,8 +73,7 @@ class CheckItem:
     margin_upper: Fraction | None = None
 
 
-@dataclass(frozen=True)
-class CheckResult:
+class CheckResult(Record):
     plant: Plant
     theorem: int
     params: dict[str, Fraction]  # every parameter used, exact (after "auto" choices)

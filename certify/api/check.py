@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 from certify.api.plant import as_spec_plant
+from certify.record import replace
 from certify.result import CheckResult
 
 __all__ = ["check"]
@@ -61,4 +61,4 @@ def with_advice(result: CheckResult) -> CheckResult:
     """``result`` with each lever's estimated effect in ``advice``."""
     from certify.advice import lever_advice
 
-    return dataclasses.replace(result, advice=tuple(lever_advice(result)))
+    return replace(result, advice=tuple(lever_advice(result)))

@@ -9,7 +9,6 @@ soundness tests to inject NaN / infinite balls).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from fractions import Fraction
 
 from flint import arb
@@ -19,6 +18,7 @@ from certify.numeric.balls import ball, bmax
 from certify.numeric.exact import closed_loop
 from certify.numeric.norms import arb_mat_q, enclose_norm2
 from certify.quantizers.pair import PairConstants
+from certify.record import Record
 from certify.spec.plant import U0, Plant, U0Constant, U0Samples, Vector
 
 __all__ = ["ExactDesign", "Perturb", "enclose_all", "enclose_norms", "enclose_norm_initial",
@@ -27,8 +27,7 @@ __all__ = ["ExactDesign", "Perturb", "enclose_all", "enclose_norms", "enclose_no
 Perturb = Callable[[str, arb], arb]
 
 
-@dataclass(frozen=True)
-class ExactDesign:
+class ExactDesign(Record):
     """Every design parameter, exact, after the "auto" choices."""
 
     lam: Fraction

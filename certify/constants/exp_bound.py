@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
@@ -43,6 +42,7 @@ from certify.evidence import ExpBoundEvidence
 from certify.numeric.balls import ball, decimal_up, upper_q
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
+from certify.record import Record
 from certify.spec.plant import Matrix
 
 __all__ = [
@@ -69,8 +69,7 @@ class ExpSupKind(enum.Enum):
     UNRESOLVED = "unresolved"  # bounds valid but not within the tolerance (or no upper bound)
 
 
-@dataclass(frozen=True)
-class ExpSup:
+class ExpSup(Record):
     """Rigorous bounds lower <= S <= upper for S = sup_{t>=0} |e^{(A+BK+sigma I)t}|_2."""
 
     lower: Fraction
@@ -86,8 +85,7 @@ class ExpSup:
     horizon: Fraction | None = None
 
 
-@dataclass(frozen=True)
-class ExpBoundCheck:
+class ExpBoundCheck(Record):
     """Decision of eq. expABK for a given M_sigma; margin = M_sigma - S, enclosed."""
 
     truth: Truth
@@ -205,12 +203,12 @@ def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
             lowers.append(lower_of(tail.Pi, None))
         F2a = Fa * Fa
         nu = short_up(enclose_norm2(Fa))
-        sw = Sweep(Fa, F2a, frob_up(F2a), nu, tail, rel_tol / 64, prec, {},
-                    tight=rel_tol < Fraction(1, 10**11),
-                    anchor=arb(2) ** (-(prec // 2)) * ball(rel_tol), K=Fraction(0))
         n_ip = (Fraction(1) if tail.pi_up == 0
                 else short_up(enclose_norm2(arb_mat(identity(n) - tail.Pi_q), tight=False)))
-        sw.K = short_up(ball(tail.pi_up) + tail.kappa * ball(n_ip))
+        sw = Sweep(Fa, F2a, frob_up(F2a), nu, tail, rel_tol / 64, prec, {},
+                   tight=rel_tol < Fraction(1, 10**11),
+                   anchor=arb(2) ** (-(prec // 2)) * ball(rel_tol),
+                   K=short_up(ball(tail.pi_up) + tail.kappa * ball(n_ip)))
         B0 = max(low.value for low in lowers) * (1 + rel_tol / 2)
         out = run_sweep(sw, B0 if fixed is None else fixed, rel_tol, fixed is None, lowers)
         best = max(out.lowers, key=lambda low: (low.value, low.t is not None))

@@ -10,7 +10,6 @@ Jordan chain), before any sweep or witness search.
 
 from __future__ import annotations
 
-import dataclasses
 from fractions import Fraction
 
 from flint import arb_mat, ctx, fmpq_mat
@@ -39,6 +38,7 @@ from certify.constants.expb_sweep import lower_at
 from certify.evidence import DissipativeProof, ExpBoundEvidence, ExpUpper, Witness
 from certify.numeric.balls import ball, decimal_up, round_decimal
 from certify.numeric.truth import Truth
+from certify.record import replace
 from certify.spec.plant import Matrix
 
 __all__ = ["decide_exp_bound"]
@@ -52,7 +52,7 @@ def _e1(n: int) -> tuple[Fraction, ...]:
 
 
 def _undecided(chk: ExpBoundCheck, why: str) -> ExpBoundCheck:
-    return dataclasses.replace(chk, truth=Truth.UNKNOWN, margin_lower=None, margin_upper=None,
+    return replace(chk, truth=Truth.UNKNOWN, margin_lower=None, margin_upper=None,
                                detail=f"{chk.detail}; {why}", proof=ExpBoundEvidence())
 
 
@@ -133,7 +133,7 @@ def _true(chk: ExpBoundCheck, F: fmpq_mat, M: Fraction, prec: int) -> ExpBoundCh
     ev = ExpBoundEvidence(up[0], up[1], low)
     margin = ev.margin(M)
     assert margin is not None
-    return dataclasses.replace(chk, margin_lower=margin[0], margin_upper=margin[1], proof=ev)
+    return replace(chk, margin_lower=margin[0], margin_upper=margin[1], proof=ev)
 
 
 def _false(chk: ExpBoundCheck, Acl: Matrix, sigma: Fraction, M: Fraction,
@@ -164,7 +164,7 @@ def _false(chk: ExpBoundCheck, Acl: Matrix, sigma: Fraction, M: Fraction,
         up = _upper(F, sup, _digit_bounds(M, sup.upper), budget=_FALSE_BUDGET)
     ev = ExpBoundEvidence(lower=found) if up is None else ExpBoundEvidence(up[0], up[1], found)
     margin = ev.margin(M) or (None, None)
-    return dataclasses.replace(chk, margin_lower=margin[0], margin_upper=margin[1],
+    return replace(chk, margin_lower=margin[0], margin_upper=margin[1],
                                witness_t=found.t, proof=ev, sup=sup)
 
 
@@ -191,5 +191,5 @@ def decide_exp_bound(Acl: Matrix, sigma: Fraction, M: Fraction, *, prec: int = 1
         return _false(chk, Acl, sigma, M, prec)
     # undecided: no evidence, hence no margin the certificate could carry (the detail keeps the
     # sweep's enclosure of S)
-    return dataclasses.replace(chk, margin_lower=None, margin_upper=None,
+    return replace(chk, margin_lower=None, margin_upper=None,
                                proof=ExpBoundEvidence())

@@ -5,11 +5,23 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from certify.constants.expb_numbers import FloatMat
 from certify.numeric.float_expm import estimate_expm
 
-__all__ = ["estimate_sup", "estimate_norm2"]
+__all__ = ["estimate_sup", "estimate_norm2", "estimate_norms2"]
+
+#: steps of the stepping phase of estimate_sup
+_STEPS = 2000
+#: |G| beyond this counts as unbounded; below _SMALL later values cannot reach the maximum
+_HUGE, _SMALL = 1e12, 1e-3
+#: G_k is converged when |G_k - G_{k-1}|_F < _CONVERGED * max(1, |G_k|), past the horizon
+_CONVERGED = 1e-14
+#: the blocked Frobenius norms differ from np.linalg.norm's by a few ulps (a sum of at most
+#: n^2 squares in another order: relative error <= n^2 * 2^-52 ~ 2e-13 for n = 32): within this
+#: slack of the threshold the test is repeated with np.linalg.norm itself
+_SLACK = 1e-9
 
 
 def estimate_norm2(G: FloatMat) -> float:
@@ -26,6 +38,82 @@ def estimate_norm2(G: FloatMat) -> float:
     return float(np.linalg.norm(G, 2))
 
 
+def estimate_norms2(Gs: NDArray[np.float64]) -> NDArray[np.float64]:
+    """estimate_norm2 of each matrix of a stack of shape (m, n, n), the same floats, in a few
+    numpy calls instead of m (steering only)."""
+    out = np.full(Gs.shape[0], math.inf)
+    finite = np.isfinite(Gs).all(axis=(1, 2))
+    G = Gs[finite]
+    if G.shape[0] == 0:
+        return out
+    if G.shape[1:] == (2, 2):
+        with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf, no warning
+            f2 = np.sum(G * G, axis=(1, 2))
+            det = G[:, 0, 0] * G[:, 1, 1] - G[:, 0, 1] * G[:, 1, 0]
+            disc = np.maximum(f2 * f2 - 4 * det * det, 0.0)
+            out[finite] = np.sqrt(np.maximum((f2 + np.sqrt(disc)) / 2, 0.0))
+    else:
+        out[finite] = np.linalg.norm(G, 2, axis=(1, 2))
+    return out
+
+
+def _powers(E: FloatMat, G: FloatMat, m: int) -> NDArray[np.float64]:
+    """E G, E^2 G, ..., E^m G, one product at a time (the floats of a plain loop)."""
+    out = np.empty((m, *G.shape))
+    with np.errstate(over="ignore", invalid="ignore"):  # past a stop, powers may overflow
+        for i in range(m):
+            G = E @ G
+            out[i] = G
+    return out
+
+
+def _converged(Gs: NDArray[np.float64], prev: FloatMat, v: NDArray[np.float64],
+               late: NDArray[np.bool_]) -> int | None:
+    """The first i where ``late`` holds and |G_i - G_{i-1}|_F < _CONVERGED max(1, |G_i|),
+    exactly as ``float(np.linalg.norm(G_i - G_{i-1}))`` decides it (the blocked norms only
+    preselect); None if there is none."""
+    if not late.any():
+        return None
+    prevs = np.concatenate([prev[None], Gs[:-1]])
+    with np.errstate(over="ignore", invalid="ignore"):
+        diff = Gs - prevs
+        frob = np.sqrt(np.sum(diff * diff, axis=(1, 2)))
+    thr = _CONVERGED * np.maximum(1.0, v)
+    for i in np.flatnonzero(late & (frob < thr * (1 + _SLACK))):
+        if float(np.linalg.norm(diff[i])) < thr[i]:
+            return int(i)
+    return None
+
+
+def _step(E: FloatMat, n: int, h: float, horizon: float) -> tuple[float, float, int, FloatMat]:
+    """The stepping phase: G_k = E^k for k = 1, 2, ... until |G_k| is small, or G_k has
+    converged past the horizon, or _STEPS; (best |G_k| (1 at k = 0), its first k times h, the
+    last k, G_k), or best = inf when some |G_k| is not finite or beyond _HUGE first."""
+    G = np.eye(n)
+    best, tbest, k0, block = 1.0, 0.0, 0, 16
+    while k0 < _STEPS:
+        m = min(block, _STEPS - k0)
+        Gs = _powers(E, G, m)
+        v = estimate_norms2(Gs)
+        ks = np.arange(k0 + 1, k0 + m + 1)
+        stop = ~np.isfinite(v) | (v > _HUGE)
+        brk = v < _SMALL
+        conv = _converged(Gs, G, v, ~stop & ~brk & (ks * h > horizon))
+        if conv is not None:
+            brk[conv] = True
+        first = np.flatnonzero(stop | brk)
+        j = int(first[0]) if first.size else m - 1
+        if stop[j]:
+            return math.inf, math.inf, k0 + j + 1, Gs[j]
+        i = int(np.argmax(v[: j + 1]))  # the first maximum, as a strict "v > best" keeps it
+        if v[i] > best:
+            best, tbest = float(v[i]), (k0 + i + 1) * h
+        if first.size:
+            return best, tbest, k0 + j + 1, Gs[j]
+        G, k0, block = Gs[-1], k0 + m, min(2 * block, 512)
+    return best, tbest, _STEPS, G
+
+
 def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     """(estimated S, estimated argmax t; inf when the limit dominates) by stepping + refinement."""
     n = Ff.shape[0]
@@ -38,23 +126,10 @@ def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     stable = ev.real[ev.real < -1e-9 * max(1.0, nu)]
     decay = float(-np.max(stable)) if stable.size else 1.0
     horizon = 40.0 / decay + 4.0 / nu
-    h = max(0.1 / nu, horizon / 2000.0)
-    E = estimate_expm(Ff * h)
-    G = np.eye(n)
-    best, tbest = 1.0, 0.0
-    prev = G
-    for k in range(1, 2001):
-        G = E @ G
-        v = estimate_norm2(G)
-        if not math.isfinite(v) or v > 1e12:
-            return math.inf, math.inf
-        if v > best:
-            best, tbest = v, k * h
-        if v < 1e-3:  # later values are <= best * v < best
-            break
-        if k * h > horizon and float(np.linalg.norm(G - prev)) < 1e-14 * max(1.0, v):
-            break
-        prev = G
+    h = max(0.1 / nu, horizon / _STEPS)
+    best, tbest, k, G = _step(estimate_expm(Ff * h), n, h, horizon)
+    if not math.isfinite(best):
+        return math.inf, math.inf
     if tbest >= (k - 1) * h:  # still increasing at the end: the limit dominates
         return max(best, estimate_norm2(G)), math.inf
     lo, hi = max(0.0, tbest - h), tbest + h

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
@@ -25,6 +24,7 @@ from certify.numeric.balls import ball
 from certify.numeric.float_lyap import estimate_lyapunov
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.psd import prove_pd, psd_exact
+from certify.record import Record
 
 __all__ = ["Tail", "prove_tail", "oscillatory_bound", "dissipative", "estimate_plain_lyapunov",
            "estimate_balanced_lyapunov"]
@@ -89,8 +89,7 @@ def estimate_balanced_lyapunov(Gh: np.ndarray) -> tuple[np.ndarray, np.ndarray] 
     return _positive((Vi.conj().T @ np.diag(np.exp(ld)) @ Vi).real)
 
 
-@dataclass(frozen=True)
-class Tail:
+class Tail(Record):
     Pi: arb_mat
     Pi_q: fmpq_mat
     pi_up: Fraction  # >= |Pi|_2

@@ -3,13 +3,13 @@ boundedness of e^{Ft}, the spectral projector, null spaces, Jordan chains."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
 
 from flint import fmpq, fmpq_mat, fmpq_poly
 
 from certify.constants.expb_numbers import frac, identity
 from certify.numeric.exact import qmat
+from certify.record import Record
 from certify.spec.plant import Matrix
 
 __all__ = ["Spectrum", "shifted", "classify", "poly_at", "nullspace", "pivot_columns"]
@@ -66,8 +66,7 @@ def _sturm_negative_roots(H: fmpq_poly) -> int:
     return changes(at_minf) - changes(at_zero)
 
 
-@dataclass(frozen=True)
-class Spectrum:
+class Spectrum(Record):
     bounded: bool
     oscillatory: bool  # nonzero eigenvalues on the imaginary axis (bounded, not convergent)
     projector: fmpq_mat | None  # Pi when the only boundary eigenvalue is a semisimple 0

@@ -5,7 +5,6 @@ proofs/exp-bound-evidence.md."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
@@ -24,14 +23,14 @@ from certify.numeric.balls import ball, decimal_down, le, lower_q
 from certify.numeric.float_view import safe_float
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
+from certify.record import Record
 
 __all__ = ["MAX_STEPS", "Lower", "lower_of", "lower_at", "Sample", "Sweep", "Outcome", "run_sweep"]
 
 MAX_STEPS = 20000
 
 
-@dataclass(frozen=True)
-class Lower:
+class Lower(Record):
     value: Fraction  # <= |X v| / |v| <= S
     t: Fraction | None  # None: X = Pi, the limit of e^{Ft}
     vector: tuple[Fraction, ...]
@@ -66,8 +65,7 @@ def lower_at(Fa: arb_mat, t: Fraction) -> Lower:
     return lower_of((Fa * ball(t)).exp(), t)
 
 
-@dataclass
-class Sample:
+class Sample(Record):
     t: Fraction
     Gm: arb_mat  # exact dyadic matrix with |e^{Ft} - Gm|_2 <= eps
     eps: arb
@@ -78,8 +76,7 @@ class Sample:
     acc: arb  # the anchor's error plus the local errors since (see Sweep.step)
 
 
-@dataclass
-class Sweep:
+class Sweep(Record):
     """Everything fixed during one sweep (the plant's F and the tail certificate)."""
 
     Fa: arb_mat
@@ -142,8 +139,7 @@ class Sweep:
         return h * h / 8 * (h * ball(self.nu)).exp().min(ball(self.K)) * ball(cur.d)
 
 
-@dataclass
-class Outcome:
+class Outcome(Record):
     samples: list[Sample]
     bound: Fraction  # every piece is <= bound
     tail_ok: bool  # the tail bound at samples[-1] is <= bound as well

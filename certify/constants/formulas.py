@@ -9,7 +9,6 @@ equation label in the paper.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Protocol
 
@@ -17,6 +16,7 @@ import numpy as np
 from flint import arb
 
 from certify.numeric.balls import ball
+from certify.record import Record
 
 __all__ = ["Ctx", "ArbContext", "FloatContext", "Inputs", "theorem_constants"]
 
@@ -72,8 +72,7 @@ class FloatContext:
         return np.minimum(a, b)
 
 
-@dataclass(frozen=True)
-class Inputs:
+class Inputs(Record):
     """Everything the formulas need, already in the context's number type."""
 
     theorem: int  # 1: state quantization, 2: input quantization

@@ -10,10 +10,10 @@ duplicate name) or in ``tests/unit/test_constants_registry.py`` (formulas, check
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from types import MappingProxyType
 
 from certify.numeric.truth import Truth
+from certify.record import Record
 
 __all__ = ["Constant", "CONSTANTS", "BY_NAME", "HYPOTHESIS_REASONS", "needs_reason"]
 
@@ -28,8 +28,7 @@ HYPOTHESIS_REASONS = MappingProxyType({
 })
 
 
-@dataclass(frozen=True)
-class Constant:
+class Constant(Record):
     name: str  # key in CheckResult.constants and in the certificate
     symbol: str  # as printed in reports
     paper_ref: str  # equation label / place in the paper

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from certify.record import Record, field
 
 __all__ = ["PracticalNote"]
 
 
-@dataclass(frozen=True)
-class PracticalNote:
+class PracticalNote(Record):
     """One practical remark on a verdict: what it means, with its numbers and what to change.
 
     ``numbers`` holds the float estimates the message quotes (finite floats or +-inf), keyed by

@@ -10,7 +10,6 @@ meaningless with the reason, never as a number.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from fractions import Fraction
 
 from flint import arb
@@ -18,6 +17,7 @@ from flint import arb
 from certify.numeric.balls import ball, lower_q, lt, unrecorded_reason, upper_q
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants
+from certify.record import Record
 from certify.result import Basis, CheckItem
 
 __all__ = ["BallDecisions", "decide_ball_conditions", "margin_of"]
@@ -48,8 +48,7 @@ def _skipped(cid: str, ref: str, why: str) -> CheckItem:
     return CheckItem(cid, ref, Truth.UNKNOWN, Basis.SKIPPED, f"not decidable: {why}")
 
 
-@dataclass(frozen=True)
-class BallDecisions:
+class BallDecisions(Record):
     items: dict[str, CheckItem]
     mmbar_gt_2delta: Truth  # M Mbar > 2 Delta_P (Theorem 1's gamma and t0 need it)
     #: False when Mbar is not even defined (M0 needs phi < 1 and varphi1 < 1): then more

@@ -8,19 +8,18 @@ from floating-point eigenvalues.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from fractions import Fraction
 
 from flint import fmpq, fmpq_mat
 
 from certify.numeric.exact import is_hurwitz, qcol, qmat
 from certify.numeric.truth import Truth
+from certify.record import Record
 
 __all__ = ["StructuralDecision", "decide_hurwitz", "decide_stabilizable"]
 
 
-@dataclass(frozen=True)
-class StructuralDecision:
+class StructuralDecision(Record):
     truth: Truth
     detail: str
 

@@ -23,21 +23,20 @@ are the user's claim, recorded as an assumption.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
 
 from flint import arb
 
 from certify.numeric.balls import ball
 from certify.numeric.truth import Truth
+from certify.record import Record
 from certify.result import Basis
 from certify.spec.plant import Floor, Quantizer, QuantMode, QuantType
 
 __all__ = ["PairConstants", "pair_constants"]
 
 
-@dataclass(frozen=True)
-class PairConstants:
+class PairConstants(Record):
     """Delta_P = scale * (sqrt(root) + 1) when root > 0, else scale (exact data)."""
 
     M: Fraction

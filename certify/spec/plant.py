@@ -7,9 +7,10 @@ Objects are frozen; build them only through :func:`certify.spec.reader.read_plan
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Final, Literal, TypeAlias
+
+from certify.record import Record, field
 
 __all__ = [
     "AUTO",
@@ -59,8 +60,7 @@ class Floor(enum.Enum):
     PAPER = "paper"  # the paper's floor(h) = max{k : k < h} (differs at integers)
 
 
-@dataclass(frozen=True)
-class Quantizer:
+class Quantizer(Record):
     mode: QuantMode
     type: QuantType
     M: Fraction
@@ -70,8 +70,7 @@ class Quantizer:
     layer: Fraction | None
 
 
-@dataclass(frozen=True)
-class Design:
+class Design(Record):
     lam: Param  # lambda of eq. small_gain
     sigma: Param
     M_sigma: Param
@@ -81,21 +80,18 @@ class Design:
     tau: Param  # "auto": certify.design_help.tau
 
 
-@dataclass(frozen=True)
-class U0Constant:
+class U0Constant(Record):
     value: Fraction
 
 
-@dataclass(frozen=True)
-class U0Samples:
+class U0Samples(Record):
     """Piecewise-linear u0 through (x_i, u_i); x strictly increasing from 0 to D."""
 
     x: Vector
     u: Vector
 
 
-@dataclass(frozen=True)
-class U0Expression:
+class U0Expression(Record):
     """An expression in ``x`` read by certify's own grammar (never evaluated as code)."""
 
     text: str
@@ -105,14 +101,12 @@ class U0Expression:
 U0: TypeAlias = U0Constant | U0Samples | U0Expression
 
 
-@dataclass(frozen=True)
-class Initial:
+class Initial(Record):
     X0: Vector
     u0: U0
 
 
-@dataclass(frozen=True)
-class Simulation:
+class Simulation(Record):
     horizon: Fraction
     dt: Fraction
     overrides: tuple[tuple[str, Fraction], ...]  # sorted (name, value) pairs
@@ -133,8 +127,7 @@ class Simulation:
         return None
 
 
-@dataclass(frozen=True)
-class Plant:
+class Plant(Record):
     name: str
     A: Matrix
     B: Vector

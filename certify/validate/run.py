@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -13,6 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from certify.errors import CertifyError
+from certify.record import replace
 from certify.result import CheckResult, Verdict
 from certify.simulate.run import Trajectories
 from certify.spec.limits import MAX_SIMULATION_STEPS
@@ -140,7 +140,7 @@ def _with_initial(plant: Plant, o: ValidationOptions) -> Plant:
         u0 = U0Constant(Fraction(o.u0))
     elif o.u0 is not None:
         u0 = o.u0
-    return dataclasses.replace(plant, initial=Initial(X0=X0, u0=u0))
+    return replace(plant, initial=Initial(X0=X0, u0=u0))
 
 
 def _grid(plant: Plant, o: ValidationOptions, result: CheckResult, cc: ClaimConstants
