@@ -15,7 +15,6 @@ false (the corruption tests rely on this).  Grammar: proofs/certificate-format.m
 
 from __future__ import annotations
 
-import hashlib
 import json
 from fractions import Fraction
 from typing import Any
@@ -33,6 +32,7 @@ from certify.evidence import (
 )
 from certify.numeric.balls import round_decimal
 from certify.result import CheckItem, CheckResult, Enclosure
+from certify.spec.digest import sha256_hex
 from certify.spec.numbers import NumberText
 
 __all__ = ["FORMAT", "DIGITS", "build_certificate", "to_json", "decimal_text", "plant_text"]
@@ -182,7 +182,7 @@ def build_certificate(result: CheckResult) -> dict[str, Any]:
 
     text, text_is = plant_text(result)
     sha = (result.plant.sha256 if text_is == "file"
-           else hashlib.sha256(text.encode("utf-8")).hexdigest())
+           else sha256_hex(text.encode("utf-8")))
     return {
         "format": FORMAT,
         "plant": {"text": text, "text_is": text_is, "sha256": sha,

@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
-from typing import Final, NoReturn
+from typing import Any, Final, NoReturn
 
 from certify.errors import CertifyError, OutputError, SpecError
 
@@ -42,12 +43,33 @@ _COMMANDS: Final = {
 }
 
 
+def _terminal_columns() -> int:
+    """``shutil.get_terminal_size().columns`` without importing shutil (and with it bz2 and
+    lzma, ~4 ms of every start): $COLUMNS if positive, else the terminal's width, else 80."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse that reports usage errors as one line and exit code 2, without a traceback."""
 
     def error(self, message: str) -> NoReturn:
         sys.stderr.write(f"certify: {message}\n")
         raise SystemExit(EXIT_USAGE)
+
+    def _get_formatter(self) -> argparse.HelpFormatter:
+        # argparse builds one on every add_argument; its default width imports shutil
+        make: Any = self.formatter_class
+        formatter: argparse.HelpFormatter = make(prog=self.prog, width=_terminal_columns() - 2)
+        return formatter
 
 
 def _build(only: str | None = None) -> argparse.ArgumentParser:

@@ -31,7 +31,6 @@ from fractions import Fraction
 
 import numpy as np
 from flint import arb, arb_mat, ctx
-from numpy.typing import NDArray
 
 from certify.constants.expb_estimate import estimate_sup
 from certify.constants.expb_lyapunov import Tail, dissipative, oscillatory_bound, prove_tail
@@ -56,8 +55,6 @@ __all__ = [
     "auto_M_sigma",
     "witness_above",
 ]
-
-FloatMat = NDArray[np.float64]
 
 EVIDENCE_FORMAT = "certify/exp-bound-evidence@1"
 

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
 
 from certify.constants.expb_numbers import FloatMat
 from certify.numeric.float_expm import estimate_expm
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 __all__ = ["estimate_sup", "estimate_norm2", "estimate_norms2"]
 

@@ -4,19 +4,23 @@ rounding, short upper bounds, norm bounds of ball matrices, matrices as text."""
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 from flint import arb, arb_mat, fmpq, fmpq_mat
-from numpy.typing import NDArray
 
 from certify.numeric.balls import decimal_up, upper_q
 from certify.numeric.float_view import safe_float
 from certify.numeric.norms import frobenius_upper, holder_upper
 
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
 __all__ = ["FloatMat", "frac", "float_matrix", "identity", "dyadic", "short_up", "mat_str",
            "frob_up", "holder_up", "split_ball"]
 
-FloatMat = NDArray[np.float64]
+#: a float matrix (estimates); a string, so that numpy.typing is imported only by type checkers
+FloatMat: TypeAlias = "NDArray[np.float64]"
 
 
 def frac(x: fmpq) -> Fraction:

@@ -7,7 +7,6 @@ the file, the field (a JSON pointer), the value and what was expected.
 from __future__ import annotations
 
 import errno
-import hashlib
 import json
 import os
 import stat
@@ -16,6 +15,7 @@ from fractions import Fraction
 from typing import Any, Final
 
 from certify.errors import SpecError
+from certify.spec.digest import sha256_hex
 from certify.spec.jsonload import MISSING, Obj, escape, load_document, ptr, show
 from certify.spec.limits import (
     MAX_DEPTH,
@@ -313,7 +313,7 @@ def parse_plant_bytes(data: bytes, source: str) -> Plant:
     return Plant(
         name=name, A=A, B=B, K=K, D=D, quantizer=quant, design=design,
         initial=Initial(X0, u0), simulation=sim, source=source,
-        sha256=hashlib.sha256(data).hexdigest(), document=doc,
+        sha256=sha256_hex(data), document=doc,
         text=data.decode("utf-8", errors="replace"),
     )
 
