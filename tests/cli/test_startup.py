@@ -73,6 +73,18 @@ def test_check_of_a_stated_design_loads_no_advice(argv: list[str]) -> None:
         assert not mods & {"certify.render.markdown"}
 
 
+#: what the certificate's path does without (each a few ms): dataclass code generation (records
+#: are certify.record.Record), OpenSSL's hashlib (certify.spec.digest), shutil with bz2 and
+#: lzma (argparse's terminal width), numpy.typing (annotations only)
+LAZY_ON_JSON = ("dataclasses", "hashlib", "_hashlib", "shutil", "bz2", "lzma", "numpy.typing")
+
+
+def test_check_json_loads_no_dataclasses_hashlib_shutil() -> None:
+    rc, mods = _modules("check", PAPER, "--format", "json", dotted=True)
+    assert rc == 0 and "certify.record" in mods
+    assert not mods & set(LAZY_ON_JSON), mods & set(LAZY_ON_JSON)
+
+
 def test_check_json_of_an_auto_design_loads_only_the_search() -> None:
     """"auto" parameters need the design search (a float estimate), not the lever advice."""
     rc, mods = _modules("check", str(ROOT / "examples" / "dc_motor_lqr.json"), "--format",
@@ -123,3 +135,16 @@ def test_every_command_has_a_light_help() -> None:
         rc, mods = _modules(name, "--help")
         assert rc == 0, name
         assert not mods & {"numpy", "flint", *HEAVY}, (name, mods & {"numpy", "flint", *HEAVY})
+
+
+@pytest.mark.parametrize("columns", [50, 200])
+def test_help_is_as_wide_as_columns_says(columns: int, monkeypatch: pytest.MonkeyPatch,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    """argparse's width rule (``$COLUMNS``, else the terminal, else 80) without shutil."""
+    from certify.cli.main import main
+
+    monkeypatch.setenv("COLUMNS", str(columns))
+    assert main(["check", "--help"]) == 0
+    widest = max(len(line) for line in capsys.readouterr().out.splitlines())
+    assert widest <= columns - 2
+    assert (widest > 80) == (columns > 80)  # the long help lines do use a wide terminal
