@@ -176,22 +176,29 @@ def startup(repeat: int) -> None:
 
 
 def in_process(repeat: int) -> None:
-    """run_check + the certificate, in process (the check produces every piece of evidence)."""
+    """run_check + the certificate, in process (the check produces every piece of evidence);
+    best wall and best CPU (``time.process_time``) time: on a shared machine the CPU time is
+    the one that other load does not inflate."""
     from certify.certificate.writer import to_json
 
     plant = read_plant(os.path.join(ROOT, "examples", "paper_theorem1_holds.json"))
     run_check(plant)  # warm caches (library versions, imports)
-    best_check = best_cert = float("inf")
+    best = {"check": float("inf"), "cert": float("inf"), "check_cpu": float("inf"),
+            "cert_cpu": float("inf")}
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         r = run_check(plant)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         to_json(r)
-        t2 = time.perf_counter()
-        best_check, best_cert = min(best_check, t1 - t), min(best_cert, t2 - t1)
-    total = (best_check + best_cert) * 1e3
-    print(f"paper_theorem1_holds in process (best of {repeat}): run_check {best_check * 1e3:.1f} "
-          f"ms + certificate {best_cert * 1e3:.1f} ms = {total:.1f} ms  {_goal(total, 50, ' ms')}")
+        t2, c2 = time.perf_counter(), time.process_time()
+        for key, value in (("check", t1 - t), ("cert", t2 - t1), ("check_cpu", c1 - c),
+                           ("cert_cpu", c2 - c1)):
+            best[key] = min(best[key], value)
+    total = (best["check"] + best["cert"]) * 1e3
+    cpu = (best["check_cpu"] + best["cert_cpu"]) * 1e3
+    print(f"paper_theorem1_holds in process (best of {repeat}): run_check "
+          f"{best['check'] * 1e3:.1f} ms + certificate {best['cert'] * 1e3:.1f} ms = {total:.1f} "
+          f"ms (CPU {cpu:.1f} ms)  {_goal(total, 50, ' ms')}")
 
 
 def main() -> None:
@@ -203,7 +210,7 @@ def main() -> None:
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
           "(ratios are taken within this run)")
     startup(max(args.repeat, 5))
-    in_process(max(args.repeat, 5))
+    in_process(max(args.repeat, 15))  # 40 ms each: more runs, a steadier best
     if args.startup_only:
         return
     cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]
