@@ -70,11 +70,36 @@ def _powers(E: FloatMat, G: FloatMat, m: int) -> NDArray[np.float64]:
     return out
 
 
+def _block_norms(Gs: NDArray[np.float64],
+                 best: float) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """|G| for each G of a block where the stepping's tests may depend on it, else an upper
+    bound; and where the value is |G| itself.  Above 2 x 2 the SVD is skipped where
+    |G|_F / sqrt(n) <= |G| <= min(|G|_F, sqrt(|G|_1 |G|_inf)) already decides every test: the
+    bound is at most ``best`` (the best before the block: no new maximum, not beyond _HUGE) and
+    |G| >= _SMALL (no early stop).  The 1e-12 slack covers the bounds' float rounding."""
+    n = Gs.shape[1]
+    exact = np.ones(Gs.shape[0], dtype=bool)
+    if n <= 2:  # the closed form costs no more than the bounds
+        return estimate_norms2(Gs), exact
+    with np.errstate(over="ignore", invalid="ignore"):
+        aG = np.abs(Gs)
+        fro = np.sqrt(np.sum(Gs * Gs, axis=(1, 2)))
+        holder = np.sqrt(aG.sum(axis=1).max(axis=1) * aG.sum(axis=2).max(axis=1))
+        up = np.minimum(fro, holder) * (1 + 1e-12)
+        known = np.isfinite(fro) & (up <= min(best, _HUGE)) \
+            & (fro * (1 - 1e-12) >= _SMALL * math.sqrt(n))
+    exact &= ~known
+    v = up.copy()
+    v[exact] = estimate_norms2(Gs[exact])
+    return v, exact
+
+
 def _converged(Gs: NDArray[np.float64], prev: FloatMat, v: NDArray[np.float64],
-               late: NDArray[np.bool_]) -> int | None:
+               exact: NDArray[np.bool_], late: NDArray[np.bool_]) -> int | None:
     """The first i where ``late`` holds and |G_i - G_{i-1}|_F < _CONVERGED max(1, |G_i|),
-    exactly as ``float(np.linalg.norm(G_i - G_{i-1}))`` decides it (the blocked norms only
-    preselect); None if there is none."""
+    exactly as ``float(np.linalg.norm(G_i - G_{i-1}))`` and estimate_norm2(G_i) decide it (the
+    blocked norms and, where not ``exact``, the upper bounds ``v`` only preselect); None if
+    there is none."""
     if not late.any():
         return None
     prevs = np.concatenate([prev[None], Gs[:-1]])
@@ -83,7 +108,8 @@ def _converged(Gs: NDArray[np.float64], prev: FloatMat, v: NDArray[np.float64],
         frob = np.sqrt(np.sum(diff * diff, axis=(1, 2)))
     thr = _CONVERGED * np.maximum(1.0, v)
     for i in np.flatnonzero(late & (frob < thr * (1 + _SLACK))):
-        if float(np.linalg.norm(diff[i])) < thr[i]:
+        t = thr[i] if exact[i] else _CONVERGED * max(1.0, estimate_norm2(Gs[i]))
+        if float(np.linalg.norm(diff[i])) < t:
             return int(i)
     return None
 
@@ -97,18 +123,19 @@ def _step(E: FloatMat, n: int, h: float, horizon: float) -> tuple[float, float, 
     while k0 < _STEPS:
         m = min(block, _STEPS - k0)
         Gs = _powers(E, G, m)
-        v = estimate_norms2(Gs)
+        v, exact = _block_norms(Gs, best)
         ks = np.arange(k0 + 1, k0 + m + 1)
         stop = ~np.isfinite(v) | (v > _HUGE)
         brk = v < _SMALL
-        conv = _converged(Gs, G, v, ~stop & ~brk & (ks * h > horizon))
+        conv = _converged(Gs, G, v, exact, ~stop & ~brk & (ks * h > horizon))
         if conv is not None:
             brk[conv] = True
         first = np.flatnonzero(stop | brk)
         j = int(first[0]) if first.size else m - 1
         if stop[j]:
             return math.inf, math.inf, k0 + j + 1, Gs[j]
-        i = int(np.argmax(v[: j + 1]))  # the first maximum, as a strict "v > best" keeps it
+        # the first maximum, as a strict "v > best" keeps it (a bound is <= best: never taken)
+        i = int(np.argmax(v[: j + 1]))
         if v[i] > best:
             best, tbest = float(v[i]), (k0 + i + 1) * h
         if first.size:

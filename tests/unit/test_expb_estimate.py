@@ -72,7 +72,7 @@ def _plain_loop(Ff: np.ndarray) -> tuple[float, float]:
 def _matrices(draw: st.DrawFn) -> np.ndarray:
     """A random F shifted to a given spectral abscissa: decaying, slowly decaying, or with an
     eigenvalue at 0 (the supremum approached as t -> oo), some strongly non-normal."""
-    n = draw(st.integers(2, 5))
+    n = draw(st.integers(2, 6))
     entries = draw(st.lists(st.floats(-1, 1), min_size=n * n, max_size=n * n))
     A = np.array(entries).reshape(n, n) * draw(st.sampled_from([0.1, 1.0, 10.0, 100.0]))
     if draw(st.booleans()):  # a marginal mode: A = V diag(0, negative ...) V^-1
@@ -94,6 +94,8 @@ def test_blocked_stepping_gives_the_plain_loop_floats(F: np.ndarray) -> None:
     [[-1.0, 1e8], [0.0, -1.0]],  # overshoot beyond 1e12: "unbounded" (inf)
     [[-1e-6, 1e3], [0.0, -2e-6]],  # slow decay: the stepping ends at the step budget
     [[-1.0, 30.0, 0.0], [0.0, -1.0, 30.0], [0.0, 0.0, -1.0]],  # n = 3: the SVD path
+    [[-1.0, 3.0, 0.0, 0.0], [0.0, -2.0, 0.25, 0.0], [0.0, 0.0, -1.0, 3.0],
+     [0.0, 0.0, 0.0, -2.0]],  # a chain of non-normal blocks: most steps decided by the bounds
 ])
 def test_cases_at_each_exit_of_the_stepping(F: list[list[float]]) -> None:
     Ff = np.array(F)
