@@ -128,8 +128,9 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def entry() -> NoReturn:
+    from certify.cli.process_exit import exit_process
     from certify.io.output import sigterm_as_interrupt
 
     with sigterm_as_interrupt():  # SIGTERM cleans up outputs like Ctrl-C (exit 130)
         code = main()
-    sys.exit(code)
+    exit_process(code)  # without the interpreter's teardown when it has nothing to do
