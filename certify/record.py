@@ -13,7 +13,8 @@ process.  A :class:`Record` subclass gets the same behaviour from methods writte
 - assignment and deletion raise :class:`dataclasses.FrozenInstanceError`;
 - ``dataclasses.fields``, ``replace``, ``asdict`` and ``is_dataclass`` work: the
   ``__dataclass_fields__`` they read is built on first use (a throwaway dataclass with the same
-  fields), so only code that asks pays for it.  certify itself uses :func:`replace`.
+  fields), so only code that asks pays for it.  certify itself uses :func:`replace`;
+- ``inspect.signature`` (and so ``help``) shows the fields as the constructor's parameters.
 
 Type checkers see a frozen dataclass (PEP 681 ``dataclass_transform``), so ``mypy --strict``
 checks constructor calls and rejects assignments as for ``@dataclass(frozen=True)``.
@@ -87,6 +88,36 @@ class _DataclassFields:
         return fields
 
 
+class _Signature:
+    """``__signature__`` of a Record class (what ``inspect.signature`` and ``help`` show): the
+    fields as keyword-or-positional parameters, built on first access."""
+
+    def __get__(self, obj: object, owner: type[Record]) -> Any:
+        if obj is not None:
+            raise AttributeError("__signature__")
+        import inspect
+
+        def default(f: Field) -> Any:
+            if f.default is not _MISSING:
+                return f.default
+            return inspect.Parameter.empty if f.default_factory is _MISSING else _FACTORY
+
+        return inspect.Signature([inspect.Parameter(
+            name, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=default(f),
+            annotation=owner.__record_types__[name])
+            for name, f in owner.__record_fields__.items()], return_annotation=None)
+
+
+class _Factory:
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "<factory>"  # as dataclasses show a default_factory
+
+
+_FACTORY = _Factory()
+
+
 @dataclass_transform(frozen_default=True, field_specifiers=(field,))
 class Record:
     """Base of the frozen records (see the module docstring)."""
@@ -98,6 +129,7 @@ class Record:
     __record_compare__: ClassVar[tuple[str, ...]] = ()
     __record_repr__: ClassVar[tuple[str, ...]] = ()
     __dataclass_fields__: ClassVar[Any] = _DataclassFields()
+    __signature__: ClassVar[Any] = _Signature()
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import importlib
+import inspect
 import pickle
 from typing import Any
 
@@ -67,6 +68,7 @@ def test_record_matches_its_dataclass_twin(cls: type[Record]) -> None:
     assert (r == cls(**_values(cls, 1))) == (t == twin(**_values(cls, 1)))
     assert r != t  # another class: never equal, like two dataclasses
     assert cls.__match_args__ == twin.__match_args__
+    assert str(inspect.signature(cls)) == str(inspect.signature(twin))
     assert [f.name for f in dataclasses.fields(r)] == list(kw)  # type: ignore[arg-type]
     assert dataclasses.asdict(r) == dataclasses.asdict(t)  # type: ignore[call-overload]
     assert dataclasses.is_dataclass(r)
