@@ -1,14 +1,14 @@
 """One compiled call of a simulation kernel without numba's per-call argument typing.
 
-A numba dispatcher types every argument on every call to choose the compiled version; for the
-kernels' four named tuples of 38 arrays that typing costs ~5 us, a tenth of a short run.  The
-kernels have exactly one compiled version (every field of :mod:`certify.simulate.state`'s
-tuples has one numba type), so :class:`KernelCall` types the arguments of its first call,
-finds that version and from then on calls its compiled entry point directly (the arguments
-are still unboxed, ~1.5 us).  This is only sound when every later call passes the same types:
-:func:`as_input` makes the caller's initial data C-contiguous, aligned and writable float64 or
-int64 arrays (copying those that are not), and the other tuples are built by
-:mod:`certify.simulate.run` and :mod:`certify.simulate.state` with fixed types
+A numba dispatcher types every argument on every call to choose the compiled version (~5 us
+for the 38 arrays of the kernels' former four named tuples; ~0.35 us still for the packed
+arguments of :mod:`certify.simulate.packed`), a large part of a short run.  The kernels have
+exactly one compiled version (every argument has one numba type), so :class:`KernelCall` types
+the arguments of its first call, finds that version and from then on calls its compiled entry
+point directly (the arguments are still unboxed, ~0.6 us).  This is only sound when every
+later call passes the same types: :func:`as_input` makes the caller's initial data
+C-contiguous, aligned and writable float64 or int64 arrays (copying those that are not), and
+the other arguments are built by :mod:`certify.simulate.run` with fixed types
 (``tests/unit/test_sim_call.py`` checks the types along every path).
 """
 

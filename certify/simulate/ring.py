@@ -13,7 +13,7 @@ from numba import njit
 from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.borrow import borrowed
 
-__all__ = ["Work", "new_work", "work_in", "borrow_work", "full_sum", "requantize", "w_sup",
+__all__ = ["Work", "work_in", "borrow_work", "full_sum", "requantize", "w_sup",
            "w_nodes"]
 
 
@@ -35,12 +35,6 @@ class Work(NamedTuple):
     Icum: np.ndarray
     Y: np.ndarray
     wbuf: np.ndarray
-
-
-@njit(cache=True)
-def new_work(n: int, N1: int) -> Work:
-    """One allocation, cut into the buffers."""
-    return work_in(np.empty(3 * N1 + 9 * n), n, N1)
 
 
 @njit(cache=True, inline="always")

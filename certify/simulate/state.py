@@ -25,7 +25,7 @@ from numba import njit
 
 from certify.simulate.borrow import borrowed
 
-__all__ = ["Signal", "Plan", "Mats", "Init", "Rec", "allocate_rec", "SAT_COLUMNS",
+__all__ = ["Signal", "Plan", "Mats", "Init", "Rec", "SAT_COLUMNS",
            "W_DIRECT", "X_NORM", "U_SUP", "W_SUP", "SATURATION", "PlantView", "plant_view",
            "borrow_rec", "plant_index"]
 
@@ -138,26 +138,6 @@ def borrow_rec(r: Rec) -> Rec:
                borrowed(r.w_sup), borrowed(r.x_norm), borrowed(r.u_sup), borrowed(r.w_inf),
                borrowed(r.sat), borrowed(r.t0), borrowed(r.norm_max), borrowed(r.sw_t),
                borrowed(r.sw_mu), borrowed(r.sw_n), borrowed(r.X_end), borrowed(r.u_end))
-
-
-# the outputs of signals not asked for: shared and empty (nothing can be written into them;
-# writable, so that the kernels keep one numba type), so a short run does not allocate them
-_NONE2 = np.empty((0, 0))
-_NONE_SAT = np.empty((0, 0, 3), dtype=np.uint8)
-
-
-def allocate_rec(nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> Rec:
-    """Fresh outputs for ``nb`` trajectories of ``R`` samples (the flags choose the extras)."""
-    w_sup = np.empty((nb, R))
-    w_sup.fill(np.nan)  # (np.full costs three times as much)
-    return Rec(
-        np.empty((nb, R, n)), np.empty((nb, R)), np.empty((nb, R)), np.empty((nb, R)), w_sup,
-        np.empty((nb, R)) if flags & X_NORM else _NONE2,
-        np.empty((nb, R)) if flags & U_SUP else _NONE2,
-        np.empty((nb, R)) if flags & W_SUP else _NONE2,
-        np.zeros((nb, R, 3), dtype=np.uint8) if flags & SATURATION else _NONE_SAT,
-        np.empty(nb), np.empty(nb), np.zeros((nb, maxsw)), np.zeros((nb, maxsw)),
-        np.zeros(nb, dtype=np.int64), np.empty((nb, n)), np.empty((nb, N1)))
 
 
 class PlantView(NamedTuple):
