@@ -11,8 +11,12 @@ Same grid, ring buffer, sliding predictor sum and outputs as :mod:`certify.simul
 - Predictor integral: composite quadrature of order 4 on each smooth piece of the window: the
   end-corrected trapezoid of Numerical Recipes eq. 4.1.14 (end weights 3/8, 7/6, 23/24) on a
   piece of at least 5 cells, Simpson (4 and 2 cells), Simpson 3/8 (3 cells) and the trapezoid
-  (1 cell, at only two steps).  While 0 < k < N the junction sits at node N - k and splits the
-  window in two pieces.  The end point y = D is U(t) itself: the law is linear, so the implicit
+  (1 cell, at only two steps); at N = 4 the whole window (k >= N) takes the cubic-exact rule
+  (2/5, 16/15, 16/15, 16/15, 2/5) instead of Simpson, whose alternating weights (1/3, 4/3, 2/3,
+  4/3, 1/3) give the discrete closed loop at N = 4 a parasitic root (|z|^N = 0.63 against the
+  exact e^{-1} for A = [[-1, 1], [0, -0.5]]; 2.49, unstable, for the paper's plant), where the
+  rule with equal interior weights has none (docs/simulation.md).  While 0 < k < N the
+  junction sits at node N - k and splits the window in two pieces.  The end point y = D is U(t) itself: the law is linear, so the implicit
   equation U = c + h w_N K B U is solved exactly instead of reusing U(t - dt).
 
 Cost O(n^2) per step (the sliding sum with at most 11 corrected nodes).  Quantized laws are not
@@ -60,7 +64,8 @@ from certify.simulate.window import (
 )
 from certify.simulate.workers import claim, new_counter
 
-__all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W"]
+__all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W",
+           "WINDOW4_W"]
 
 # weights (in units of h) of the nodes of a piece of L = 1..4 cells (row L, entries 0..L)
 SHORT_W = np.array([
@@ -70,6 +75,11 @@ SHORT_W = np.array([
     [3.0 / 8.0, 9.0 / 8.0, 9.0 / 8.0, 3.0 / 8.0, 0.0],
     [1.0 / 3.0, 4.0 / 3.0, 2.0 / 3.0, 4.0 / 3.0, 1.0 / 3.0],
 ])
+# the same with row 4 the symmetric cubic-exact rule whose interior weights are equal (a = 2/5 of
+# the family (a, 8/3 - 4a, 6a - 4/3, 8/3 - 4a, a); Simpson is a = 1/3): the whole window at
+# N = 4, where Simpson makes the discrete loop's parasitic root (see the module docstring)
+WINDOW4_W = SHORT_W.copy()
+WINDOW4_W[4] = [2.0 / 5.0, 16.0 / 15.0, 16.0 / 15.0, 16.0 / 15.0, 2.0 / 5.0]
 _END0 = 3.0 / 8.0
 _END1 = 7.0 / 6.0
 _END2 = 23.0 / 24.0
@@ -115,7 +125,7 @@ def _piece(a: int, L: int, N: int, head: int, N1: int, R: np.ndarray, kG: np.nda
 class Steady(NamedTuple):
     """The steady state (k > N + 1): centred stencil (o = -1), one piece [0, N] with the
     corrected nodes 0, 1, 2, N - 2, N - 1 (weights (w - 1) dx K G_i) and w_N = 3/8 for N >= 5;
-    for N = 3, 4 the piece's Simpson-type weights (:data:`SHORT_W` row N) on nodes 0..N - 1,
+    for N = 3, 4 the piece's short-rule weights (:data:`WINDOW4_W` row N) on nodes 0..N - 1,
     the coefficients of the nodes N - 2, N - 1 already among 0, 1, 2 being 0."""
 
     g1: np.ndarray
@@ -135,7 +145,7 @@ def _steady(pv: PlantView, N: int, dx: float, short: np.ndarray) -> Steady:
         return Steady(pv.Gam4[1], (_END0 - 1.0) * dx * kG[0], (_END1 - 1.0) * dx * kG[1],
                       (_END2 - 1.0) * dx * kG[2], (_END2 - 1.0) * dx * kG[N - 2],
                       (_END1 - 1.0) * dx * kG[N - 1], 1.0 / (1.0 - dx * _END0 * kG[N]), N + 2)
-    w = short[N]  # N = 3, 4 (the scheme needs N >= 3)
+    w = WINDOW4_W[N]  # N = 3, 4 (the scheme needs N >= 3); row 3 is SHORT_W's
     last = (w[3] - 1.0) * dx * kG[3] if N == 4 else 0.0  # node N - 1 = 3 of N = 4
     return Steady(pv.Gam4[1], (w[0] - 1.0) * dx * kG[0], (w[1] - 1.0) * dx * kG[1],
                   (w[2] - 1.0) * dx * kG[2], 0.0, last, 1.0 / (1.0 - dx * w[N] * kG[N]),
@@ -234,6 +244,8 @@ def _corrections(R: np.ndarray, kG: np.ndarray, short: np.ndarray, head: int,
         c1, w1 = _piece(0, jn, N, head, N1, R, kG, short)
         c2, wN = _piece(jn, N - jn, N, head, N1, R, kG, short)
         return c1 + c2 + kG[jn] * R[_wrap(head + jn, N1)], wN  # the shared node once
+    if N == 4:
+        return _piece(0, N, N, head, N1, R, kG, WINDOW4_W)
     return _piece(0, N, N, head, N1, R, kG, short)
 
 
