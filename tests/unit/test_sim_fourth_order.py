@@ -58,6 +58,26 @@ def test_fourth_order_for_compatible_data(Am: np.ndarray) -> None:
     assert errs[0] < 0.05 * _err(20, Scheme.CHARACTERISTICS, Am, c)
 
 
+@pytest.mark.parametrize("Am", [A, np.array([[-1.0, 1.0], [0.0, -0.5]])],
+                         ids=["paper-A", "hurwitz-A"])
+def test_fourth_order_error_falls_at_every_coarse_n(Am: np.ndarray) -> None:
+    # regression: at N = 4 Simpson's rule on the whole window gave the discrete loop a
+    # parasitic root (relative error at t = 20: 0.885 on the Hurwitz A, 5.6e11 on the paper's)
+    # while N = 3 and N = 5 were fine. The unquantized law is the only one the scheme supports.
+    c = _compatible_c(Am)
+    t_end = 20.0  # long enough for a parasitic mode decaying slower than the exact one to show
+    exact = float(np.linalg.norm(_exact_after_D(t_end, Am, c)))
+    errs = {N: _err(N, Scheme.CHARACTERISTICS4, Am, c, t_end) / exact for N in range(3, 25)}
+    assert all(errs[N + 1] < errs[N] for N in range(3, 24)), errs
+    C = errs[24] * 24**4  # the order-4 constant fitted at the finest N
+    # measured err(N) N^4 / C in [0.5, 1.0] for N = 4..24 on both plants (pre-asymptotic
+    # N are *more* accurate than C N^-4); the factor 2 is slack for that, where the bug was a
+    # factor 115 (Hurwitz) and 1e13 (paper's A) above. N = 3 (Simpson 3/8, the only symmetric
+    # cubic-exact rule on 3 cells) keeps a slowly decaying parasitic mode on the paper's A
+    # (err 5.8, 20 C / 3^4): only the monotone fall above is asserted there
+    assert all(errs[N] <= 2.0 * C / N**4 for N in range(4, 25)), errs
+
+
 def test_incompatible_data_still_converge() -> None:
     # u0 = 0 while U(0+) != 0: a jump at x = D, smeared over one cell (first order, as the
     # second-order scheme); the fourth-order scheme must still converge and not be worse
