@@ -107,9 +107,14 @@ PlantKey = tuple[bytes, int, bytes, bytes, float]
 
 
 def plant_key(fp: FloatPlant) -> PlantKey:
-    """(A, n, B, K, D) as a hashable memo key."""
-    return (np.ascontiguousarray(fp.A).tobytes(), fp.n, np.ascontiguousarray(fp.B).tobytes(),
-            np.ascontiguousarray(fp.K).tobytes(), fp.D)
+    """(A, n, B, K, D) as a hashable memo key: the bytes of float64 copies (the readers
+    :func:`steps_for_key`, :func:`cubic_for_key` take them back as float64, so a plant built
+    from integer or float32 arrays must not hand over its own dtype's bytes)."""
+    return (_f64_bytes(fp.A), fp.n, _f64_bytes(fp.B), _f64_bytes(fp.K), float(fp.D))
+
+
+def _f64_bytes(a: F64) -> bytes:
+    return np.ascontiguousarray(a, dtype=np.float64).tobytes()
 
 
 @lru_cache(maxsize=64)
