@@ -16,7 +16,8 @@ Same grid, ring buffer, sliding predictor sum and outputs as :mod:`certify.simul
   4/3, 1/3) give the discrete closed loop at N = 4 a parasitic root (|z|^N = 0.63 against the
   exact e^{-1} for A = [[-1, 1], [0, -0.5]]; 2.49, unstable, for the paper's plant), where the
   rule with equal interior weights has none (docs/simulation.md).  While 0 < k < N the
-  junction sits at node N - k and splits the window in two pieces.  The end point y = D is U(t) itself: the law is linear, so the implicit
+  junction sits at node N - k and splits the window in two pieces.  The end point y = D is
+  U(t) itself: the law is linear, so the implicit
   equation U = c + h w_N K B U is solved exactly instead of reusing U(t - dt).
 
 Cost O(n^2) per step (the sliding sum with at most 11 corrected nodes).  Quantized laws are not
