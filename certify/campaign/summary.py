@@ -24,7 +24,8 @@ __all__ = ["summarize", "summary_markdown", "plots", "CLAIMS", "DPI"]
 
 CLAIMS = ("thm_bound_printed", "thm_bound_corrected", "lemma1_t0", "lemma1_at_t0",
           "lemma2_interval", "bound_i2", "no_saturation", "equivalence")
-STATUSES = ("holds", "violated", "not-applicable")
+#: every status of certify validate (certify.validate.ClaimStatus), in the summary's order
+STATUSES = ("holds", "violated", "within-error", "not-applicable")
 DPI = 200
 
 
@@ -75,19 +76,20 @@ def summary_markdown(s: dict[str, Any]) -> str:
            else f"profile `{md_safe(str(c.get('profile')))}`")
     lines = [f"# Campaign: {s['cases']} cases, seed {c['seed']}, {src}", "",
              "Each case: `certify check`, then the paper's claims along the simulated switched "
-             "law (`certify validate`). Float estimates; a claim is violated only beyond the "
-             "simulation's error estimate.", "",
+             "law (`certify validate`). Float estimates; a claim holds, or is violated, only "
+             "beyond the simulation's error estimate; within it, it is `within-error` "
+             "(undecided at this dt, not a finding).", "",
              "| check verdict | cases |", "|---|---|"]
     lines += [f"| {md_safe(k)} | {v} |" for k, v in s["verdicts"].items()]
     lines += ["", f"Input or evaluation errors: {s['errors']}", "",
-              "| claim | holds | violated | not applicable | largest max_ratio (case) | median |",
-              "|---|---|---|---|---|---|"]
+              "| claim | holds | violated | within error | not applicable | largest max_ratio "
+              "(case) | median |", "|---|---|---|---|---|---|---|"]
     for cid, d in s["claims"].items():
         top = (f"{d['max_ratio_max']:.4g} (#{d['max_ratio_max_index']})"
                if "max_ratio_max" in d else "–")
         med = f"{d['max_ratio_median']:.4g}" if "max_ratio_median" in d else "–"
-        lines.append(f"| `{cid}` | {d['holds']} | {d['violated']} | {d['not-applicable']} | "
-                     f"{top} | {med} |")
+        lines.append(f"| `{cid}` | {d['holds']} | {d['violated']} | {d['within-error']} | "
+                     f"{d['not-applicable']} | {top} | {med} |")
     lines += ["", f"## Findings ({len(s['findings'])})", ""]
     if not s["findings"]:
         lines.append("No claim was violated.")
@@ -143,7 +145,8 @@ def plots(rows: list[Row]) -> dict[str, bytes]:
     a1.set_ylabel("cases")
     x = range(len(CLAIMS))
     bottom = [0] * len(CLAIMS)
-    for st, color in zip(STATUSES, ("tab:green", "tab:red", "tab:gray"), strict=True):
+    for st, color in zip(STATUSES, ("tab:green", "tab:red", "tab:orange", "tab:gray"),
+                         strict=True):
         h = [sum(1 for r in rows for c in r.get("claims", []) if c["id"] == cid
                  and c["status"] == st) for cid in CLAIMS]
         a2.bar(x, h, bottom=bottom, color=color, label=st)

@@ -1,9 +1,10 @@
 """``certify validate FILE``: the theorem's and lemmas' claims along a simulated trajectory.
 
 Check the plant, simulate the switched law over several zoom-in intervals (or ``--horizon``),
-evaluate every claim (docs/validation.md).  Exit codes: 0 every applicable claim holds, 1 a
-claim is violated (beyond the simulation's error estimate), 2 usage or input error, 3 no claim
-applies, 4 an output could not be written.  stdout: the table (text) or the JSON report;
+evaluate every claim (docs/validation.md).  Exit codes: 0 every applicable claim holds (beyond
+the simulation's error estimate), 1 a claim is violated (beyond it), 2 usage or input error,
+3 no claim applies, 4 an output could not be written, 5 no claim is violated but one is only
+within the error estimate (neither confirmed nor refuted at this dt).  stdout: the table (text) or the JSON report;
 ``--out DIR`` writes validation.json (and with ``--plot`` norm_bounds.png and .pdf) atomically.
 """
 
@@ -19,7 +20,8 @@ from certify.render.escape import text_safe
 
 __all__ = ["add_parser", "run", "render_table"]
 
-_MARK = {"holds": "\u2713", "violated": "\u2717", "not-applicable": "\u2013"}
+_MARK = {"holds": "\u2713", "violated": "\u2717", "within-error": "?",
+         "not-applicable": "\u2013"}
 
 
 def add_parser(sub: Any) -> None:
@@ -65,6 +67,7 @@ def render_table(d: dict[str, Any]) -> str:
     lines.append("")
     lines.extend(f"note: {n}" for n in d["notes"])
     lines.append(f"{_MARK['holds']} holds  {_MARK['violated']} violated  "
+                 f"{_MARK['within-error']} within the error estimate (undecided)  "
                  f"{_MARK['not-applicable']} not applicable   (float simulation against "
                  "rigorous constants: an estimate, not a proof)")
     return "\n".join(lines) + "\n"

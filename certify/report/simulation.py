@@ -63,8 +63,8 @@ def validation_section(r: CheckResult, vector: bool) -> tuple[Section, dict[str,
     lead = (f"Float simulation (an estimate, not a proof) of the switched law with the "
             f"theorem's constants over t in [0, {vr.horizon:g}], dt = {vr.dt:g}; each claim of "
             f"the theorem and its lemmas is evaluated along the trajectory (certify validate: "
-            f"violated only when it fails by more than the error estimate, "
-            f"{vr.error_source}).", *(f"Note: {n}." for n in vr.notes))
+            f"holds, or violated, only by more than the error estimate, within-error "
+            f"otherwise; {vr.error_source}).", *(f"Note: {n}." for n in vr.notes))
     return Section("Simulation and validation", lead, _CLAIM_HEADER,
                    tuple(Trusted(w) for w in _CLAIM_WIDTHS), rows, tuple(figures)), figs
 

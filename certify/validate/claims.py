@@ -36,8 +36,13 @@ PAPER_REFS: Final = {
 
 
 class ClaimStatus(enum.Enum):
+    """``holds``: beyond the error estimate at every judged time; ``violated``: fails beyond it
+    at some judged time; ``within-error``: neither (|lhs - rhs| within the estimate somewhere,
+    no violation); ``not-applicable``: the claim does not apply or nothing could be judged."""
+
     HOLDS = "holds"
     VIOLATED = "violated"
+    WITHIN_ERROR = "within-error"
     NOT_APPLICABLE = "not-applicable"
 
 
@@ -60,7 +65,9 @@ class ClaimResult:
     error estimate is finite (both runs have a sample), from ``judged_range[0]`` to
     ``judged_range[1]``; ``unjudged_times`` applicable times without an error estimate are
     left out (the reason says so).  ``status`` is ``violated`` only when lhs - rhs >
-    error_estimate at some judged time; ``not-applicable`` (with ``reason``) when the theorem
+    error_estimate at some judged time, ``holds`` only when lhs - rhs + error_estimate <= 0 at
+    every judged time (for ``lemma1_t0`` without its one-sided grid term), ``within-error``
+    otherwise; ``not-applicable`` (with ``reason``) when the theorem
     does not cover the plant, the claim's premise fails, or no applicable time has an error
     estimate ("unresolved"); the ratios are then still reported, for information, when they
     could be evaluated.

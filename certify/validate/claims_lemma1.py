@@ -13,7 +13,9 @@ __all__ = ["t0_sides", "at_t0_sides"]
 
 def t0_sides(s: Series, c: ClaimConstants, horizon: float) -> ClaimSides:
     """The simulated t0 against eq. t0 (t0input): the event is checked at grid times only, so
-    the simulated t0 may exceed the first instant of the event by less than dt."""
+    the simulated t0 may exceed the first instant of the event by less than dt (never fall
+    short of it): that bound is one-sided, it guards a violation but is no margin "holds"
+    needs."""
     b = c.t0_bound_lo
     if b is None:
         return ClaimSides((), premise_reason="the bound on t0 is meaningless for this plant")
@@ -22,9 +24,9 @@ def t0_sides(s: Series, c: ClaimConstants, horizon: float) -> ClaimSides:
         if horizon <= b:
             return ClaimSides((), premise_reason=f"the event did not occur by the horizon "
                               f"{horizon:.6g} <= the bound {b:.6g}")
-        return ClaimSides((Piece.point(horizon, horizon, b),), s.dt, src,
+        return ClaimSides((Piece.point(horizon, horizon, b),), s.dt, src, extra_one_sided=True,
                           notes=(f"the event never held by t = {horizon:.6g}",))
-    return ClaimSides((Piece.point(s.t0, s.t0, b),), s.dt, src)
+    return ClaimSides((Piece.point(s.t0, s.t0, b),), s.dt, src, extra_one_sided=True)
 
 
 def at_t0_sides(s: Series, c: ClaimConstants) -> ClaimSides:

@@ -9,11 +9,18 @@ error estimate is on, from a second run at dt/2; the error estimate at time t is
 the factor 2 because the scheme is first order at the quantizer's jumps (the Richardson
 estimate of the coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller
 for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
-for t0).  Where the half-step run has no value (past its last sample, or outside its piece)
-err is infinite, and such times are not judged at all: the claim is judged on the times both
-runs cover (the range and the number left out are stated in the result), ``violated`` iff
-some judged time has gap > err, ``holds`` otherwise, and "unresolved" (not-applicable) when no
-applicable time is left.  A claim never holds on a time whose error estimate is infinite.
+for t0; it may be one-sided: the simulated t0 is late, never early, so that bound counts
+against a violation only).  Where the half-step run has no value (past its last sample, or
+outside its piece) err is infinite, and such times are not judged at all: the claim is judged
+on the times both runs cover (the range and the number left out are stated in the result), and
+its status is three-valued on them, like a ball comparison:
+
+- ``violated`` iff some judged time has gap > err (fails beyond the error estimate);
+- ``holds`` iff every judged time has gap + err <= 0 (holds beyond the error estimate);
+- ``within-error`` otherwise: neither confirmed nor refuted at this resolution;
+
+and "unresolved" (not-applicable) when no applicable time is left.  A claim never holds on a
+time whose error estimate is infinite, nor on one where its margin is below the estimate.
 """
 
 from __future__ import annotations
@@ -57,6 +64,10 @@ class ClaimSides:
     pieces: tuple[Piece, ...]
     extra_error: float = 0.0
     extra_source: str = ""
+    # True: extra_error only bounds how far the true lhs may lie *below* the simulated one
+    # (the event is seen at the first grid time at or after it), so it counts against a
+    # violation but not against "holds"
+    extra_one_sided: bool = False
     premise_reason: str = ""
     notes: tuple[str, ...] = field(default=())
 
@@ -67,20 +78,39 @@ def _ratio(lhs: F64, rhs: F64) -> F64:
     return r
 
 
-def _half_gap(p: Piece, h: Piece | None) -> F64:
+def _half_sides(p: Piece, h: Piece | None) -> tuple[F64, F64]:
+    """The half-step run's lhs and rhs at the times of ``p`` (NaN where it has none)."""
+    nan: F64 = np.full(p.t.shape, np.nan)
     if h is None or h.t.size == 0:
-        return np.full(p.t.shape, np.nan)
-    gap_h = h.lhs - h.rhs
+        return nan, nan
+    lhs_h, rhs_h = h.lhs, h.rhs
     if h.premise is not None:
-        gap_h = np.where(h.premise, gap_h, np.nan)
+        lhs_h = np.where(h.premise, lhs_h, np.nan)
     if h.t.size == 1 and p.t.size == 1:  # a point claim (t0): its time may differ by a step
-        out: F64 = np.full(p.t.shape, float(gap_h[0]))
-        return out
+        return np.full(p.t.shape, float(lhs_h[0])), np.full(p.t.shape, float(rhs_h[0]))
     lo, hi = float(h.t[0]), float(h.t[-1])
-    g: F64 = np.interp(p.t, h.t, gap_h)
     tol = 1e-9 * max(1.0, abs(hi))
-    g[(p.t < lo - tol) | (p.t > hi + tol)] = np.nan
-    return g
+    outside = (p.t < lo - tol) | (p.t > hi + tol)
+    sides = []
+    for v in (lhs_h, rhs_h):
+        g: F64 = np.interp(p.t, h.t, v)
+        g[outside] = np.nan
+        sides.append(g)
+    return sides[0], sides[1]
+
+
+def _half_diff(p: Piece, h: Piece | None) -> F64:
+    """|c - f| of what the claim compares, in units of lhs - rhs: of the ratio lhs / rhs
+    times rhs where both runs' right sides are positive (both sides of most claims scale with
+    the state, and two runs whose states drift apart by a factor keep their ratio), else of
+    the gap lhs - rhs; NaN where the half-step run has no value."""
+    lhs_h, rhs_h = _half_sides(p, h)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        d_gap = np.abs((p.lhs - p.rhs) - (lhs_h - rhs_h))
+        d_ratio = np.abs(p.lhs / p.rhs - lhs_h / rhs_h) * p.rhs
+        pos = (p.rhs > 0) & (rhs_h > 0) & np.isfinite(d_ratio)
+    out: F64 = np.where(pos, d_ratio, d_gap)
+    return out
 
 
 @dataclass(frozen=True)
@@ -89,35 +119,36 @@ class _Flat:
     lhs: F64
     rhs: F64
     ok: npt.NDArray[np.bool_]
-    err: F64
+    err: F64  # what a violation must exceed
+    err_hold: F64  # the margin "holds" needs (err without a one-sided extra)
 
 
 def _flatten(sides: ClaimSides, half: ClaimSides | None) -> _Flat:
-    ts, ls, rs, oks, errs = [], [], [], [], []
+    ts, ls, rs, oks, errs, holds = [], [], [], [], [], []
+    extra = sides.extra_error if half is None else max(sides.extra_error, half.extra_error)
     for j, p in enumerate(sides.pieces):
         ok = np.ones(p.t.shape, dtype=bool) if p.premise is None else p.premise.copy()
         ok &= np.isfinite(p.lhs) & np.isfinite(p.rhs)
-        gap = p.lhs - p.rhs
         if half is not None:
             h = half.pieces[j] if j < len(half.pieces) else None
-            diff = np.abs(gap - _half_gap(p, h))
-            err = 2.0 * np.where(np.isnan(diff), np.inf, diff)
-            err += max(sides.extra_error, half.extra_error)
+            diff = _half_diff(p, h)
+            base = 2.0 * np.where(np.isnan(diff), np.inf, diff)
         else:
-            err = np.full(p.t.shape, sides.extra_error)
-        err += REL_ROUNDING * (np.abs(p.lhs) + np.abs(p.rhs))
+            base = np.zeros(p.t.shape)
+        base += REL_ROUNDING * (np.abs(p.lhs) + np.abs(p.rhs))
         if p.rounding is not None:
-            err += p.rounding
+            base += p.rounding
         ts.append(p.t)
         ls.append(p.lhs)
         rs.append(p.rhs)
         oks.append(ok)
-        errs.append(err)
+        errs.append(base + extra)
+        holds.append(base if sides.extra_one_sided else base + extra)
     if not ts:
         e = np.empty(0)
-        return _Flat(e, e, e, np.empty(0, dtype=bool), e)
+        return _Flat(e, e, e, np.empty(0, dtype=bool), e, e)
     return _Flat(np.concatenate(ts), np.concatenate(ls), np.concatenate(rs),
-                 np.concatenate(oks), np.concatenate(errs))
+                 np.concatenate(oks), np.concatenate(errs), np.concatenate(holds))
 
 
 @dataclass(frozen=True)
@@ -129,8 +160,9 @@ class _Worst:
 
 
 def _worst(f: _Flat, idx: npt.NDArray[np.intp], bad: npt.NDArray[np.bool_]) -> _Worst:
-    """The violating time with the largest ratio, else the tightest of ``idx``; the ratio
-    reported is the largest over the violating times, else over ``idx``."""
+    """The time of ``bad`` (the times that decide the status: violating, else undecided) with
+    the largest ratio, else the tightest of ``idx``; the ratio reported is the largest over
+    those times, else over ``idx``."""
     pick = idx[bad] if np.any(bad) else idx
     r_pick = _ratio(f.lhs[pick], f.rhs[pick])
     if np.all(np.isnan(r_pick)):
@@ -149,6 +181,25 @@ def _scope(f: _Flat, judged: npt.NDArray[np.intp], left_out: npt.NDArray[np.intp
     return (f"judged on t in [{a:.6g}, {b:.6g}] only: {left_out.size} recorded time(s) "
             "without an error estimate (no half-step sample) left out, the first at t = "
             f"{float(np.min(f.t[left_out])):.6g}")
+
+
+def _judge(f: _Flat, judged: npt.NDArray[np.intp]) -> tuple[ClaimStatus, _Worst, str]:
+    """Three-valued on the judged times: violated beyond the error estimate somewhere, else
+    undecided (gap within the estimate) somewhere, else holds beyond it everywhere."""
+    gap = f.lhs[judged] - f.rhs[judged]
+    bad = gap > f.err[judged]
+    if np.any(bad):
+        w = _worst(f, judged, bad)
+        return ClaimStatus.VIOLATED, w, \
+            f"lhs - rhs exceeds the error estimate at t = {float(f.t[w.k]):.6g}"
+    unsure = ~(gap + f.err_hold[judged] <= 0.0)
+    if np.any(unsure):
+        w = _worst(f, judged, unsure)
+        return ClaimStatus.WITHIN_ERROR, w, (
+            f"within the error estimate at {int(np.count_nonzero(unsure))} judged time(s), "
+            f"the reported one t = {float(f.t[w.k]):.6g}: |lhs - rhs| <= error estimate, "
+            "neither confirmed nor refuted at this resolution (a smaller dt may decide)")
+    return ClaimStatus.HOLDS, _worst(f, judged, bad), ""
 
 
 def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | None,
@@ -175,15 +226,9 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
             "recorded time(s) where the claim applies (no error estimate)")
         judged_range: tuple[float, float] | None = None
     else:
-        bad = (f.lhs[judged] - f.rhs[judged]) > f.err[judged]
-        w = _worst(f, judged, bad)
+        status, w, reason = _judge(f, judged)
         if covered:
             status, reason = ClaimStatus.NOT_APPLICABLE, covered
-        elif np.any(bad):
-            status, reason = ClaimStatus.VIOLATED, \
-                f"lhs - rhs exceeds the error estimate at t = {float(f.t[w.k]):.6g}"
-        else:
-            status, reason = ClaimStatus.HOLDS, ""
         judged_range = (float(np.min(f.t[judged])), float(np.max(f.t[judged])))
     extra = [r for r in (sides.premise_reason, *sides.notes) if r]
     if judged.size:

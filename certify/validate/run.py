@@ -101,9 +101,12 @@ class ValidationReport:
 
     @property
     def exit_code(self) -> int:
-        """0 every applicable claim holds, 1 one is violated, 3 none applies."""
+        """0 every applicable claim holds (beyond the error estimate), 1 one is violated, 5 none
+        is violated but one is only within the error estimate, 3 none applies."""
         if any(c.status is ClaimStatus.VIOLATED for c in self.claims):
             return 1
+        if any(c.status is ClaimStatus.WITHIN_ERROR for c in self.claims):
+            return 5
         if any(c.status is ClaimStatus.HOLDS for c in self.claims):
             return 0
         return 3

@@ -43,11 +43,60 @@ def test_violation_beyond_the_error_estimate() -> None:
 def test_excess_within_the_error_estimate_is_not_a_violation() -> None:
     full = _sides([1, 5, 2], [4, 4, 4])
     half = _sides([1, 4.0, 2], [4, 4, 4])  # err = 2 > 1
-    assert decide("x", "eq. (x)", full, half).status is ClaimStatus.HOLDS
+    r = decide("x", "eq. (x)", full, half)
+    assert r.status is ClaimStatus.WITHIN_ERROR and r.worst_t == 1.0
+    assert "within the error estimate at 1 judged time(s)" in r.reason
     # a stated extra bound counts too
-    assert decide("x", "", _sides([5.0], [4.0], extra=1.5), None).status is ClaimStatus.HOLDS
+    assert decide("x", "", _sides([5.0], [4.0], extra=1.5), None).status is \
+        ClaimStatus.WITHIN_ERROR
     assert decide("x", "", _sides([5.0], [4.0], extra=0.5), None).status is \
         ClaimStatus.VIOLATED
+
+
+# Three series at the boundary lhs / rhs = 0.9998 (the campaign's lemma1_at_t0), rhs = 1, with
+# an error estimate of 2 |c - f| from the half-step run: 0.006 (30 times the margin 2e-4),
+# 1e-4 (half the margin) and a failure 0.0004 beyond an estimate of 1e-4.
+@pytest.mark.parametrize(("lhs", "lhs_half", "status"), [
+    (0.9998, 0.9968, ClaimStatus.WITHIN_ERROR),  # ratio + err = 1.0058 > 1 >= ratio - err
+    (0.9998, 0.99985, ClaimStatus.HOLDS),  # ratio + err = 0.9999 <= 1
+    (1.0005, 1.00045, ClaimStatus.VIOLATED),  # ratio - err = 1.0004 > 1
+])
+def test_the_three_outcomes_at_the_boundary(lhs: float, lhs_half: float,
+                                            status: ClaimStatus) -> None:
+    r = decide("lemma1_at_t0", "", _sides([0.5, lhs], [1.0, 1.0]),
+               _sides([0.5, lhs_half], [1.0, 1.0]))
+    assert r.status is status, r.reason
+    assert r.worst_t == 1.0 and r.max_ratio == lhs
+    assert r.error_estimate == pytest.approx(2 * abs(lhs - lhs_half), rel=1e-6)
+    assert r.to_json()["status"] == status.value
+
+
+def test_a_one_sided_extra_guards_a_violation_only() -> None:
+    """lemma1_t0: the simulated t0 is late by < dt, never early, so dt is no margin that
+    "holds" needs (t0 = 0 = the bound holds), but it is one a violation must exceed."""
+    def sides(lhs: float, rhs: float) -> ClaimSides:
+        return ClaimSides((Piece.point(lhs, lhs, rhs),), 0.01, "event grid dt",
+                          extra_one_sided=True)
+
+    assert decide("lemma1_t0", "", sides(0.0, 0.0), sides(0.0, 0.0)).status is \
+        ClaimStatus.HOLDS
+    assert decide("lemma1_t0", "", sides(1.005, 1.0), None).status is \
+        ClaimStatus.WITHIN_ERROR
+    assert decide("lemma1_t0", "", sides(1.02, 1.0), None).status is ClaimStatus.VIOLATED
+    two_sided = ClaimSides((Piece.point(0.0, 0.0, 0.0),), 0.01, "event grid dt")
+    assert decide("lemma1_t0", "", two_sided, None).status is ClaimStatus.WITHIN_ERROR
+
+
+def test_the_error_of_a_ratio_ignores_a_common_scale() -> None:
+    """Both sides of a claim scale with the state: two runs whose states differ by a factor
+    (quantizer switches on different grid times) keep their ratio, and the error estimate is
+    that of the ratio (times rhs), not of the gap, which would be 2 |0.1 - 0.2| = 0.2 > rhs."""
+    r = decide("equivalence", "", _sides([0.01], [0.1]), _sides([0.02], [0.2]))
+    assert r.status is ClaimStatus.HOLDS
+    assert r.error_estimate == pytest.approx(REL_ROUNDING * 0.11)
+    gap_rule = decide("x", "", _sides([0.01], [0.0]), _sides([0.02], [0.0]))  # rhs = 0: gap
+    assert gap_rule.status is ClaimStatus.WITHIN_ERROR  # 0.01 - 0 <= 0.02
+    assert gap_rule.error_estimate == pytest.approx(0.02)
 
 
 def test_no_half_step_value_anywhere_is_unresolved() -> None:
@@ -115,7 +164,8 @@ _val = st.floats(min_value=-10, max_value=10, allow_nan=False)
 def test_holds_only_where_every_judged_time_is_within_its_error(
         rows: list[tuple[float, float, float]], cut: int, rerun: bool) -> None:
     """Soundness of the rule: "holds" never rests on a time without an error estimate, every
-    judged time of a claim that holds has gap <= err, "violated" names a judged time."""
+    judged time of a claim that holds has gap + err <= 0, "violated" names a judged time
+    with gap > err, "within-error" a judged time with neither."""
     lhs, rhs, lhs_h = ([r[i] for r in rows] for i in range(3))
     full = _sides(lhs, rhs)
     half = _sides(lhs_h[:cut], rhs[:cut]) if rerun else None
@@ -126,14 +176,25 @@ def test_holds_only_where_every_judged_time_is_within_its_error(
         assert r.status is ClaimStatus.NOT_APPLICABLE and r.judged_range is None
         return
     assert r.judged_range == (0.0, float(covered - 1))
-    err = [2 * abs((a - b) - (c - b)) + REL_ROUNDING * (abs(a) + abs(b)) if rerun
-           else REL_ROUNDING * (abs(a) + abs(b)) for a, b, c in rows[:covered]]
+    err = [(2 * _diff(a, b, c) if rerun else 0.0) + REL_ROUNDING * (abs(a) + abs(b))
+           for a, b, c in rows[:covered]]
     over = [i for i in range(covered) if lhs[i] - rhs[i] > err[i]]
+    unsure = [i for i in range(covered) if not lhs[i] - rhs[i] + err[i] <= 0]
     assert (r.status is ClaimStatus.VIOLATED) == bool(over)
     if over:
         assert r.worst_t in [float(i) for i in over]
+    elif unsure:
+        assert r.status is ClaimStatus.WITHIN_ERROR and r.worst_t in [float(i) for i in unsure]
     else:
         assert r.status is ClaimStatus.HOLDS
+
+
+def _diff(a: float, b: float, c: float) -> float:
+    """|c - f| of the runs' lhs a (dt) and c (dt/2) with the same rhs b: of the ratio times
+    b when b > 0, else of the gap."""
+    if b > 0:
+        return abs(a / b - c / b) * b
+    return abs((a - b) - (c - b))
 
 
 def test_premise_and_coverage() -> None:
@@ -157,7 +218,8 @@ def test_zero_right_side() -> None:
 
 
 def test_claim_json_and_status_values() -> None:
-    assert [s.value for s in ClaimStatus] == ["holds", "violated", "not-applicable"]
+    assert [s.value for s in ClaimStatus] == ["holds", "violated", "within-error",
+                                              "not-applicable"]
     r = ClaimResult("a", "b", ClaimStatus.HOLDS, 1 / 3, 0.5, 1.0, 3.0, math.nan, "s")
     d = r.to_json()
     assert d["max_ratio"] == 0.333333333333 and d["error_estimate"] is None

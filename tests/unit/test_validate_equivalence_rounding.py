@@ -39,7 +39,8 @@ def test_underflowed_lower_side_is_not_a_violation() -> None:
     # the campaign's case: lhs = M2 (|X| + ||u||) = 4.6e-163, rhs = |X| + ||w|| = 0.0
     r = decide("equivalence", "eq. (equivalence)", equivalence_sides(_zeroed(s, 1e-112), cc),
                None)
-    assert r.status is ClaimStatus.HOLDS, (r.lhs, r.rhs, r.error_estimate)
+    # far below what the float evaluation resolves: neither a violation nor confirmed
+    assert r.status is ClaimStatus.WITHIN_ERROR, (r.lhs, r.rhs, r.error_estimate)
 
 
 def test_resolvable_failure_is_still_a_violation() -> None:
