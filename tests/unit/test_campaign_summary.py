@@ -1,0 +1,31 @@
+"""The campaign summary knows every status of certify validate, within-error included."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from certify.campaign.summary import CLAIMS, STATUSES, summarize, summary_markdown
+from certify.validate.claims import CLAIM_IDS, ClaimStatus
+
+
+def test_statuses_are_validates() -> None:
+    assert STATUSES == tuple(s.value for s in ClaimStatus)
+    assert CLAIMS == CLAIM_IDS
+
+
+def _row(index: int, status: str, ratio: float) -> dict[str, Any]:
+    claims = [{"id": c, "status": "holds", "max_ratio": 0.5} for c in CLAIMS]
+    claims[-1] = {"id": "equivalence", "status": status, "max_ratio": ratio}
+    return {"index": index, "verdict": "certified", "claims": claims, "error": ""}
+
+
+def test_within_error_is_counted_and_no_finding() -> None:
+    rows = [_row(0, "holds", 0.7), _row(1, "within-error", 1.0), _row(2, "within-error", 0.99)]
+    s = summarize(rows, {"seed": 12, "profile": "default"})
+    eq = s["claims"]["equivalence"]
+    assert (eq["holds"], eq["within-error"], eq["violated"], eq["not-applicable"]) == (1, 2, 0, 0)
+    assert eq["max_ratio_max"] == 1.0 and eq["max_ratio_max_index"] == 1
+    assert s["claims"]["bound_i2"]["within-error"] == 0 and s["findings"] == []
+    md = summary_markdown(s)
+    assert "| claim | holds | violated | within error | not applicable |" in md
+    assert "| `equivalence` | 1 | 0 | 2 | 0 | 1 (#1) |" in md
