@@ -5,7 +5,8 @@ Layout of DIR:
 - ``campaign.json``: what the campaign is (seed, cases, profile or the plant's SHA-256); a
   ``--resume`` must match it (the case count may change: the set becomes indices 0..cases-1);
 - ``cases.jsonl``: one row per case (:mod:`certify.campaign.store`), appended and fsynced as
-  cases finish, rewritten sorted by index when the campaign completes;
+  each shard finishes (one write and one fsync per shard), rewritten sorted by index when the
+  campaign completes;
 - ``findings/case-<index>-<claim>.json``: the shrunk plant of every violation (written, each
   atomically, before its row is logged, so a logged finding always has its file);
 - ``summary.json``, ``summary.md``, ``plots/*.png``: written when the campaign completes.
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from certify.campaign import store
-from certify.campaign.cases import Profile
+from certify.campaign.cases import GROUP, Profile
 from certify.campaign.executors import Executor, run_dask, run_local
 from certify.campaign.jobs import Shard, shards_for
 from certify.campaign.shrink import DEFAULT_BUDGET
@@ -33,7 +34,10 @@ from certify.strategies import docs as dk
 
 __all__ = ["CampaignOptions", "CampaignResult", "CampaignInputError", "run_campaign"]
 
-SHARD_SIZE = 4
+#: cases per shard: one generation group, so that a group's construction (a check and a
+#: parameter search, ~0.3 s) runs in one worker only; with shards of half a group both
+#: workers of a 2-worker campaign built most groups (~18 % of a case's CPU time, twice)
+SHARD_SIZE = GROUP
 
 
 class CampaignInputError(CertifyError, ValueError):
@@ -128,13 +132,13 @@ def run_campaign(o: CampaignOptions) -> CampaignResult:
     try:
         with store.CaseLog(os.path.join(o.out, store.CASES_FILE)) as log:
             for outcomes in stream:
-                for oc in outcomes:
+                for oc in outcomes:  # every finding's file before the rows that name it
                     if oc.finding is not None:
                         with OutputDir(o.out) as out:
                             out.write_bytes(oc.finding["name"], dk.doc_json(oc.finding["doc"]))
                         found += 1
-                    log.append(oc.row)
-                    rows.append(oc.row)
+                log.extend(oc.row for oc in outcomes)
+                rows.extend(oc.row for oc in outcomes)
                 if bar is not None:
                     bar.update(len(outcomes))
                     bar.set_postfix(findings=found)
@@ -144,7 +148,7 @@ def run_campaign(o: CampaignOptions) -> CampaignResult:
     final = store.sorted_rows(rows)
     summary = summarize(final, dict(ident, cases=o.cases))
     with OutputDir(o.out) as out:
-        for name, png in plots(final).items():
+        for name, png in plots(final, o.workers).items():
             out.write_bytes(name, png)
         out.write_json("summary.json", summary)
         out.write_text("summary.md", summary_markdown(summary))

@@ -124,6 +124,21 @@ def _candidates(doc: dk.Doc) -> Iterator[tuple[str, dk.Doc]]:
                 yield f"number {idx} to {digits} digits", c
 
 
+def _memo_evaluate() -> Callable[[dk.Doc, Any], Evaluation]:
+    """``evaluate_doc`` that checks each distinct document once: the horizon steps validate
+    the same document again (the check is a function of the document alone)."""
+    checks: dict[bytes, Any] = {}
+
+    def ev(d: dk.Doc, o: Any) -> Evaluation:
+        key = dk.doc_json(d)
+        out = evaluate_doc(d, checks.get(key), o)
+        if out.result is not None:
+            checks[key] = out.result
+        return out
+
+    return ev
+
+
 def shrink(doc: dk.Doc, claim_id: str, *, budget: int = DEFAULT_BUDGET,
            options: Callable[[float | None], Any] | None = None,
            evaluate: Callable[[dk.Doc, Any], Evaluation] | None = None) -> Shrunk:
@@ -132,16 +147,20 @@ def shrink(doc: dk.Doc, claim_id: str, *, budget: int = DEFAULT_BUDGET,
     options of an evaluation (default: validate's defaults with that horizon)."""
     from certify.validate import ValidationOptions
 
-    ev_fn = evaluate if evaluate is not None else (lambda d, o: evaluate_doc(d, options=o))
+    ev_fn = evaluate if evaluate is not None else _memo_evaluate()
     opts = options if options is not None else (lambda h: ValidationOptions(horizon=h))
     used = 0
     steps: list[str] = []
     last_horizon: list[float] = []  # horizon of the last evaluation that violated
+    seen: dict[tuple[str, float | None], Evaluation] = {}
 
     def violates(d: dk.Doc, horizon: float | None) -> Evaluation | None:
         nonlocal used
         used += 1
-        ev = ev_fn(d, opts(horizon))
+        key = (dk.doc_json(d).decode(), horizon)
+        if key not in seen:  # the accepted candidate is evaluated again as "best"
+            seen[key] = ev_fn(d, opts(horizon))
+        ev = seen[key]
         if ev.report is None:
             return None
         hit = any(c.id == claim_id and c.status.value == "violated" for c in ev.report.claims)

@@ -1,8 +1,9 @@
-"""``DIR/cases.jsonl``: one complete JSON line per case, appended and fsynced as it finishes.
+"""``DIR/cases.jsonl``: one complete JSON line per case, appended and fsynced as cases finish.
 
-Crash safety: a line is written with a single ``write`` of its full bytes (ending in a newline)
-followed by ``fsync``, so after a ``kill -9`` the file holds complete rows and at most one torn
-last line (no newline, or not valid JSON).  :func:`load_rows` reads the complete rows and
+Crash safety: the rows of a shard (which arrive together) are written with a single ``write``
+of their full bytes (each line ending in a newline) followed by one ``fsync``, so after a
+``kill -9`` the file holds complete rows and at most one torn last line (no newline, or not
+valid JSON).  :func:`load_rows` reads the complete rows and
 :func:`repair` truncates the file to them, so ``--resume`` appends after the last good row.
 A row whose index was already logged is never written twice (the resumed campaign skips it).
 When a campaign completes, the file is rewritten atomically with the rows sorted by index,
@@ -83,7 +84,7 @@ def repair(path: str) -> list[Row]:
 
 
 class CaseLog:
-    """Append-only writer of rows (one ``write`` + ``fsync`` per row)."""
+    """Append-only writer of rows (one ``write`` + ``fsync`` per batch of rows)."""
 
     def __init__(self, path: str) -> None:
         self.path = path
@@ -94,7 +95,13 @@ class CaseLog:
             raise OutputError(f"cannot open {path}: {exc.strerror}") from None
 
     def append(self, row: Row) -> None:
-        data = row_bytes(row)
+        self.extend([row])
+
+    def extend(self, rows: Iterable[Row]) -> None:
+        """Append ``rows`` durably: one write of all their lines, one fsync."""
+        data = b"".join(row_bytes(r) for r in rows)
+        if not data:
+            return
         try:
             written = os.write(self._fd, data)
             while written < len(data):  # a short write (signal, full pipe): finish the line

@@ -14,7 +14,10 @@ from __future__ import annotations
 
 import io
 import math
+import multiprocessing
 import statistics
+import threading
+from collections.abc import Callable
 from typing import Any
 
 from certify.campaign.store import Row
@@ -114,14 +117,17 @@ def _png(fig: Any) -> bytes:
     return buf.getvalue()
 
 
-def plots(rows: list[Row]) -> dict[str, bytes]:
-    """name -> PNG bytes."""
+def _pyplot() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out: dict[str, bytes] = {}
+    return plt
+
+
+def _hist_png(rows: list[Row]) -> bytes:
+    plt = _pyplot()
     fig, axes = plt.subplots(2, 4, figsize=(14, 6), constrained_layout=True)
     for ax, cid in zip(axes.flat, CLAIMS, strict=True):
         vals = [v for r in rows for c in r.get("claims", []) if c["id"] == cid
@@ -132,9 +138,13 @@ def plots(rows: list[Row]) -> dict[str, bytes]:
         ax.set_title(cid, fontsize=9)
         ax.set_xlabel("log10 max_ratio (lhs/rhs)")
         ax.set_ylabel("cases")
-    out["plots/max_ratio_hist.png"] = _png(fig)
+    out = _png(fig)
     plt.close(fig)
+    return out
 
+
+def _verdicts_png(rows: list[Row]) -> bytes:
+    plt = _pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
     vc: dict[str, int] = {}
     for r in rows:
@@ -155,9 +165,13 @@ def plots(rows: list[Row]) -> dict[str, bytes]:
     a2.set_xlabel("claim")
     a2.set_ylabel("cases")
     a2.legend()
-    out["plots/verdicts.png"] = _png(fig)
+    out = _png(fig)
     plt.close(fig)
+    return out
 
+
+def _violations_png(rows: list[Row]) -> bytes:
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 5), constrained_layout=True)
     ok = [(_log10(r.get("N0")), _log10(r.get("Delta_over_M"))) for r in rows
           if not r.get("finding")]
@@ -173,6 +187,56 @@ def plots(rows: list[Row]) -> dict[str, bytes]:
     ax.set_ylabel("log10 Delta/M")
     ax.set_title("where violations cluster")
     ax.legend()
-    out["plots/violations.png"] = _png(fig)
+    out = _png(fig)
     plt.close(fig)
     return out
+
+
+#: (file name, renderer) of every plot; the first (the largest) is drawn by the caller
+PLOTS: tuple[tuple[str, Callable[[list[Row]], bytes]], ...] = (
+    ("plots/max_ratio_hist.png", _hist_png),
+    ("plots/verdicts.png", _verdicts_png),
+    ("plots/violations.png", _violations_png),
+)
+
+
+def _child(fn: Callable[[list[Row]], bytes], rows: list[Row], conn: Any) -> None:
+    conn.send_bytes(fn(rows))
+    conn.close()
+
+
+def _forked(rows: list[Row]) -> dict[str, bytes]:
+    """The plots drawn concurrently: every plot but the first in a forked child (which
+    inherits ``rows`` and matplotlib, nothing pickled but the PNG bytes).  A child that fails
+    is drawn again here: the bytes do not depend on where a plot was drawn."""
+    ctx = multiprocessing.get_context("fork")
+    kids = []
+    for name, fn in PLOTS[1:]:
+        r, w = ctx.Pipe(duplex=False)
+        proc = ctx.Process(target=_child, args=(fn, rows, w), daemon=True)
+        proc.start()
+        w.close()
+        kids.append((name, fn, proc, r))
+    out = {PLOTS[0][0]: PLOTS[0][1](rows)}
+    for name, fn, proc, r in kids:
+        try:
+            out[name] = r.recv_bytes()
+        except (EOFError, OSError):
+            out[name] = fn(rows)
+        finally:
+            r.close()
+            proc.join()
+    return out
+
+
+def plots(rows: list[Row], workers: int = 1) -> dict[str, bytes]:
+    """name -> PNG bytes.  ``workers`` > 1: drawn concurrently in forked processes (where
+    fork exists and this process runs no other thread: forking a threaded process may
+    deadlock), which halves the campaign's serial tail on 2 cores; same bytes either way."""
+    _pyplot()  # imported once, before any fork
+    if workers > 1 and "fork" in multiprocessing.get_all_start_methods() \
+            and threading.active_count() == 1:
+        out = _forked(rows)
+    else:
+        out = {name: fn(rows) for name, fn in PLOTS}
+    return {name: out[name] for name, _ in PLOTS}

@@ -4,8 +4,9 @@ Check the plant, simulate the switched law over several zoom-in intervals (or ``
 evaluate every claim (docs/validation.md).  Exit codes: 0 every applicable claim holds (beyond
 the simulation's error estimate), 1 a claim is violated (beyond it), 2 usage or input error,
 3 no claim applies, 4 an output could not be written, 5 no claim is violated but one is only
-within the error estimate (neither confirmed nor refuted at this dt).  stdout: the table (text) or the JSON report;
-``--out DIR`` writes validation.json (and with ``--plot`` norm_bounds.png and .pdf) atomically.
+within the error estimate (neither confirmed nor refuted at this dt).  stdout: the table
+(text) or the JSON report; ``--out DIR`` writes validation.json (and with ``--plot``
+norm_bounds.png and .pdf) atomically.
 """
 
 from __future__ import annotations

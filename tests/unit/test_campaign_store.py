@@ -57,3 +57,13 @@ def test_round_sig() -> None:
     assert round_sig(Fraction(123456, 1000), 2) == Fraction(120)
     assert round_sig(Fraction(-1, 3), 1) == Fraction(-3, 10)
     assert round_sig(Fraction(0), 3) == 0
+
+
+def test_a_batch_is_one_write_of_complete_lines(tmp_path: Path) -> None:
+    p = tmp_path / "cases.jsonl"
+    with CaseLog(str(p)) as log:
+        log.extend([{"index": 0}, {"index": 1}])
+        log.extend([])
+        log.append({"index": 2})
+    assert [r["index"] for r in load_rows(str(p))] == [0, 1, 2]
+    assert p.read_bytes().count(b"\n") == 3

@@ -29,3 +29,15 @@ def test_within_error_is_counted_and_no_finding() -> None:
     md = summary_markdown(s)
     assert "| claim | holds | violated | within error | not applicable |" in md
     assert "| `equivalence` | 1 | 0 | 2 | 0 | 1 (#1) |" in md
+
+
+def test_plots_drawn_in_forked_processes_are_the_serial_bytes() -> None:
+    from certify.campaign.summary import PLOTS, plots
+
+    rows = [dict(_row(i, "holds", 0.1 * (i + 1)), N0=10.0 ** i, Delta_over_M=1e-6)
+            for i in range(3)]
+    rows[1]["finding"] = {"claim": "equivalence"}
+    serial = plots(rows, 1)
+    assert list(serial) == [name for name, _ in PLOTS]
+    assert all(png[:4] == b"\x89PNG" for png in serial.values())
+    assert plots(rows, 2) == serial
