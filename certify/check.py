@@ -15,7 +15,6 @@ undecided, so the certificate (a formatting of the result) never disagrees with 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
@@ -51,12 +50,12 @@ from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
 from certify.result import Basis, CheckItem, CheckResult, Enclosure, Verdict
 from certify.spec.plant import AUTO, Plant, U0Expression
+from certify.versions import library_versions
 
 if TYPE_CHECKING:
     from certify.tuning.search import SearchResult
 
-__all__ = ["run_check", "DEFAULT_PREC_CAP", "START_PREC", "REPORT_PREC", "CHECK_ORDER",
-           "library_versions"]
+__all__ = ["run_check", "DEFAULT_PREC_CAP", "START_PREC", "REPORT_PREC", "CHECK_ORDER"]
 
 DEFAULT_PREC_CAP = 4096
 START_PREC = 64
@@ -279,18 +278,6 @@ def _enclosure(name: str, value: arb, reason: str, exact: Fraction | None,
     if hull is not None:
         lo, hi = min(lo, hull[0]), max(hi, hull[1])
     return Enclosure(name, ref, lo, hi, float(value.mid()), exact=exact)
-
-
-@functools.cache
-def library_versions() -> tuple[tuple[str, str], ...]:
-    """Versions of Python and the numerics libraries (recorded in the certificate; read once
-    per process)."""
-    from certify.versions import distribution_version, python_version
-
-    out = [("python", python_version())]
-    for lib in ("python-flint", "mpmath", "numpy", "scipy", "sympy"):
-        out.append((lib, distribution_version(lib) or "absent"))
-    return tuple(out)
 
 
 def _u0_evidence(plant: Plant, prec: int) -> U0SupEvidence | None:

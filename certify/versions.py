@@ -14,7 +14,15 @@ import os
 import re
 import sys
 
-__all__ = ["python_version", "distribution_version"]
+__all__ = ["python_version", "distribution_version", "library_versions", "NUMERICS",
+           "RENDERING", "ABSENT"]
+
+#: The numerics every verdict rests on: what a certificate records (after Python).
+NUMERICS = ("python-flint", "mpmath", "numpy", "scipy", "sympy")
+#: What a report adds to them: its figures and its templates.
+RENDERING = ("matplotlib", "jinja2")
+#: The version recorded for a library that is not installed.
+ABSENT = "absent"
 
 
 def python_version() -> str:
@@ -67,3 +75,13 @@ def distribution_version(name: str) -> str | None:
         return metadata.version(name)
     except metadata.PackageNotFoundError:
         return None
+
+
+@functools.cache
+def library_versions(names: tuple[str, ...] = NUMERICS) -> tuple[tuple[str, str], ...]:
+    """``("python", version)`` then ``(name, version)`` for each of ``names`` (``ABSENT`` when
+    not installed), read once per process: the one record of versions, in the certificate
+    (``NUMERICS``) and in a report's footer (``NUMERICS + RENDERING``)."""
+    out = [("python", python_version())]
+    out.extend((lib, distribution_version(lib) or ABSENT) for lib in names)
+    return tuple(out)

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from certify.versions import distribution_version, python_version
+from certify import versions
 
 __all__ = ["Provenance", "LIBRARIES", "library_versions"]
 
-#: Libraries whose versions a report records (in this order).
-LIBRARIES = ("python-flint", "numpy", "scipy", "mpmath", "sympy", "matplotlib", "jinja2")
+#: Libraries whose versions a report records (in this order): the certificate's, then the
+#: report's own.
+LIBRARIES = versions.NUMERICS + versions.RENDERING
 
 
 @dataclass(frozen=True)
@@ -24,7 +25,6 @@ class Provenance:
 
 
 def library_versions() -> tuple[tuple[str, str], ...]:
-    out = [("Python", python_version())]
-    for name in LIBRARIES:
-        out.append((name, distribution_version(name) or "not installed"))
-    return tuple(out)
+    """The report footer's versions: the same record as the certificate's
+    (:func:`certify.versions.library_versions`), plus the rendering libraries."""
+    return versions.library_versions(LIBRARIES)

@@ -7,8 +7,7 @@ from importlib import metadata
 
 import pytest
 
-from certify.check import library_versions
-from certify.versions import distribution_version, python_version
+from certify.versions import NUMERICS, distribution_version, library_versions, python_version
 
 
 def test_python_version_is_platforms() -> None:
@@ -30,3 +29,19 @@ def test_the_certificate_records_the_same_versions() -> None:
     assert got["python"] == platform.python_version()
     for lib in ("python-flint", "mpmath", "numpy", "scipy", "sympy"):
         assert got[lib] == metadata.version(lib)
+
+
+def test_the_certificate_and_the_report_name_the_same_versions() -> None:
+    """One record of versions: the report's footer is the certificate's "libraries" plus the
+    rendering libraries, the same names with the same versions."""
+    from certify.certificate.writer import build_certificate
+    from certify.check import run_check
+    from certify.report.provenance import library_versions as report_versions
+    from certify.spec.reader import read_plant
+
+    cert = build_certificate(run_check(read_plant("examples/dc_motor_lqr.json")))
+    report = dict(report_versions())
+    assert list(cert["libraries"]) == ["python", *NUMERICS]
+    assert {k: report[k] for k in cert["libraries"]} == cert["libraries"]
+    assert set(report) - set(cert["libraries"]) == {"matplotlib", "jinja2"}
+    assert report["matplotlib"] == metadata.version("matplotlib")
