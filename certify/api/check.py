@@ -11,7 +11,7 @@ from certify.result import CheckResult
 __all__ = ["check"]
 
 
-def check(plant: Any, *, max_prec: int = 4096, advice: bool = True) -> CheckResult:
+def check(plant: Any, *, max_prec: int = 4096, advice: bool = False) -> CheckResult:
     """Decide every hypothesis of Theorem 1 (state) or 2 (input quantization) for ``plant``.
 
     Parameters
@@ -22,14 +22,16 @@ def check(plant: Any, *, max_prec: int = 4096, advice: bool = True) -> CheckResu
         Precision cap in bits (64 ... 65536).
     advice : bool
         Also estimate each lever's effect (quantizer step, M, K, D, tau) into ``advice``
-        (float estimates, marked so; about a second).
+        (float estimates, marked so; a few tenths of a second: a design search per lever).
+        Default False: computed only when asked (``advice`` is then empty).
 
     Returns
     -------
     CheckResult
         ``verdict`` (:class:`certify.Verdict`), ``checks``, ``constants`` (rigorous
         enclosures), ``params`` (exact, after the "auto" choices), ``practical`` (notes),
-        ``suggestions`` (from the failed hypotheses), ``advice`` (each lever's effect).
+        ``suggestions`` (from the failed hypotheses), ``advice`` (each lever's effect, with
+        ``advice=True`` only).
 
     Raises
     ------
@@ -41,9 +43,9 @@ def check(plant: Any, *, max_prec: int = 4096, advice: bool = True) -> CheckResu
     Examples
     --------
     >>> import certify
-    >>> r = certify.check("examples/paper_theorem1_holds.json", advice=False)
-    >>> r.verdict
-    <Verdict.CERTIFIED: 'certified'>
+    >>> r = certify.check("examples/paper_theorem1_holds.json")
+    >>> r.verdict, r.advice
+    (<Verdict.CERTIFIED: 'certified'>, ())
     """
     from certify.check import run_check
     from certify.spec.limits import validate_precision_bits

@@ -138,3 +138,23 @@ def test_low_level_simulate_refuses_a_lawinfo_and_missing_event_rhs() -> None:
     with pytest.raises(ValueError, match="needs event_rhs"):
         simulate([fp], Law.SWITCHED_STATE, N=10, horizon=0.1, X0=X0, u0_nodes=u0,
                  constants=[c], mu0=[1.0], tau=[1.0])
+
+
+def test_advice_is_computed_only_when_asked(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The default (advice=False) never runs the lever searches, even for a design the text
+    output would advise on (dc_motor_lqr fires practicality notes); advice=True does."""
+    import certify.advice
+
+    calls: list[object] = []
+    real = certify.advice.lever_advice
+
+    def counting(result: certify.CheckResult) -> list[str]:
+        calls.append(result)
+        return list(real(result))
+
+    monkeypatch.setattr(certify.advice, "lever_advice", counting)
+    path = str(ROOT / "examples" / "dc_motor_lqr.json")
+    r = certify.check(path)
+    assert r.practical and r.advice == () and calls == []
+    asked = certify.check(path, advice=True)
+    assert len(calls) == 1 and asked.advice
