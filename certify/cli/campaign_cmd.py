@@ -9,15 +9,32 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from collections.abc import MutableMapping
 from typing import Any
 
 from certify.errors import CertifyError
 
-__all__ = ["add_parser", "run", "MAX_CASES"]
+__all__ = ["add_parser", "run", "MAX_CASES", "BLAS_THREADS", "one_blas_thread"]
 
 MAX_CASES = 10_000_000
 PROFILES = ("default", "small-n0", "wide", "any")
+#: the BLAS / OpenMP thread counts a campaign sets (unless the user set them): one process per
+#: core already uses every core, and OpenBLAS threads that spin between the tiny matrix calls
+#: of two workers cost ~20 % more CPU time (200 cases, seed 12, 2 workers: 48 s -> 41 s)
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def one_blas_thread(environ: MutableMapping[str, str], numpy_loaded: bool) -> list[str]:
+    """Set each of :data:`BLAS_THREADS` the user did not set to 1 (read when numpy loads: too
+    late once it is loaded, then nothing is set); the names set."""
+    if numpy_loaded:
+        return []
+    done = [k for k in BLAS_THREADS if k not in environ]
+    for k in done:
+        environ[k] = "1"
+    return done
 
 
 class CampaignUsageError(CertifyError, ValueError):
@@ -64,6 +81,7 @@ def _plant_doc(path: str) -> tuple[dict[str, Any], str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    one_blas_thread(os.environ, "numpy" in sys.modules)  # before certify.campaign loads numpy
     from certify.campaign import CampaignOptions, Executor, Profile, run_campaign
     from certify.campaign.executors import default_workers
     from certify.campaign.shrink import DEFAULT_BUDGET
