@@ -4,11 +4,13 @@ A claim is a set of *pieces* (one inequality lhs(t) <= rhs(t) on a set of record
 one zoom-in interval).  The same pieces are built from the run at the step dt and, when the
 error estimate is on, from a second run at dt/2; the error estimate at time t is
 
-    err(t) = 2 |gap_dt(t) - gap_dt/2(t)| + 1e-12 (|lhs| + |rhs|) + extra,   gap = lhs - rhs,
+    err(t) = 2 |c - f| + 1e-12 (|lhs| + |rhs|) + extra,
 
-the factor 2 because the scheme is first order at the quantizer's jumps (the Richardson
-estimate of the coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller
-for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
+|c - f| the difference of the two runs in what the claim compares, in units of gap = lhs - rhs:
+|r_dt - r_dt/2| rhs_dt with r = lhs / rhs where both right sides are positive (two runs whose
+states drift apart by a factor keep their ratio), |gap_dt - gap_dt/2| otherwise; the factor 2
+because the scheme is first order at the quantizer's jumps (the Richardson estimate of the
+coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
 for t0; it may be one-sided: the simulated t0 is late, never early, so that bound counts
 against a violation only).  Where the half-step run has no value (past its last sample, or
 outside its piece) err is infinite, and such times are not judged at all: the claim is judged
