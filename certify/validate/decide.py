@@ -10,9 +10,10 @@ error estimate is on, from a second run at dt/2; the error estimate at time t is
 |r_dt - r_dt/2| rhs_dt with r = lhs / rhs where both right sides are positive (two runs whose
 states drift apart by a factor keep their ratio), |gap_dt - gap_dt/2| otherwise; the factor 2
 because the scheme is first order at the quantizer's jumps (the Richardson estimate of the
-coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller for p = 2), 1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid
-for t0; it may be one-sided: the simulated t0 is late, never early, so that bound counts
-against a violation only).  Where the half-step run has no value (past its last sample, or
+coarse run's error, |c - f| / (1 - 2^-p), is 2 |c - f| for p = 1 and smaller for p = 2),
+1e-12 relative for float rounding, ``extra`` a stated bound (the event's grid for t0; it may be
+one-sided: the simulated t0 is late, never early, so that bound counts against a violation
+only).  Where the half-step run has no value (past its last sample, or
 outside its piece) err is infinite, and such times are not judged at all: the claim is judged
 on the times both runs cover (the range and the number left out are stated in the result), and
 its status is three-valued on them, like a ball comparison:
