@@ -3,12 +3,14 @@
 :func:`certify.constants.exp_bound.prove_exp_bound` decides with its own sweep
 (proofs/exp-bound-evidence.md); this module turns that decision into what
 :mod:`certify.checker.expbound` re-checks, and runs the checker's own test on it before the
-decision may stand.  Nothing here can make a claim true: a proposal that the checker's test
-rejects is dropped, and the caller then leaves the hypothesis undecided.
+decision may stand (as :mod:`certify.constants.expb_mirror`: the same integer algorithm on
+python-flint's exact matrices, whose answer is the checker's).  Nothing here can make a claim
+true: a proposal that the checker's test rejects is dropped, and the caller then leaves the
+hypothesis undecided.
 
 * S <= bound: a partition of [0, T] for the checker's chord test plus the sweep's
-  Lyapunov tail (sized in floats, then proved by ``expbound.proved``), one Lyapunov matrix for
-  all t (imaginary-axis spectra), or the exact dissipative test.
+  Lyapunov tail (sized in floats, then proved by ``expbound.proved``), one Lyapunov matrix
+  for all t (imaginary-axis spectra), or the exact dissipative test.
 * S >= value: a rational time t and vector v (``expbound.refuted``).
 * S = inf exactly: a Jordan chain p(G)^2 v = 0 != p(G) v at a simple imaginary-axis root pair.
 """
@@ -21,8 +23,8 @@ from fractions import Fraction
 import numpy as np
 from flint import fmpq, fmpq_mat, fmpq_poly
 
-from certify.checker import expbound
 from certify.checker.exact import Mat
+from certify.constants import expb_mirror as checker_test
 from certify.constants.expb_lyapunov import (
     Tail,
     estimate_balanced_lyapunov,
@@ -91,7 +93,7 @@ def witness(G: Mat, t: Fraction, v: tuple[Fraction, ...], value: Fraction) -> Wi
     for rel in (Fraction(0), Fraction(1, 10**15), Fraction(1, 10**12), Fraction(1, 10**9),
                 Fraction(1, 10**6), Fraction(1, 10**3)):
         w = value * (1 - rel)
-        if expbound.refuted(G, w, t, list(v), strict=False):
+        if checker_test.refuted(G, w, t, list(v), strict=False):
             return Witness(t, v, w)
     return None
 
@@ -114,7 +116,7 @@ def _sizing(G: Mat, M: Fraction, proof: PartitionProof, safety: float,
     # sizing for min(M, 2^64) is safe for a larger M (a smaller bound is harder to prove) and
     # keeps binary64 finite for a huge user M_sigma (the checker's test uses the exact M)
     Mf = float(min(M, Fraction(1 << 64)))
-    g = float(expbound.norm_bound(G)) * (1 + 1e-12)
+    g = float(checker_test.norm_bound(G)) * (1 + 1e-12)
     kappa = math.sqrt(float(proof.c_hi / proof.c_lo)) * (1 + 1e-12)
     pin, E, G2 = float(proof.pi_norm), np.eye(n), Gf @ Gf
     K = (pin + kappa * _fnorm(np.eye(n) - Pif)) * (1 + 1e-9)
@@ -170,13 +172,15 @@ def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
     base = _checker_tail(F, tail.Pi_q)
     if base is None:
         return None
+    tried: set[tuple[tuple[Fraction, int], ...]] = set()
     for safety in (1e-9, 1e-6):
         hs = _sizing(G, M, base, safety, budget)
-        if hs is None:
+        if hs is None or _segments(hs) in tried:  # the same evidence: the same answer
             continue
+        tried.add(_segments(hs))
         proof = PartitionProof(base.Pi, base.pi_norm, base.P, base.c_lo, base.c_hi,
                                _segments(hs))
-        if expbound.proved(G, M, _as_checker(proof)):
+        if checker_test.proved(G, M, _as_checker(proof)):
             return proof
     return None
 
@@ -215,6 +219,6 @@ def lyapunov_proof(F: fmpq_mat, osc: dict[str, object]) -> tuple[LyapunovProof, 
     """The sweep's one-P bound for all t (imaginary-axis spectra) as the checker's evidence."""
     P = tuple(tuple(Fraction(str(x)) for x in r) for r in osc["P"])  # type: ignore[attr-defined]
     c_lo, c_hi, bound = (Fraction(str(osc[k])) for k in ("c_lo", "c_hi", "bound"))
-    if not expbound.lyapunov(rational_matrix(F), [list(r) for r in P], c_lo, c_hi, bound):
+    if not checker_test.lyapunov(rational_matrix(F), [list(r) for r in P], c_lo, c_hi, bound):
         return None
     return LyapunovProof(P, c_lo, c_hi), bound

@@ -1,0 +1,337 @@
+"""The independent checker's eq. (expABK) tests (:mod:`certify.checker.expbound`) run on
+python-flint's exact integer matrices: the same algorithm on the same inputs, so the same
+integers and the same accept / reject, ~20-50x faster at n = 32.
+
+The checker stays stdlib-only (pure-Python integer loops) and is what ``certify verify`` runs;
+the generator runs this mirror before a decision about eq. (expABK) may stand.  Why its
+acceptance is the checker's (proofs/certificate-format.md, "The generator's mirror"):
+
+* every matrix product, floor, shift and norm bound is the checker's own integer operation,
+  computed by FLINT's ``fmpz_mat`` product instead of Python ``sum`` (exact either way), and
+  every scalar step calls the checker's own functions (``rational.sqrt_up``, ``exp_pt``, ...);
+* the one different algorithm is the decision "this symmetric integer matrix is positive
+  semidefinite", a property of the matrix: the checker decides it exactly by fraction-free
+  elimination, the mirror by an exact certificate when a float Cholesky finds one (a congruence
+  X^T m X, X triangular with a non-zero integer diagonal, that is strictly diagonally dominant
+  with a positive diagonal: then m is positive definite), an exact vector with v^T m v < 0 (then
+  it is not PSD), and otherwise the checker's own elimination.  Both answer the same question
+  exactly, so they agree.
+
+tests/property/test_expb_mirror.py compares both paths on random evidence (the integers of
+every step and the final answer); a tampered piece of evidence is rejected by both.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from fractions import Fraction
+
+import numpy as np
+from flint import fmpz_mat
+
+from certify.checker import expbound as chk
+from certify.checker import rational as R  # noqa: N812 - the checker's interval library
+from certify.checker.exact import Mat, is_psd_int
+
+__all__ = ["IMat", "Enc", "up64", "psd_int", "psd_cut", "norm_bound", "inorm", "scaled", "imul",
+           "mul", "step", "expm", "refuted", "lyapunov", "proved"]
+
+K_BITS, ONE, PD_BITS = chk.K_BITS, chk.ONE, chk.PD_BITS
+IMat = list[list[int]]
+Enc = tuple[IMat, int]
+#: bits of the integer congruence X of the positive-definiteness certificate (relative to its
+#: largest entry); the float factor it rounds has 53, so rounding adds no visible error
+_X_BITS = 100
+
+
+def up64(q: Fraction) -> Fraction:
+    """``expbound._up64``: q >= 0 rounded up to a multiple of 2^-64."""
+    return Fraction(-(-q.numerator * (1 << 64) // q.denominator), 1 << 64)
+
+
+def _z(m: Sequence[Sequence[int]]) -> fmpz_mat:
+    return fmpz_mat([list(r) for r in m])
+
+
+def _ints(z: fmpz_mat) -> IMat:
+    return [[int(x) for x in r] for r in z.tolist()]
+
+
+def imul(a: IMat, b: IMat) -> IMat:
+    """The checker's integer product (``expbound._imul``), in C."""
+    return _ints(_z(a) * _z(b))
+
+
+def _floats(m: IMat) -> np.ndarray:
+    """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only)."""
+    top = max((abs(x) for r in m for x in r), default=0).bit_length()
+    s = max(0, top - 60)
+    return np.array([[float(x >> s) for x in r] for r in m])
+
+
+def _pd_certificate(m: IMat, mf: np.ndarray) -> bool:
+    """True when an exact congruence proves m positive definite (see the module docstring)."""
+    try:
+        L = np.linalg.cholesky(mf)
+        X = np.triu(np.linalg.inv(L).T)  # X^T mf X ~ I, X upper triangular
+    except np.linalg.LinAlgError:
+        return False
+    top = float(np.max(np.abs(X))) if X.size else 0.0
+    if not math.isfinite(top) or top <= 0:
+        return False
+    k = _X_BITS - math.frexp(top)[1]
+    n = len(m)
+    Xi = [[int(round(math.ldexp(float(X[i, j]), k))) if j >= i else 0 for j in range(n)]
+          for i in range(n)]
+    if any(Xi[i][i] == 0 for i in range(n)):
+        return False
+    Xz = _z(Xi)
+    N = _ints(Xz.transpose() * _z(m) * Xz)
+    return all(N[i][i] > sum(abs(x) for j, x in enumerate(N[i]) if j != i) for i in range(n))
+
+
+def _not_psd_certificate(m: IMat, mf: np.ndarray) -> bool:
+    """True when an exact integer v has v^T m v < 0 (v from the float eigenvector)."""
+    w, V = np.linalg.eigh(mf)
+    if not (np.isfinite(w).all() and np.isfinite(V).all()) or w[0] >= 0:
+        return False
+    v = V[:, 0]
+    k = 60 - math.frexp(float(np.max(np.abs(v))))[1]
+    vi = [int(round(math.ldexp(float(x), k))) for x in v]
+    mv = _ints(_z(m) * fmpz_mat([[x] for x in vi]))
+    return sum(x * r[0] for x, r in zip(vi, mv, strict=True)) < 0
+
+
+def psd_int(m: IMat) -> bool:
+    """Exactly ``checker.exact.is_psd_int(m)`` for a symmetric integer m (non-symmetric input:
+    that function itself), by exact certificates when floats find them."""
+    n = len(m)
+    if n == 0 or any(m[i][j] != m[j][i] for i in range(n) for j in range(i)):
+        return is_psd_int(m)
+    mf = _floats(m)
+    if np.isfinite(mf).all():
+        if _pd_certificate(m, mf):
+            return True
+        if _not_psd_certificate(m, mf):
+            return False
+    return is_psd_int(m)
+
+
+def scaled(m: Mat) -> tuple[IMat, int]:
+    """``expbound._scaled``: m = mi / d, d the lcm of the denominators."""
+    d = math.lcm(*(x.denominator for r in m for x in r))
+    return [[x.numerator * (d // x.denominator) for x in r] for r in m], d
+
+
+def is_psd(s: Mat) -> bool:
+    """``checker.exact.is_psd`` (symmetric rational matrix) through :func:`psd_int`."""
+    n = len(s)
+    if any(s[i][j] != s[j][i] for i in range(n) for j in range(n)):
+        return False
+    return psd_int(scaled(s)[0])
+
+
+def norm_bound(m: Mat) -> Fraction:
+    """``expbound.norm_bound``, on the integers of m times its common denominator."""
+    mi, d = scaled(m)
+    r = max(sum(abs(x) for x in row) for row in mi)
+    c = max(sum(abs(x) for x in col) for col in zip(*mi, strict=True))
+    f = sum(x * x for row in mi for x in row)
+    return R.sqrt_up(Fraction(min(f, r * c), d * d))
+
+
+def inorm(m: IMat) -> int:
+    """``expbound._inorm``."""
+    f = sum(x * x for r in m for x in r)
+    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c)
+                                                      for c in zip(*m, strict=True))
+    return math.isqrt(min(f, rc)) + 1
+
+
+def mul(a: Enc, b: Enc) -> Enc:
+    """``expbound._mul``: the product of enclosures, each entry floored at 2^-K."""
+    (A, ra), (B, rb) = a, b
+    C = [[x >> K_BITS for x in r] for r in imul(A, B)]
+    return C, -(-(inorm(A) * rb + ra * inorm(B) + ra * rb) // ONE) + len(A)
+
+
+def step(G: Mat, h: Fraction) -> Enc:
+    """``expbound.step``: e^{Gh} by the fixed-point Taylor sum (|G h| <= 1)."""
+    n = len(G)
+    g = norm_bound(G) * h
+    if g > 1:
+        raise ValueError("time step too large for the Taylor step (|G h| > 1)")
+    Gi, dG = scaled(G)
+    den, Xz = dG * h.denominator, _z(Gi) * h.numerator
+    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]
+    total = _z(term)
+    fact, j, rem = 1, 0, Fraction(1)
+    while rem * ONE > 1:
+        j += 1
+        fact *= j
+        q = den * j
+        term = [[x // q for x in r] for r in _ints(_z(term) * Xz)]
+        total += _z(term)
+        rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
+    return _ints(total), math.ceil(rem * ONE) + 3 * n * j + n
+
+
+def expm(G: Mat, t: Fraction) -> Enc:
+    """``expbound.expm``: e^{Gt} by scaling and squaring."""
+    n = len(G)
+    j, nb = 0, norm_bound(G)
+    while nb * t / (1 << j) > Fraction(1, 2):
+        j += 1
+    e = step(G, t / (1 << j)) if t else ([[ONE * int(i == k) for k in range(n)]
+                                          for i in range(n)], 0)
+    for _ in range(j):
+        e = mul(e, e)
+    return e
+
+
+def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = True) -> bool:
+    """``expbound.refuted``: |e^{Gt} v| > M |v| (strict) or >= M |v| proved."""
+    if M <= 0:
+        return any(v)
+    Em, rad = expm(G, t)
+    dv = math.lcm(*(Fraction(x).denominator for x in v))
+    vi = [[int(Fraction(x) * dv)] for x in v]
+    ev = Fraction(sum(r[0] * r[0] for r in imul(Em, vi)), dv * dv * ONE * ONE)
+    nv2 = sum((Fraction(x) * x for x in v), Fraction(0))
+    lo = R.isqrt_iv(R.iv(ev))[0] - Fraction(rad, ONE) * R.sqrt_up(nv2) if rad else None
+    if nv2 == 0 or (lo is not None and lo <= 0):
+        return False
+    lo2 = ev if lo is None else lo * lo
+    return lo2 > M * M * nv2 if strict else lo2 >= M * M * nv2
+
+
+def psd_cut(d: int, q: IMat) -> bool:
+    """``expbound._psd_cut``: d I - q >= 0, tested on its cut to PD_BITS bits."""
+    m = [[(d if i == j else 0) - x for j, x in enumerate(r)] for i, r in enumerate(q)]
+    n, s = len(m), max(0, max(abs(x) for r in m for x in r).bit_length() - PD_BITS)
+    return psd_int([[(x >> s) - (n if i == j and s else 0) for j, x in enumerate(r)]
+                    for i, r in enumerate(m)])
+
+
+def _qmul(a: Mat, b: Mat) -> Mat:
+    """The exact rational product (``checker.exact.matmul``) through integers over a common
+    denominator."""
+    (ai, da), (bi, db) = scaled(a), scaled(b)
+    return [[Fraction(x, da * db) for x in r] for r in imul(ai, bi)]
+
+
+def _lin(a: Mat, b: Mat, s: Fraction = Fraction(1)) -> Mat:
+    return [[x + s * y for x, y in zip(r, q, strict=True)] for r, q in zip(a, b, strict=True)]
+
+
+def _eye(n: int, s: Fraction = Fraction(1)) -> Mat:
+    return [[s if i == j else Fraction(0) for j in range(n)] for i in range(n)]
+
+
+def _tr(a: Mat) -> Mat:
+    return [list(r) for r in zip(*a, strict=True)]
+
+
+def lyapunov(G: Mat, P: Mat, c_lo: Fraction, c_hi: Fraction, M: Fraction) -> bool:
+    """``expbound.lyapunov``: one Lyapunov matrix bounds |e^{Gt}| by sqrt(c_hi / c_lo) <= M."""
+    n, zero = len(G), _eye(len(G), Fraction(0))
+    return (_tr(P) == P and c_lo > 0 and c_hi <= M * M * c_lo
+            and is_psd(_lin(P, _eye(n, c_lo), Fraction(-1)))
+            and is_psd(_lin(_eye(n, c_hi), P, Fraction(-1)))
+            and is_psd(_lin(zero, _lin(_qmul(_tr(G), P), _qmul(P, G)), Fraction(-1))))
+
+
+def _tail_p(Em: IMat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...], M: Fraction) -> bool:
+    """``expbound._tail_p``: the P-norm tail test at the end of the partition."""
+    pi_norm, c_lo, c_hi = c
+    mu = R.isqrt_iv(R.iv(c_lo))[0] * (M - pi_norm) - R.sqrt_up(c_hi) * Fraction(rad, ONE)
+    if mu <= 0:
+        return False
+    (Ps, dP), (Qs, dQ) = scaled(Pi), scaled(P)
+    X = [[Em[i][j] * dP - Ps[i][j] * ONE for j in range(len(Em))] for i in range(len(Em))]
+    Xz = _z(X)
+    xpx = _ints(Xz.transpose() * (_z(Qs) * Xz))
+    d = math.floor(mu * mu * (ONE * dP) ** 2 * dQ)
+    return psd_cut(d, xpx)
+
+
+def _preconditions(G: Mat, ev: dict[str, object]) -> bool:
+    """The projector, |Pi| and Lyapunov conditions at the start of ``expbound.proved``."""
+    n = len(G)
+    Pi, P = ev["Pi"], ev["P"]
+    pi_norm, c_lo, c_hi = ev["pi_norm"], ev["c_lo"], ev["c_hi"]
+    assert isinstance(Pi, list) and isinstance(P, list)
+    assert isinstance(pi_norm, Fraction) and isinstance(c_lo, Fraction)
+    assert isinstance(c_hi, Fraction)
+    zero = _eye(n, Fraction(0))
+    Gh = _lin(G, Pi, Fraction(-1))
+    checks = (  # all five evaluated, as in the checker (a malformed one raises the same way)
+        _qmul(Pi, Pi) == Pi and _qmul(G, Pi) == zero and _qmul(Pi, G) == zero,
+        pi_norm >= 0 and is_psd(_lin(_eye(n, pi_norm * pi_norm), _qmul(_tr(Pi), Pi),
+                                     Fraction(-1))),
+        c_lo > 0 and is_psd(_lin(P, _eye(n, c_lo), Fraction(-1))),
+        is_psd(_lin(_eye(n, c_hi), P, Fraction(-1))),
+        is_psd(_lin(zero, _lin(_qmul(_tr(Gh), P), _qmul(P, Gh)), Fraction(-1))),
+    )
+    return all(checks)
+
+
+def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
+    """``expbound.proved``: the partition evidence proves |e^{Gt}| <= M for all t >= 0.
+
+    Line by line the checker's function (its docstring derives the test); only the integer
+    products and the PSD decisions run through :func:`imul` and :func:`psd_int`."""
+    if not _preconditions(G, ev):
+        return False
+    n = len(G)
+    Pi, P, segments = ev["Pi"], ev["P"], ev["segments"]
+    pi_norm, c_lo, c_hi = ev["pi_norm"], ev["c_lo"], ev["c_hi"]
+    assert isinstance(Pi, list) and isinstance(P, list) and isinstance(segments, list)
+    assert isinstance(pi_norm, Fraction) and isinstance(c_lo, Fraction)
+    assert isinstance(c_hi, Fraction)
+    one = ONE
+    kappa = up64(R.sqrt_up(c_hi / c_lo))
+    K_up = up64(pi_norm + kappa * norm_bound(_lin(_eye(n), Pi, Fraction(-1))))
+    Gi, dG = scaled(G)
+    G2z = _z(Gi) * _z(Gi)
+    Ps, dP = scaled(Pi)
+    g = up64(norm_bound(G))
+    Em, acc = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
+    need: Fraction | None = None
+
+    def rad_of(a: int) -> int:
+        return -(-K_up.numerator * a // K_up.denominator)
+
+    def below(m: Fraction) -> bool:
+        Ez = _z(Em)
+        ete = _ints(Ez.transpose() * Ez)
+        return m > 0 and psd_cut(math.floor(m * m * one * one), ete)
+
+    def tail(rad: int) -> bool:
+        dif = [[Em[i][j] * dP - Ps[i][j] * one for j in range(n)] for i in range(n)]
+        return pi_norm + kappa * (Fraction(inorm(dif), one * dP) + Fraction(rad, one)) <= M
+
+    steps: dict[Fraction, Enc] = {}
+    for h, count in segments:
+        if h <= 0 or count < 0 or g * h > R.MAX_EXP_ARG:
+            return False
+        S = steps[h] = steps.get(h) or (mul(steps[h / 2], steps[h / 2]) if h / 2 in steps
+                                        else expm(G, h))
+        egh = K_up if g * h > 64 else min(K_up, up64(R.exp_pt(g * h)[1]))
+        for _ in range(count):
+            rad = rad_of(acc)
+            if tail(rad):
+                return need is None or below(need)
+            r = h * h / 8 * egh * (Fraction(inorm(_ints(G2z * _z(Em))), dG * dG * one)
+                                   + g * g * Fraction(rad, one))
+            En, local = mul(S, (Em, 0))
+            acc += local
+            m = M - r - Fraction(rad_of(acc), one)
+            if not below(m if need is None else min(m, need)):
+                return False
+            Em, need = En, m
+    rad = rad_of(acc)
+    if need is not None and not below(need):
+        return False
+    return tail(rad) or _tail_p(Em, rad, Pi, P, (pi_norm, c_lo, c_hi), M)
