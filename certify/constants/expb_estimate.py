@@ -45,15 +45,25 @@ def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     prev = G
     for k in range(1, 2001):
         G = E @ G
-        v = estimate_norm2(G)
+        # fro / sqrt(n) <= |G|_2 <= up: the SVD only where the tests below can depend on it
+        fro = float(np.linalg.norm(G))
+        aG = np.abs(G)
+        up = min(fro, math.sqrt(float(aG.sum(axis=0).max()) * float(aG.sum(axis=1).max())))
+        known = math.isfinite(fro) and up * (1 + 1e-12) <= min(best, 1e12) \
+            and fro * (1 - 1e-12) >= 1e-3 * math.sqrt(n)
+        v = up * (1 + 1e-12) if known else estimate_norm2(G)  # known: an upper bound only
         if not math.isfinite(v) or v > 1e12:
             return math.inf, math.inf
         if v > best:
             best, tbest = v, k * h
         if v < 1e-3:  # later values are <= best * v < best
             break
-        if k * h > horizon and float(np.linalg.norm(G - prev)) < 1e-14 * max(1.0, v):
-            break
+        if k * h > horizon:
+            d = float(np.linalg.norm(G - prev))
+            if known and d < 1e-14 * max(1.0, v):  # decided by the upper bound: take the value
+                v = estimate_norm2(G)
+            if d < 1e-14 * max(1.0, v):
+                break
         prev = G
     if tbest >= (k - 1) * h:  # still increasing at the end: the limit dominates
         return max(best, estimate_norm2(G)), math.inf

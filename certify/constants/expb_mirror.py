@@ -28,7 +28,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 import numpy as np
-from flint import fmpz_mat
+from flint import fmpz, fmpz_mat
 
 from certify.checker import expbound as chk
 from certify.checker import rational as R  # noqa: N812 - the checker's interval library
@@ -40,9 +40,10 @@ __all__ = ["IMat", "Enc", "up64", "psd_int", "psd_cut", "norm_bound", "inorm", "
 K_BITS, ONE, PD_BITS = chk.K_BITS, chk.ONE, chk.PD_BITS
 IMat = list[list[int]]
 Enc = tuple[IMat, int]
+ZEnc = tuple[fmpz_mat, int]  # an enclosure with its integers in FLINT
 #: bits of the integer congruence X of the positive-definiteness certificate (relative to its
-#: largest entry); the float factor it rounds has 53, so rounding adds no visible error
-_X_BITS = 100
+#: largest entry); the float factor it rounds has 53
+_X_BITS = 64
 
 
 def up64(q: Fraction) -> Fraction:
@@ -58,19 +59,29 @@ def _ints(z: fmpz_mat) -> IMat:
     return [[int(x) for x in r] for r in z.tolist()]
 
 
+def _map(z: fmpz_mat, f: object) -> fmpz_mat:
+    """The entrywise image f(z_ij) (f: fmpz -> fmpz)."""
+    return fmpz_mat(z.nrows(), z.ncols(), list(map(f, z.entries())))  # type: ignore[call-overload]
+
+
+def _ident(n: int, s: int) -> fmpz_mat:
+    return fmpz_mat(n, n, [s if i == j else 0 for i in range(n) for j in range(n)])
+
+
 def imul(a: IMat, b: IMat) -> IMat:
     """The checker's integer product (``expbound._imul``), in C."""
     return _ints(_z(a) * _z(b))
 
 
-def _floats(m: IMat) -> np.ndarray:
+def _floats(m: fmpz_mat) -> np.ndarray:
     """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only)."""
-    top = max((abs(x) for r in m for x in r), default=0).bit_length()
+    e = m.entries()
+    top = int(max((abs(x) for x in e), default=fmpz(0))).bit_length()
     s = max(0, top - 60)
-    return np.array([[float(x >> s) for x in r] for r in m])
+    return np.array([float(x >> s) for x in e]).reshape(m.nrows(), m.ncols())
 
 
-def _pd_certificate(m: IMat, mf: np.ndarray) -> bool:
+def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     """True when an exact congruence proves m positive definite (see the module docstring)."""
     try:
         L = np.linalg.cholesky(mf)
@@ -80,42 +91,43 @@ def _pd_certificate(m: IMat, mf: np.ndarray) -> bool:
     top = float(np.max(np.abs(X))) if X.size else 0.0
     if not math.isfinite(top) or top <= 0:
         return False
-    k = _X_BITS - math.frexp(top)[1]
-    n = len(m)
-    Xi = [[int(round(math.ldexp(float(X[i, j]), k))) if j >= i else 0 for j in range(n)]
-          for i in range(n)]
-    if any(Xi[i][i] == 0 for i in range(n)):
+    n = m.nrows()
+    Xi = np.rint(np.ldexp(X, _X_BITS - math.frexp(top)[1]))  # integers below 2^64: exact
+    if any(Xi[i, i] == 0 for i in range(n)):
         return False
-    Xz = _z(Xi)
-    N = _ints(Xz.transpose() * _z(m) * Xz)
+    Xz = fmpz_mat(n, n, [int(x) for x in Xi.ravel()])
+    N = (Xz.transpose() * m * Xz).tolist()
     return all(N[i][i] > sum(abs(x) for j, x in enumerate(N[i]) if j != i) for i in range(n))
 
 
-def _not_psd_certificate(m: IMat, mf: np.ndarray) -> bool:
+def _not_psd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     """True when an exact integer v has v^T m v < 0 (v from the float eigenvector)."""
     w, V = np.linalg.eigh(mf)
     if not (np.isfinite(w).all() and np.isfinite(V).all()) or w[0] >= 0:
         return False
     v = V[:, 0]
     k = 60 - math.frexp(float(np.max(np.abs(v))))[1]
-    vi = [int(round(math.ldexp(float(x), k))) for x in v]
-    mv = _ints(_z(m) * fmpz_mat([[x] for x in vi]))
-    return sum(x * r[0] for x, r in zip(vi, mv, strict=True)) < 0
+    vz = fmpz_mat(len(v), 1, [int(x) for x in np.rint(np.ldexp(v, k))])
+    return bool((vz.transpose() * m * vz)[0, 0] < 0)
 
 
-def psd_int(m: IMat) -> bool:
-    """Exactly ``checker.exact.is_psd_int(m)`` for a symmetric integer m (non-symmetric input:
-    that function itself), by exact certificates when floats find them."""
-    n = len(m)
-    if n == 0 or any(m[i][j] != m[j][i] for i in range(n) for j in range(i)):
-        return is_psd_int(m)
+def _psd_z(m: fmpz_mat) -> bool:
+    """Exactly ``checker.exact.is_psd_int`` of m, by exact certificates when floats find them."""
+    n = m.nrows()
+    if n == 0 or m != m.transpose():
+        return is_psd_int(_ints(m))
     mf = _floats(m)
     if np.isfinite(mf).all():
         if _pd_certificate(m, mf):
             return True
         if _not_psd_certificate(m, mf):
             return False
-    return is_psd_int(m)
+    return is_psd_int(_ints(m))
+
+
+def psd_int(m: IMat) -> bool:
+    """Exactly ``checker.exact.is_psd_int(m)`` (a non-symmetric m: that function itself)."""
+    return _psd_z(_z(m)) if m else is_psd_int(m)
 
 
 def scaled(m: Mat) -> tuple[IMat, int]:
@@ -141,63 +153,82 @@ def norm_bound(m: Mat) -> Fraction:
     return R.sqrt_up(Fraction(min(f, r * c), d * d))
 
 
+def _inorm_z(z: fmpz_mat) -> int:
+    """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1."""
+    rows = z.tolist()
+    f = sum(x * x for r in rows for x in r)
+    rc = max(sum(abs(x) for x in r) for r in rows) * max(sum(abs(x) for x in c)
+                                                         for c in zip(*rows, strict=True))
+    return math.isqrt(int(min(f, rc))) + 1
+
+
 def inorm(m: IMat) -> int:
     """``expbound._inorm``."""
-    f = sum(x * x for r in m for x in r)
-    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c)
-                                                      for c in zip(*m, strict=True))
-    return math.isqrt(min(f, rc)) + 1
+    return _inorm_z(_z(m))
+
+
+def _mul_z(a: ZEnc, b: ZEnc) -> ZEnc:
+    (A, ra), (B, rb) = a, b
+    C = _map(A * B, lambda x: x >> K_BITS)
+    return C, -(-(_inorm_z(A) * rb + ra * _inorm_z(B) + ra * rb) // ONE) + A.nrows()
 
 
 def mul(a: Enc, b: Enc) -> Enc:
     """``expbound._mul``: the product of enclosures, each entry floored at 2^-K."""
-    (A, ra), (B, rb) = a, b
-    C = [[x >> K_BITS for x in r] for r in imul(A, B)]
-    return C, -(-(inorm(A) * rb + ra * inorm(B) + ra * rb) // ONE) + len(A)
+    C, r = _mul_z((_z(a[0]), a[1]), (_z(b[0]), b[1]))
+    return _ints(C), r
 
 
-def step(G: Mat, h: Fraction) -> Enc:
-    """``expbound.step``: e^{Gh} by the fixed-point Taylor sum (|G h| <= 1)."""
+def _step_z(G: Mat, h: Fraction) -> ZEnc:
     n = len(G)
     g = norm_bound(G) * h
     if g > 1:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
     Gi, dG = scaled(G)
     den, Xz = dG * h.denominator, _z(Gi) * h.numerator
-    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]
-    total = _z(term)
+    term = total = _ident(n, ONE)
     fact, j, rem = 1, 0, Fraction(1)
     while rem * ONE > 1:
         j += 1
         fact *= j
         q = den * j
-        term = [[x // q for x in r] for r in _ints(_z(term) * Xz)]
-        total += _z(term)
+        term = _map(term * Xz, lambda x: x // q)  # noqa: B023 - used at once
+        total += term
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
-    return _ints(total), math.ceil(rem * ONE) + 3 * n * j + n
+    return total, math.ceil(rem * ONE) + 3 * n * j + n
 
 
-def expm(G: Mat, t: Fraction) -> Enc:
-    """``expbound.expm``: e^{Gt} by scaling and squaring."""
+def step(G: Mat, h: Fraction) -> Enc:
+    """``expbound.step``: e^{Gh} by the fixed-point Taylor sum (|G h| <= 1)."""
+    z, r = _step_z(G, h)
+    return _ints(z), r
+
+
+def _expm_z(G: Mat, t: Fraction) -> ZEnc:
     n = len(G)
     j, nb = 0, norm_bound(G)
     while nb * t / (1 << j) > Fraction(1, 2):
         j += 1
-    e = step(G, t / (1 << j)) if t else ([[ONE * int(i == k) for k in range(n)]
-                                          for i in range(n)], 0)
+    e = _step_z(G, t / (1 << j)) if t else (_ident(n, ONE), 0)
     for _ in range(j):
-        e = mul(e, e)
+        e = _mul_z(e, e)
     return e
+
+
+def expm(G: Mat, t: Fraction) -> Enc:
+    """``expbound.expm``: e^{Gt} by scaling and squaring."""
+    z, r = _expm_z(G, t)
+    return _ints(z), r
 
 
 def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = True) -> bool:
     """``expbound.refuted``: |e^{Gt} v| > M |v| (strict) or >= M |v| proved."""
     if M <= 0:
         return any(v)
-    Em, rad = expm(G, t)
+    Em, rad = _expm_z(G, t)
     dv = math.lcm(*(Fraction(x).denominator for x in v))
-    vi = [[int(Fraction(x) * dv)] for x in v]
-    ev = Fraction(sum(r[0] * r[0] for r in imul(Em, vi)), dv * dv * ONE * ONE)
+    vz = fmpz_mat(len(v), 1, [int(Fraction(x) * dv) for x in v])
+    ev = Fraction(int(sum(x * x for x in (Em * vz).entries())), dv * dv * ONE * ONE)
     nv2 = sum((Fraction(x) * x for x in v), Fraction(0))
     lo = R.isqrt_iv(R.iv(ev))[0] - Fraction(rad, ONE) * R.sqrt_up(nv2) if rad else None
     if nv2 == 0 or (lo is not None and lo <= 0):
@@ -206,12 +237,19 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
     return lo2 > M * M * nv2 if strict else lo2 >= M * M * nv2
 
 
+def _psd_cut_z(d: int, q: fmpz_mat) -> bool:
+    n = q.nrows()
+    m = _ident(n, d) - q
+    top = int(max(abs(x) for x in m.entries())).bit_length()
+    s = max(0, top - PD_BITS)
+    if s:
+        m = _map(m, lambda x: x >> s) - _ident(n, n)
+    return _psd_z(m)
+
+
 def psd_cut(d: int, q: IMat) -> bool:
     """``expbound._psd_cut``: d I - q >= 0, tested on its cut to PD_BITS bits."""
-    m = [[(d if i == j else 0) - x for j, x in enumerate(r)] for i, r in enumerate(q)]
-    n, s = len(m), max(0, max(abs(x) for r in m for x in r).bit_length() - PD_BITS)
-    return psd_int([[(x >> s) - (n if i == j and s else 0) for j, x in enumerate(r)]
-                    for i, r in enumerate(m)])
+    return _psd_cut_z(d, _z(q))
 
 
 def _qmul(a: Mat, b: Mat) -> Mat:
@@ -242,18 +280,17 @@ def lyapunov(G: Mat, P: Mat, c_lo: Fraction, c_hi: Fraction, M: Fraction) -> boo
             and is_psd(_lin(zero, _lin(_qmul(_tr(G), P), _qmul(P, G)), Fraction(-1))))
 
 
-def _tail_p(Em: IMat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...], M: Fraction) -> bool:
+def _tail_p(Ez: fmpz_mat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...],
+            M: Fraction) -> bool:
     """``expbound._tail_p``: the P-norm tail test at the end of the partition."""
     pi_norm, c_lo, c_hi = c
     mu = R.isqrt_iv(R.iv(c_lo))[0] * (M - pi_norm) - R.sqrt_up(c_hi) * Fraction(rad, ONE)
     if mu <= 0:
         return False
     (Ps, dP), (Qs, dQ) = scaled(Pi), scaled(P)
-    X = [[Em[i][j] * dP - Ps[i][j] * ONE for j in range(len(Em))] for i in range(len(Em))]
-    Xz = _z(X)
-    xpx = _ints(Xz.transpose() * (_z(Qs) * Xz))
+    X = Ez * dP - _z(Ps) * ONE
     d = math.floor(mu * mu * (ONE * dP) ** 2 * dQ)
-    return psd_cut(d, xpx)
+    return _psd_cut_z(d, X.transpose() * (_z(Qs) * X))
 
 
 def _preconditions(G: Mat, ev: dict[str, object]) -> bool:
@@ -280,8 +317,8 @@ def _preconditions(G: Mat, ev: dict[str, object]) -> bool:
 def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     """``expbound.proved``: the partition evidence proves |e^{Gt}| <= M for all t >= 0.
 
-    Line by line the checker's function (its docstring derives the test); only the integer
-    products and the PSD decisions run through :func:`imul` and :func:`psd_int`."""
+    Line by line the checker's function (its docstring derives the test), with the integer
+    matrices held in FLINT and the PSD decisions taken by :func:`psd_int`'s certificates."""
     if not _preconditions(G, ev):
         return False
     n = len(G)
@@ -296,42 +333,41 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     Gi, dG = scaled(G)
     G2z = _z(Gi) * _z(Gi)
     Ps, dP = scaled(Pi)
+    PsO = _z(Ps) * one
     g = up64(norm_bound(G))
-    Em, acc = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
+    Ez, acc = _ident(n, one), 0
     need: Fraction | None = None
 
     def rad_of(a: int) -> int:
         return -(-K_up.numerator * a // K_up.denominator)
 
-    def below(m: Fraction) -> bool:
-        Ez = _z(Em)
-        ete = _ints(Ez.transpose() * Ez)
-        return m > 0 and psd_cut(math.floor(m * m * one * one), ete)
+    def below(m: Fraction) -> bool:  # the checker forms E^T E first: no side effect skipped
+        return m > 0 and _psd_cut_z(math.floor(m * m * one * one), Ez.transpose() * Ez)
 
     def tail(rad: int) -> bool:
-        dif = [[Em[i][j] * dP - Ps[i][j] * one for j in range(n)] for i in range(n)]
-        return pi_norm + kappa * (Fraction(inorm(dif), one * dP) + Fraction(rad, one)) <= M
+        dif = _inorm_z(Ez * dP - PsO)
+        return pi_norm + kappa * (Fraction(dif, one * dP) + Fraction(rad, one)) <= M
 
-    steps: dict[Fraction, Enc] = {}
+    steps: dict[Fraction, ZEnc] = {}
     for h, count in segments:
         if h <= 0 or count < 0 or g * h > R.MAX_EXP_ARG:
             return False
-        S = steps[h] = steps.get(h) or (mul(steps[h / 2], steps[h / 2]) if h / 2 in steps
-                                        else expm(G, h))
+        S = steps[h] = steps.get(h) or (_mul_z(steps[h / 2], steps[h / 2]) if h / 2 in steps
+                                        else _expm_z(G, h))
         egh = K_up if g * h > 64 else min(K_up, up64(R.exp_pt(g * h)[1]))
         for _ in range(count):
             rad = rad_of(acc)
             if tail(rad):
                 return need is None or below(need)
-            r = h * h / 8 * egh * (Fraction(inorm(_ints(G2z * _z(Em))), dG * dG * one)
+            r = h * h / 8 * egh * (Fraction(_inorm_z(G2z * Ez), dG * dG * one)
                                    + g * g * Fraction(rad, one))
-            En, local = mul(S, (Em, 0))
+            En, local = _mul_z(S, (Ez, 0))
             acc += local
             m = M - r - Fraction(rad_of(acc), one)
             if not below(m if need is None else min(m, need)):
                 return False
-            Em, need = En, m
+            Ez, need = En, m
     rad = rad_of(acc)
     if need is not None and not below(need):
         return False
-    return tail(rad) or _tail_p(Em, rad, Pi, P, (pi_norm, c_lo, c_hi), M)
+    return tail(rad) or _tail_p(Ez, rad, Pi, P, (pi_norm, c_lo, c_hi), M)
