@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
@@ -84,6 +84,9 @@ class ExpSup:
     #: the sweep's tail certificate and the time where its test passed (finite-time sweeps)
     tail: Tail | None = None
     horizon: Fraction | None = None
+    #: evidence already built from this enclosure in this run (the auto M_sigma headroom asks
+    #: again for the same tail proposal, witness and checker answers); not part of its value
+    memo: dict[object, object] = field(default_factory=dict, compare=False, repr=False)
 
 
 @dataclass(frozen=True)

@@ -57,7 +57,16 @@ def _undecided(chk: ExpBoundCheck, why: str) -> ExpBoundCheck:
 
 
 def _near_sup(F: fmpq_mat, G: Mat, sup: ExpSup, prec: int) -> Witness:
-    """A checked witness close to S (its value bounds the margin's upper end)."""
+    """A checked witness close to S (its value bounds the margin's upper end); once per
+    enclosure (``sup.memo``: it depends on nothing else)."""
+    key = ("near_sup", prec)
+    found = sup.memo.get(key)
+    if not isinstance(found, Witness):
+        found = sup.memo[key] = _search_near_sup(F, G, sup, prec)
+    return found
+
+
+def _search_near_sup(F: fmpq_mat, G: Mat, sup: ExpSup, prec: int) -> Witness:
     n = F.nrows()
     best = sup.best
     if best is not None and best.t is not None:
@@ -91,7 +100,7 @@ def _upper(F: fmpq_mat, sup: ExpSup, targets: list[Fraction],
         return None
     for target in targets:
         proof = partition_proof(F, sup.tail, target, sup.lower, float(sup.horizon), budget,
-                                asymptotic=sup.kind is ExpSupKind.ASYMPTOTIC)
+                                asymptotic=sup.kind is ExpSupKind.ASYMPTOTIC, memo=sup.memo)
         if proof is not None:
             return proof, target
     return None

@@ -161,26 +161,34 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
 
 def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
                     horizon: float, budget: int = MAX_PIECES,
-                    asymptotic: bool = False) -> PartitionProof | None:
+                    asymptotic: bool = False,
+                    memo: dict[object, object] | None = None) -> PartitionProof | None:
     """A partition proof of S <= M accepted by the checker's test, or None.
 
     ``S_lower``, ``horizon`` and ``asymptotic`` (S only approached as t -> oo) are kept for the
     callers; the chord test's remainder |G^2 E| decays with e^{Ft} - Pi, so the pieces grow
     like log(1 / (M - S)) in every case and no estimate is needed to give up early.
+    ``memo`` (one run's, for this F): the tail proposal and the checker's answers already
+    computed, keyed by their exact inputs.
     """
+    memo = {} if memo is None else memo
     G = rational_matrix(F)
-    base = _checker_tail(F, tail.Pi_q)
-    if base is None:
+    key = ("checker_tail", _tuple(rational_matrix(tail.Pi_q)))
+    if key not in memo:
+        memo[key] = _checker_tail(F, tail.Pi_q)
+    base = memo[key]
+    if not isinstance(base, PartitionProof):
         return None
-    tried: set[tuple[tuple[Fraction, int], ...]] = set()
     for safety in (1e-9, 1e-6):
         hs = _sizing(G, M, base, safety, budget)
-        if hs is None or _segments(hs) in tried:  # the same evidence: the same answer
+        if hs is None:
             continue
-        tried.add(_segments(hs))
         proof = PartitionProof(base.Pi, base.pi_norm, base.P, base.c_lo, base.c_hi,
                                _segments(hs))
-        if checker_test.proved(G, M, _as_checker(proof)):
+        answer = ("proved", M, proof)  # the same evidence: the same answer
+        if answer not in memo:
+            memo[answer] = checker_test.proved(G, M, _as_checker(proof))
+        if memo[answer]:
             return proof
     return None
 
