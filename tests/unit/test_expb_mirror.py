@@ -90,3 +90,34 @@ def test_tampered_generator_evidence_is_rejected_by_both_paths() -> None:
         assert not mirror.proved(G, M, bad), name
     # a bound below S with the untouched evidence
     assert not checker.proved(G, F(26, 10), ev) and not mirror.proved(G, F(26, 10), ev)
+
+
+def test_one_runs_memo_tests_the_same_evidence_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    import importlib
+
+    from certify.constants.exp_bound import enclose_exp_sup
+    from certify.constants.expb_checkable import partition_proof
+    from certify.constants.expb_spectrum import shifted
+
+    checkable = importlib.import_module("certify.constants.expb_checkable")
+    calls: list[F] = []
+    real = mirror.proved
+
+    def counted(G: list[list[F]], M: F, ev: dict[str, object]) -> bool:
+        calls.append(M)
+        return real(G, M, ev)
+
+    monkeypatch.setattr(checkable.checker_test, "proved", counted)
+    Gm = ((F(19, 40), F(1)), (F(-1, 2), F(-41, 40)))
+    sup = enclose_exp_sup(Gm, F(0))
+    assert sup.tail is not None and sup.horizon is not None
+    F0 = shifted(Gm, F(0))
+    first = partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon),
+                            memo=sup.memo)
+    n = len(calls)
+    again = partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon),
+                            memo=sup.memo)
+    assert first is not None and again == first and n >= 1 and len(calls) == n
+    # without the memo (another run) the checker's test runs again
+    partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon))
+    assert len(calls) > n
