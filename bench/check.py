@@ -16,7 +16,10 @@ process runs this checkout's code (PYTHONPATH = the repository root) with byteco
 an installed copy does (PYTHONDONTWRITEBYTECODE is dropped for the children; the first run
 writes the caches and is not counted).
 
-Usage: .venv/bin/python bench/check.py [--repeat R] [--startup-only]
+The all-"auto" chain n = 32 (``chain_plant``) is also timed as a whole process against 2 s
+(``scale32``; "met" / "MISSED", and MISSED whenever its exit code is not 0, certified).
+
+Usage: .venv/bin/python bench/check.py [--repeat R] [--startup-only] [--scale32-only]
 """
 
 from __future__ import annotations
@@ -194,18 +197,60 @@ def in_process(repeat: int) -> None:
           f"ms + certificate {best_cert * 1e3:.1f} ms = {total:.1f} ms  {_goal(total, 50, ' ms')}")
 
 
+#: the all-"auto" target at n = 32: the whole ``certify check`` process on an idle machine
+SCALE32_TARGET_S = 2.0
+
+
+def _timed_rc(cmd: list[str]) -> tuple[float, float, int]:
+    """Wall and CPU (user + system) seconds of one whole process, and its exit code."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    rc = subprocess.run(cmd, cwd=ROOT, env=ENV, stdout=subprocess.DEVNULL,
+                        stderr=subprocess.DEVNULL, check=False).returncode
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), rc
+
+
+def scale32(repeat: int) -> None:
+    """``certify check`` on the all-"auto" chain n = 32 (``chain_plant``: lambda, sigma,
+    M_sigma, epsilon, nu all "auto"; the plant format has no "auto" for mu0 and tau), whole
+    process, best of ``repeat`` (at least 3) after one warm-up run, against 2 s; the exit code
+    must say certified (0), or the time does not count."""
+    tmp = tempfile.mkdtemp(prefix="certify-bench-")
+    path = os.path.join(tmp, "chain_32.json")
+    with open(path, "w") as fh:
+        json.dump(chain_plant(32), fh)
+    cmd = CERTIFY + ["check", path]
+    _timed_rc(cmd)  # warm-up: bytecode caches, page cache
+    runs = [_timed_rc(cmd) for _ in range(max(repeat, 3))]
+    wall, cpu = min(w for w, _, _ in runs), min(c for _, c, _ in runs)
+    codes = sorted({rc for _, _, rc in runs})
+    ok = codes == [0]
+    goal = _goal(wall, SCALE32_TARGET_S, " s") if ok else f"MISSED (exit codes {codes})"
+    print(f"chain n=32 all-auto, whole process (best of {len(runs)}): wall {wall:.3f} s, "
+          f"cpu {cpu:.3f} s, exit {codes}  {goal}")
+    print()
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs per measurement, best taken (start-up and in-process: at least 5)")
     ap.add_argument("--startup-only", action="store_true")
+    ap.add_argument("--scale32-only", action="store_true",
+                    help="only the all-auto n = 32 whole-process target")
     args = ap.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
           "(ratios are taken within this run)")
+    if args.scale32_only:
+        scale32(args.repeat)
+        return
     startup(max(args.repeat, 5))
     in_process(max(args.repeat, 5))
     if args.startup_only:
         return
+    scale32(args.repeat)
     cases = [("paper example", os.path.join(ROOT, "examples", "paper_as_printed.json"))]
     tmp = tempfile.mkdtemp(prefix="certify-bench-")
     for n in (2, 8, 32):
