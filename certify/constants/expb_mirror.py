@@ -24,8 +24,10 @@ every step and the final answer); a tampered piece of evidence is rejected by bo
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import operator
+from collections.abc import Callable, Sequence
 from fractions import Fraction
+from itertools import repeat
 
 import numpy as np
 from flint import fmpz, fmpz_mat
@@ -59,9 +61,10 @@ def _ints(z: fmpz_mat) -> IMat:
     return [[int(x) for x in r] for r in z.tolist()]
 
 
-def _map(z: fmpz_mat, f: object) -> fmpz_mat:
-    """The entrywise image f(z_ij) (f: fmpz -> fmpz)."""
-    return fmpz_mat(z.nrows(), z.ncols(), list(map(f, z.entries())))  # type: ignore[call-overload]
+def _map(z: fmpz_mat, op: Callable[[fmpz, int], fmpz], k: int) -> fmpz_mat:
+    """The entrywise op(z_ij, k) (a floor division or a right shift: floors, as in Python)."""
+    e = z.entries()
+    return fmpz_mat(z.nrows(), z.ncols(), list(map(op, e, repeat(k, len(e)))))
 
 
 def _ident(n: int, s: int) -> fmpz_mat:
@@ -167,10 +170,14 @@ def inorm(m: IMat) -> int:
     return _inorm_z(_z(m))
 
 
-def _mul_z(a: ZEnc, b: ZEnc) -> ZEnc:
+def _mul_z(a: ZEnc, b: ZEnc, nb: int | None = None) -> ZEnc:
+    """``expbound._mul`` (``nb``: _inorm of b's matrix when known); a norm that a zero radius
+    multiplies is not computed (the sum is the same)."""
     (A, ra), (B, rb) = a, b
-    C = _map(A * B, lambda x: x >> K_BITS)
-    return C, -(-(_inorm_z(A) * rb + ra * _inorm_z(B) + ra * rb) // ONE) + A.nrows()
+    C = _map(A * B, operator.rshift, K_BITS)
+    na = _inorm_z(A) if rb else 0
+    nb = (_inorm_z(B) if nb is None else nb) if ra else 0
+    return C, -(-(na * rb + ra * nb + ra * rb) // ONE) + A.nrows()
 
 
 def mul(a: Enc, b: Enc) -> Enc:
@@ -191,8 +198,7 @@ def _step_z(G: Mat, h: Fraction) -> ZEnc:
     while rem * ONE > 1:
         j += 1
         fact *= j
-        q = den * j
-        term = _map(term * Xz, lambda x: x // q)  # noqa: B023 - used at once
+        term = _map(term * Xz, operator.floordiv, den * j)
         total += term
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
     return total, math.ceil(rem * ONE) + 3 * n * j + n
@@ -243,7 +249,7 @@ def _psd_cut_z(d: int, q: fmpz_mat) -> bool:
     top = int(max(abs(x) for x in m.entries())).bit_length()
     s = max(0, top - PD_BITS)
     if s:
-        m = _map(m, lambda x: x >> s) - _ident(n, n)
+        m = _map(m, operator.rshift, s) - _ident(n, n)
     return _psd_z(m)
 
 
@@ -334,9 +340,18 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     G2z = _z(Gi) * _z(Gi)
     Ps, dP = scaled(Pi)
     PsO = _z(Ps) * one
+    pi_zero = not any(x for r in Ps for x in r)  # then E - Pi is E: its norm is E's
     g = up64(norm_bound(G))
     Ez, acc = _ident(n, one), 0
     need: Fraction | None = None
+    known: list[object] = [None, 0]  # (the current E, _inorm of E)
+
+    def inorm_e() -> int:
+        if known[0] is not Ez:
+            known[0], known[1] = Ez, _inorm_z(Ez)
+        n_e = known[1]
+        assert isinstance(n_e, int)
+        return n_e
 
     def rad_of(a: int) -> int:
         return -(-K_up.numerator * a // K_up.denominator)
@@ -345,7 +360,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
         return m > 0 and _psd_cut_z(math.floor(m * m * one * one), Ez.transpose() * Ez)
 
     def tail(rad: int) -> bool:
-        dif = _inorm_z(Ez * dP - PsO)
+        dif = inorm_e() if pi_zero else _inorm_z(Ez * dP - PsO)
         return pi_norm + kappa * (Fraction(dif, one * dP) + Fraction(rad, one)) <= M
 
     steps: dict[Fraction, ZEnc] = {}
@@ -361,7 +376,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
                 return need is None or below(need)
             r = h * h / 8 * egh * (Fraction(_inorm_z(G2z * Ez), dG * dG * one)
                                    + g * g * Fraction(rad, one))
-            En, local = _mul_z(S, (Ez, 0))
+            En, local = _mul_z(S, (Ez, 0), inorm_e())
             acc += local
             m = M - r - Fraction(rad_of(acc), one)
             if not below(m if need is None else min(m, need)):
