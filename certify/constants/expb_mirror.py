@@ -78,9 +78,8 @@ def imul(a: IMat, b: IMat) -> IMat:
 
 def _floats(m: fmpz_mat) -> np.ndarray:
     """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only)."""
-    e = m.entries()
-    top = int(max((abs(x) for x in e), default=fmpz(0))).bit_length()
-    s = max(0, top - 60)
+    e = list(map(int, m.entries()))
+    s = max(0, max(map(abs, e), default=0).bit_length() - 60)
     return np.array([float(x >> s) for x in e]).reshape(m.nrows(), m.ncols())
 
 
@@ -99,8 +98,10 @@ def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     if any(Xi[i, i] == 0 for i in range(n)):
         return False
     Xz = fmpz_mat(n, n, [int(x) for x in Xi.ravel()])
-    N = (Xz.transpose() * m * Xz).tolist()
-    return all(N[i][i] > sum(abs(x) for j, x in enumerate(N[i]) if j != i) for i in range(n))
+    e = list(map(int, (Xz.transpose() * m * Xz).entries()))  # N, row-major
+    a = list(map(abs, e))
+    # N_ii > sum_{j != i} |N_ij| (>= 0, so N_ii > 0) for every row i
+    return all(e[i * n + i] > sum(a[i * n:(i + 1) * n]) - a[i * n + i] for i in range(n))
 
 
 def _not_psd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
@@ -158,11 +159,12 @@ def norm_bound(m: Mat) -> Fraction:
 
 def _inorm_z(z: fmpz_mat) -> int:
     """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1."""
-    rows = z.tolist()
-    f = sum(x * x for r in rows for x in r)
-    rc = max(sum(abs(x) for x in r) for r in rows) * max(sum(abs(x) for x in c)
-                                                         for c in zip(*rows, strict=True))
-    return math.isqrt(int(min(f, rc))) + 1
+    n, c = z.nrows(), z.ncols()
+    e = list(map(int, z.entries()))  # row-major
+    f = sum(map(operator.mul, e, e))
+    a = list(map(abs, e))
+    rc = max(sum(a[i * c:(i + 1) * c]) for i in range(n)) * max(sum(a[j::c]) for j in range(c))
+    return math.isqrt(min(f, rc)) + 1
 
 
 def inorm(m: IMat) -> int:
