@@ -86,8 +86,9 @@ def _floats(m: fmpz_mat) -> np.ndarray:
 def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     """True when an exact congruence proves m positive definite (see the module docstring)."""
     try:
-        L = np.linalg.cholesky(mf)
-        X = np.triu(np.linalg.inv(L).T)  # X^T mf X ~ I, X upper triangular
+        with np.errstate(all="ignore"):  # an overflow shows as a non-finite top below
+            L = np.linalg.cholesky(mf)
+            X = np.triu(np.linalg.inv(L).T)  # X^T mf X ~ I, X upper triangular
     except np.linalg.LinAlgError:
         return False
     top = float(np.max(np.abs(X))) if X.size else 0.0
@@ -106,7 +107,10 @@ def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
 
 def _not_psd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     """True when an exact integer v has v^T m v < 0 (v from the float eigenvector)."""
-    w, V = np.linalg.eigh(mf)
+    try:
+        w, V = np.linalg.eigh(mf)
+    except np.linalg.LinAlgError:
+        return False
     if not (np.isfinite(w).all() and np.isfinite(V).all()) or w[0] >= 0:
         return False
     v = V[:, 0]

@@ -121,3 +121,26 @@ def test_one_runs_memo_tests_the_same_evidence_once(monkeypatch: pytest.MonkeyPa
     # without the memo (another run) the checker's test runs again
     partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon))
     assert len(calls) > n
+
+
+def test_the_bench_chain_at_n_8_gets_the_same_answers() -> None:
+    # the 2x2 non-normal blocks of bench/check.py's chain_plant, n = 8, closed loop, sigma = 1/2:
+    # the generator's evidence for M just above the enclosure of S and for M below S
+    n = 8
+    A = [[F(0)] * n for _ in range(n)]
+    for b in range(n // 2):
+        i = 2 * b
+        A[i][i], A[i][i + 1], A[i + 1][i + 1] = -1 - F(b, 16), F(3), -2 - F(b, 16)
+        if i + 2 < n:
+            A[i + 1][i + 2] = F(1, 4)
+    A[n - 1][n - 1] -= F(1, 2)  # B K = -1/2 e_n e_n^T
+    from certify.constants.exp_bound import enclose_exp_sup
+
+    sup = enclose_exp_sup(tuple(tuple(r) for r in A), F(1, 2))
+    assert sup.upper is not None
+    M = sup.upper * (1 + F(1, 10**6))
+    G = [[x + (F(1, 2) if i == j else 0) for j, x in enumerate(r)] for i, r in enumerate(A)]
+    ev = _evidence(G, M)
+    assert mirror.proved(G, M, ev) and checker.proved(G, M, ev)
+    low = sup.lower * (1 - F(1, 10**6))
+    assert not mirror.proved(G, low, ev) and not checker.proved(G, low, ev)
