@@ -59,7 +59,7 @@ def _undecided(chk: ExpBoundCheck, why: str) -> ExpBoundCheck:
 def _near_sup(F: fmpq_mat, G: Mat, sup: ExpSup, prec: int) -> Witness:
     """A checked witness close to S (its value bounds the margin's upper end); once per
     enclosure (``sup.memo``: it depends on nothing else)."""
-    key = ("near_sup", prec)
+    key = ("near_sup", tuple(tuple(r) for r in G), prec)
     found = sup.memo.get(key)
     if not isinstance(found, Witness):
         found = sup.memo[key] = _search_near_sup(F, G, sup, prec)

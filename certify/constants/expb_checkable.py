@@ -173,7 +173,8 @@ def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
     """
     memo = {} if memo is None else memo
     G = rational_matrix(F)
-    key = ("checker_tail", _tuple(rational_matrix(tail.Pi_q)))
+    Gt = _tuple(G)  # in the keys too: a memo shared by mistake cannot answer for another F
+    key = ("checker_tail", Gt, _tuple(rational_matrix(tail.Pi_q)))
     if key not in memo:
         memo[key] = _checker_tail(F, tail.Pi_q)
     base = memo[key]
@@ -185,7 +186,7 @@ def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
             continue
         proof = PartitionProof(base.Pi, base.pi_norm, base.P, base.c_lo, base.c_hi,
                                _segments(hs))
-        answer = ("proved", M, proof)  # the same evidence: the same answer
+        answer = ("proved", Gt, M, proof)  # the same evidence: the same answer
         if answer not in memo:
             memo[answer] = checker_test.proved(G, M, _as_checker(proof))
         if memo[answer]:
