@@ -126,3 +126,23 @@ def test_partition_answers_are_the_checkers(j: int, count: int, m: int, tamper: 
         ev["Pi"] = [[Fraction(1), Fraction(0)], [Fraction(0), Fraction(0)]]
     assume(count * Fraction(1, 2**j) < 40)  # the checker's pure-Python run stays short
     assert mirror.proved(G2, M, ev) is checker.proved(G2, M, ev)
+
+
+@settings(max_examples=examples(40))
+@given(st.integers(1, 4), st.data())
+def test_p_norm_tail_is_the_checkers(n: int, data: st.DataObject) -> None:
+    # E near Pi (the end of a partition), a positive definite P, radius and M drawn
+    from flint import fmpz_mat
+
+    Pi = [[data.draw(_q) / 4 for _ in range(n)] for _ in range(n)]
+    half = [[data.draw(_q) for _ in range(n)] for _ in range(n)]
+    P = [[sum((half[i][r] * half[j][r] for r in range(n)), Fraction(0)) + (i == j)
+          for j in range(n)] for i in range(n)]
+    Em = [[int(Pi[i][j] * mirror.ONE) + data.draw(st.integers(-(2**120), 2**120))
+           for j in range(n)] for i in range(n)]
+    rad = data.draw(st.integers(0, 2**100))
+    c = (data.draw(st.builds(Fraction, st.integers(0, 40), st.just(8))), Fraction(1, 2),
+         Fraction(3))
+    M = data.draw(st.builds(Fraction, st.integers(1, 400), st.just(16)))
+    assert mirror._tail_p(fmpz_mat(Em), rad, Pi, P, c, M) is \
+        checker._tail_p(Em, rad, Pi, P, c, M)
