@@ -21,7 +21,8 @@ from certify.spec.plant import AUTO, Plant
 if TYPE_CHECKING:
     from certify.tuning.search import SearchResult
 
-__all__ = ["WhatIf", "estimate_design", "estimate_constants", "float_matrix", "decay_margin"]
+__all__ = ["WhatIf", "SupMemo", "estimate_design", "estimate_constants", "float_matrix",
+           "decay_margin"]
 
 
 @dataclass(frozen=True)
@@ -67,18 +68,35 @@ def decay_margin(A: np.ndarray, B: np.ndarray, K: np.ndarray) -> float:
     return float(-np.max(ev.real))
 
 
+class SupMemo:
+    """One run's float estimates of sup_t |e^{(A+BK+sigma I)t}|, keyed by their exact inputs
+    (A + BK as the exact values of its floats, and sigma): the levers that leave A + BK and
+    sigma alone (the step, M, D) and a gain studied twice reuse them.  Create one per run; it
+    holds floats only and never decides anything."""
+
+    def __init__(self) -> None:
+        self._values: dict[tuple[tuple[tuple[Fraction, ...], ...], Fraction], float] = {}
+
+    def get(self, Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction) -> float:
+        key = (Acl, sigma)
+        if key not in self._values:
+            self._values[key] = float(eb.estimate_exp_sup(Acl, sigma))
+        return self._values[key]
+
+
 def _exact_Acl(w: WhatIf) -> tuple[tuple[Fraction, ...], ...]:
     Acl = w.A + np.outer(w.B, w.K)
     return tuple(tuple(Fraction(float(x)) for x in row) for row in Acl)
 
 
-def estimate_design(plant: Plant, w: WhatIf,
-                    sigma_ratio: float | None = None) -> SearchResult | None:
+def estimate_design(plant: Plant, w: WhatIf, sigma_ratio: float | None = None,
+                    memo: SupMemo | None = None) -> SearchResult | None:
     """The design search of ``check`` for the changed data (user-fixed parameters kept).
 
     With ``sigma_ratio`` an "auto" sigma is not searched but set to that fraction of the
     decay margin of A + BK (a faster search for comparisons).  None when A + BK is not
-    (estimated) Hurwitz or an estimate leaves float range.
+    (estimated) Hurwitz or an estimate leaves float range.  ``memo`` shares the estimates of
+    sup |e^{Ft}| between the searches of one run.
     """
     from certify.tuning.search import SearchSpace, estimate_best_parameters
 
@@ -95,9 +113,10 @@ def estimate_design(plant: Plant, w: WhatIf,
         sigma_max=0.95 * margin)
     Acl = _exact_Acl(w)
     ms_fixed = None if d.M_sigma == AUTO else safe_float(d.M_sigma)
+    sups = memo if memo is not None else SupMemo()
 
     def est(sig: float) -> float:
-        return float(eb.estimate_exp_sup(Acl, Fraction(sig)))
+        return sups.get(Acl, Fraction(sig))
 
     with np.errstate(all="ignore"):
         return estimate_best_parameters(plant.theorem, space, w.fixed(), est, ms_fixed)

@@ -3,8 +3,8 @@
 certify's convention is u = K X, so the closed loop is A + BK (the paper's); the Riccati
 solution and Ackermann's formula give the K of u = -K X.  Every gain returned here is already
 in certify's convention, rounded to 4 significant digits (what a user pastes).  numpy only:
-scipy (a third of a second to import) is loaded only when the Hamiltonian-eigenvector solution
-of the Riccati equation fails its residual test.
+scipy (a third of a second to import) is loaded only when both numpy solutions of the Riccati
+equation (Hamiltonian eigenvectors, then the matrix sign function) fail their residual test.
 """
 
 from __future__ import annotations
@@ -27,33 +27,75 @@ def format_gain(K: np.ndarray) -> str:
     return "[" + ", ".join(f"{float(k) + 0.0:.4g}" for k in K) + "]"  # no "-0"
 
 
+def _hamiltonian(A: np.ndarray, Bm: np.ndarray, r: float) -> np.ndarray:
+    n = A.shape[0]
+    return np.block([[A, -(Bm @ Bm.T) / r], [-np.eye(n), -A.T]])
+
+
+def _small_residual(A: np.ndarray, Bm: np.ndarray, r: float, P: np.ndarray) -> bool:
+    """Whether P solves A^T P + P A - P B B^T P / r + I = 0 to a small relative residual."""
+    n = A.shape[0]
+    res = A.T @ P + P @ A - (P @ Bm) @ (Bm.T @ P) / r + np.eye(n)
+    scale = 1.0 + np.linalg.norm(A.T @ P, 2) + np.linalg.norm(P @ Bm, 2) ** 2 / r
+    return bool(np.all(np.isfinite(P)) and np.linalg.norm(res, 2) <= 1e-8 * scale)
+
+
 def _care_by_eigenvectors(A: np.ndarray, Bm: np.ndarray, r: float) -> np.ndarray | None:
     """P of A^T P + P A - P B B^T P / r + I = 0 from the stable invariant subspace of the
     Hamiltonian [[A, -B B^T / r], [-I, -A^T]] (numpy only); None unless the residual is small."""
     n = A.shape[0]
-    H = np.block([[A, -(Bm @ Bm.T) / r], [-np.eye(n), -A.T]])
-    w, V = np.linalg.eig(H)
+    w, V = np.linalg.eig(_hamiltonian(A, Bm, r))
     stable = w.real < 0
     if int(stable.sum()) != n:
         return None
     U1, U2 = V[:n, stable], V[n:, stable]
     P = np.real(U2 @ np.linalg.solve(U1.T, np.eye(n)).T)  # U2 U1^-1
     P = (P + P.T) / 2
-    res = A.T @ P + P @ A - (P @ Bm) @ (Bm.T @ P) / r + np.eye(n)
-    scale = 1.0 + np.linalg.norm(A.T @ P, 2) + np.linalg.norm(P @ Bm, 2) ** 2 / r
-    return P if np.all(np.isfinite(P)) and np.linalg.norm(res, 2) <= 1e-8 * scale else None
+    return P if _small_residual(A, Bm, r, P) else None
+
+
+def _care_by_sign_function(A: np.ndarray, Bm: np.ndarray, r: float) -> np.ndarray | None:
+    """The same P from the matrix sign function W of the Hamiltonian H (Roberts' Newton
+    iteration with determinant scaling): the stable subspace [I; P] is the kernel of W + I, so
+    [W12; W22 + I] P = -[W11 + I; W21] (least squares).  Unlike the eigenvector basis this
+    needs no diagonalisable H (a chain of nearly equal poles makes that basis singular); None
+    unless it converges to a small residual."""
+    n = A.shape[0]
+    Z = _hamiltonian(A, Bm, r)
+    for _ in range(60):
+        sign, logdet = np.linalg.slogdet(Z)
+        if sign == 0 or not math.isfinite(logdet):
+            return None
+        c = math.exp(logdet / (2 * n))
+        try:
+            Zn = (Z / c + c * np.linalg.inv(Z)) / 2
+        except np.linalg.LinAlgError:
+            return None
+        done = float(np.linalg.norm(Zn - Z, 1)) <= 1e-13 * float(np.linalg.norm(Zn, 1))
+        Z = Zn
+        if done:
+            break
+    eye = np.eye(n)
+    lhs = np.vstack([Z[:n, n:], Z[n:, n:] + eye])
+    rhs = -np.vstack([Z[:n, :n] + eye, Z[n:, :n]])
+    P = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
+    P = (P + P.T) / 2
+    return P if _small_residual(A, Bm, r, P) else None
 
 
 def estimate_lqr_gain(A: np.ndarray, B: np.ndarray, r: float = 1.0) -> np.ndarray | None:
     """The LQR gain for Q = I, R = r, as u = K X (None when no stabilizing solution is found).
 
-    The Riccati equation is solved from the Hamiltonian's eigenvectors (numpy); scipy's
-    ``solve_continuous_are`` is imported only when that solution fails its residual test."""
+    The Riccati equation is solved from the Hamiltonian's eigenvectors, else its sign function
+    (numpy); scipy's ``solve_continuous_are`` is imported only when both fail their residual
+    test."""
     n = A.shape[0]
     Bm = B.reshape(n, 1)
     try:
         with np.errstate(all="ignore"):
             P = _care_by_eigenvectors(A, Bm, r)
+            if P is None:
+                P = _care_by_sign_function(A, Bm, r)
             if P is None:
                 from scipy.linalg import solve_continuous_are
 

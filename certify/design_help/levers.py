@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from certify.design_help.floats import WhatIf, decay_margin, estimate_design
+from certify.design_help.floats import SupMemo, WhatIf, decay_margin, estimate_design
 from certify.design_help.gains import estimate_lqr_gain, estimate_place_gain, format_gain
 from certify.design_help.numbers import const_mid, fmt_g, safe_float
 from certify.design_help.suggestions import user_set
@@ -46,12 +46,28 @@ class _Effect:
         return f"threshold margin {fmt_g(self.margin)} x (needs > 1)"
 
 
-def _effect(r: CheckResult, w: WhatIf, ratio: float | None) -> _Effect | None:
-    s = estimate_design(r.plant, w, ratio)
-    if s is None:
-        return None
-    m = s.best_threshold / (w.Delta_P / w.M) if w.Delta_P > 0 and w.M > 0 else math.inf
-    return _Effect(s.feasible, s.rate, m)
+class _Effects:
+    """The estimated effect of each changed design, computed once per run (the best LQR gain
+    is scored among the gains and again among the levers), and the run's :class:`SupMemo`."""
+
+    def __init__(self, r: CheckResult, ratio: float | None, sups: SupMemo | None = None) -> None:
+        self.r, self.ratio = r, ratio
+        self.sups = sups if sups is not None else SupMemo()
+        self._done: dict[tuple[object, ...], _Effect | None] = {}
+
+    def of(self, w: WhatIf) -> _Effect | None:
+        key = (w.A.tobytes(), w.B.tobytes(), w.K.tobytes(), w.D, w.M, w.Delta_P, w.mu0, w.tau,
+               w.norm_initial)
+        if key not in self._done:
+            self._done[key] = self._compute(w)
+        return self._done[key]
+
+    def _compute(self, w: WhatIf) -> _Effect | None:
+        s = estimate_design(self.r.plant, w, self.ratio, self.sups)
+        if s is None:
+            return None
+        m = s.best_threshold / (w.Delta_P / w.M) if w.Delta_P > 0 and w.M > 0 else math.inf
+        return _Effect(s.feasible, s.rate, m)
 
 
 def _score(base: _Effect, new: _Effect) -> float:
@@ -65,14 +81,15 @@ def _score(base: _Effect, new: _Effect) -> float:
     return math.log(new.rate / base.rate) if base.rate > 0 else math.inf
 
 
-def _gain_levers(r: CheckResult, w: WhatIf, ratio: float | None,
+def _gain_levers(effects: _Effects, w: WhatIf,
                  base: _Effect | None) -> list[tuple[str, WhatIf]]:
+    """The LQR gain (the best of three R by its effect) and the pole-placement gain."""
     out: list[tuple[str, WhatIf]] = []
     best_lqr: tuple[float, np.ndarray, float] | None = None
     for rr in (0.1, 1.0, 10.0):
         K = estimate_lqr_gain(w.A, w.B, rr)
         if K is not None and not np.array_equal(K, w.K):
-            e = _effect(r, w.but(K=K), ratio)
+            e = effects.of(w.but(K=K))
             sc = _score(base, e) if base is not None and e is not None else -math.inf
             if e is not None and (best_lqr is None or sc > best_lqr[0]):
                 best_lqr = (sc, K, rr)
@@ -142,7 +159,8 @@ def _lever_advice(r: CheckResult) -> list[str]:
     alpha = decay_margin(w.A, w.B, w.K)
     sig = safe_float(r.params["sigma"])
     ratio = sig / alpha if alpha > 0 and not user_set(r, "sigma") else None
-    base = _effect(r, w, ratio)
+    effects = _Effects(r, ratio)
+    base = effects.of(w)
     step = "quantizer step" if r.plant.quantizer.type is QuantType.UNIFORM else "Delta"
     cands: list[tuple[str, WhatIf]] = [
         (f"{step}: Delta / 10 = {fmt_g(safe_float(r.params['Delta']) / 10)}",
@@ -150,10 +168,10 @@ def _lever_advice(r: CheckResult) -> list[str]:
         (f"range M: M x 10 = {fmt_g(w.M * 10)} (same step)", w.but(M=w.M * 10)),
         (f"delay D: D / 2 = {fmt_g(w.D / 2)} (if the delay can be shortened)", w.but(D=w.D / 2)),
     ]
-    cands += _gain_levers(r, w, ratio, base)
+    cands += _gain_levers(effects, w, base)
     ranked: list[tuple[float, str]] = []
     for label, changed in cands:
-        e = _effect(r, changed, ratio)
+        e = effects.of(changed)
         if e is None or base is None:
             continue
         sc = _score(base, e)
@@ -163,7 +181,8 @@ def _lever_advice(r: CheckResult) -> list[str]:
     ranked.sort(key=lambda x: -x[0] if not math.isnan(x[0]) else math.inf)
     out = [f"estimate: {t}" for _, t in ranked]
     if base is None and r.check("hurwitz").verdict is Truth.FALSE:
-        out = [f"estimate: {label}" for label, _ in _gain_levers(r, w, None, None)] + out
+        unscored = _Effects(r, None, effects.sups)
+        out = [f"estimate: {label}" for label, _ in _gain_levers(unscored, w, None)] + out
     tl = _tau_line(r)
     if tl is not None:
         out.append(f"estimate: {tl}")
