@@ -18,6 +18,8 @@ the enclosure is tight to the working precision (relative width ~ 2^-prec).
 
 from __future__ import annotations
 
+import itertools
+import operator
 from fractions import Fraction
 
 import numpy as np
@@ -53,24 +55,23 @@ def _interval(lo: arb, hi: arb) -> arb:
     return arb(lo.lower()).union(arb(hi.upper()))
 
 
+def _sum_squares(entries: list[arb]) -> arb:
+    """0 + x_0^2 + x_1^2 + ..., in this order (the C-level map of one Python sum)."""
+    return sum(map(operator.mul, entries, entries), arb(0))
+
+
 def frobenius_upper(M: arb_mat) -> arb:
     """sqrt(sum M_ij^2) = |M|_F >= |M|_2 for every matrix in the ball (exact-ish for vectors)."""
-    s = arb(0)
-    for x in M.entries():
-        s += x * x
-    return s.nonnegative_part().sqrt()
+    return _sum_squares(M.entries()).nonnegative_part().sqrt()
 
 
 def holder_upper(M: arb_mat) -> arb:
     """sqrt(|M|_1 |M|_inf) >= |M|_2 (Hoelder), for every matrix in the ball."""
     r, c = M.nrows(), M.ncols()
-    row_sums = [arb(0)] * r
-    col_sums = [arb(0)] * c
-    for i in range(r):
-        for j in range(c):
-            a = abs(M[i, j])
-            row_sums[i] += a
-            col_sums[j] += a
+    a = list(map(abs, M.entries()))
+    # sums 0 + |x_0| + |x_1| + ... of each row and each column, in index order
+    row_sums = [sum(a[i * c:(i + 1) * c], arb(0)) for i in range(r)]
+    col_sums = [sum(a[j::c], arb(0)) for j in range(c)]
     n_inf = row_sums[0]
     for x in row_sums[1:]:
         n_inf = n_inf.max(x)
@@ -92,57 +93,64 @@ def upper_norm2(M: arb_mat) -> arb:
 
 
 def _to_numpy(M: arb_mat) -> np.ndarray:
-    """Float midpoints (for steering only: never used to decide)."""
-    return np.array([[float(M[i, j].mid()) for j in range(M.ncols())] for i in range(M.nrows())])
+    """Float midpoints (for steering only: never used to decide); ``float`` of an arb is the
+    float of its midpoint."""
+    return np.array(M.tolist(), dtype=float).reshape(M.nrows(), M.ncols())
 
 
 def _from_numpy(X: np.ndarray) -> arb_mat:
     """Exact dyadic arb_mat of a float array (each double is an exact binary number)."""
-    rows, cols = X.shape
-    return arb_mat(rows, cols, [arb(float(v)) for v in X.ravel()])
+    return arb_mat(X.tolist())
+
+
+def _identity(n: int) -> arb_mat:
+    return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
 
 
 def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
     """One eigenvector refinement step (Ogita & Aishima 2018, RefSyEv) in midpoint arithmetic."""
     n = G.nrows()
-    ident = arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
-    R = (ident - X.transpose() * X).mid()
+    R = (_identity(n) - X.transpose() * X).mid()
     S = (X.transpose() * G * X).mid()
-    lam = [(S[i, i] / (1 - R[i, i])).mid() for i in range(n)]
-    # delta separates clusters: 2 (|S - diag(lam)|_F + |G|_F |R|_F), midpoints only
-    off = arb(0)
+    r_e, s_e = R.entries(), S.entries()
+    lam = [(s_e[i * n + i] / (1 - r_e[i * n + i])).mid() for i in range(n)]
+    # delta separates clusters: 2 (|S - diag(lam)|_F + |G|_F |R|_F), midpoints only (an
+    # off-diagonal entry is S_ij itself: a midpoint at the working precision)
+    d = list(s_e)
     for i in range(n):
-        for j in range(n):
-            d = S[i, j] - (lam[i] if i == j else 0)
-            off += d * d
+        d[i * n + i] = s_e[i * n + i] - lam[i]
+    off = _sum_squares(d)
     delta = (2 * (off.sqrt() + frobenius_upper(G) * frobenius_upper(R))).mid()
-    E = arb_mat(n, n)
+    e: list[arb] = []
     for i in range(n):
         for j in range(n):
+            k = i * n + j
             if i == j:
-                E[i, j] = (R[i, i] / 2).mid()
+                e.append((r_e[k] / 2).mid())
                 continue
             gap = lam[j] - lam[i]
             if abs(gap).mid() > delta:
-                E[i, j] = ((S[i, j] + lam[j] * R[i, j]) / gap).mid()
+                e.append(((s_e[k] + lam[j] * r_e[k]) / gap).mid())
             else:
-                E[i, j] = (R[i, j] / 2).mid()
-    return (X + X * E).mid()
+                e.append((r_e[k] / 2).mid())
+    return (X + X * arb_mat(n, n, e)).mid()
 
 
-def _approx_eigvecs(G: arb_mat, N: arb_mat, refine: bool, prec: int) -> arb_mat | None:
-    """Approximately orthonormal eigenvectors of G = N^T N, or None when floats fail.
+def _approx_eigvecs(N: arb_mat, refine: bool, prec: int) -> arb_mat | None:
+    """Approximately orthonormal eigenvectors of G = N^T N (midpoints), or None when floats
+    fail.
 
     The float start is the right singular vectors of N (an SVD: more accurate than eigh of G,
-    and much less sensitive to BLAS thread contention).
+    and much less sensitive to BLAS thread contention); ``refine`` improves them to ``prec``
+    bits.
     """
-    n = G.nrows()
+    n = N.ncols()
     Nf = _to_numpy(N)
     if not np.all(np.isfinite(Nf)):
         return None
     scale = float(np.max(np.abs(Nf)))
     if scale == 0.0:
-        return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+        return _identity(n)
     _, _, Vt = np.linalg.svd(Nf / scale, full_matrices=False)
     V = Vt.T
     if not np.all(np.isfinite(V)):
@@ -150,11 +158,12 @@ def _approx_eigvecs(G: arb_mat, N: arb_mat, refine: bool, prec: int) -> arb_mat 
     X = _from_numpy(V)
     if not refine:
         return X
+    G = (N.mid().transpose() * N.mid()).mid()
     for _ in range(refine_steps(prec)):
         X = _ogita_aishima(G, X)
     # Newton-Schulz re-orthonormalisation: keeps e = |X^T X - I| tiny even when tight clusters
     # of eigenvalues (rank-deficient G) slow the eigenvector refinement down
-    ident = arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+    ident = _identity(n)
     for _ in range(max(2, refine_steps(prec) - 1)):
         X = (X * (3 * ident - X.transpose() * X) / 2).mid()
     return X
@@ -182,34 +191,18 @@ def enclose_with_vector(M: arb_mat, tight: bool = True) -> tuple[arb, list[arb] 
     k = N.ncols()
     cheap = upper_norm2(N) if tight else None  # a safety net; skipped on the fast path
     with ctx.workprec(prec + (_EXTRA_BITS if tight else 0)):
-        Gmid = (N.mid().transpose() * N.mid()).mid()
-        Q = _approx_eigvecs(Gmid, N, tight, prec)
+        Q = _approx_eigvecs(N, tight, prec)
         if Q is None:
             return upper_norm2(N), None
-        ident = arb_mat(k, k, [1 if i == j else 0 for i in range(k) for j in range(k)])
-        e = frobenius_upper(Q.transpose() * Q - ident)
+        e = frobenius_upper(Q.transpose() * Q - _identity(k))
         one_minus_e = 1 - arb(e.upper())
         NQ = N * Q
         H = NQ.transpose() * NQ
-        g = arb(0)
-        top = 0
-        best = arb(0)
-        for i in range(k):
-            radius = arb(0)
-            for j in range(k):
-                if j != i:
-                    radius += abs(H[i, j])
-            disk = H[i, i] + radius
-            g = g.max(disk)
-            if H[i, i].mid() > best.mid():
-                best, top = H[i, i], i
+        g, top = _gershgorin(H.entries(), k)
         # lower: |N q| / |q| for the column q of Q with the largest Rayleigh quotient
-        num = arb(0)
-        den = arb(0)
-        for i in range(N.nrows()):
-            num += NQ[i, top] * NQ[i, top]
-        for i in range(k):
-            den += Q[i, top] * Q[i, top]
+        col = NQ.transpose().entries()[top * N.nrows():(top + 1) * N.nrows()]
+        q = Q.transpose().entries()[top * k:(top + 1) * k]
+        num, den = _sum_squares(col), _sum_squares(q)
         lower = (num / den).nonnegative_part().sqrt() if den > 0 else arb(0)
         if one_minus_e > 0:
             upper = (arb(g.upper()).max(arb(0)) / one_minus_e).sqrt()
@@ -219,5 +212,20 @@ def enclose_with_vector(M: arb_mat, tight: bool = True) -> tuple[arb, list[arb] 
         else:
             up = arb(upper_norm2(N).upper())
         lo = lower.lower().max(arb(0))
-        q = [Q[i, top] for i in range(k)]
     return _interval(lo, up), q
+
+
+def _gershgorin(h: list[arb], k: int) -> tuple[arb, int]:
+    """(max_i H_ii + sum_{j != i} |H_ij| over the rows of the k x k matrix with entries h, the
+    row whose diagonal midpoint is largest)."""
+    g = arb(0)
+    top = 0
+    best = arb(0)
+    for i in range(k):
+        row = h[i * k:(i + 1) * k]
+        radius = sum(map(abs, itertools.chain(row[:i], row[i + 1:])), arb(0))
+        disk = row[i] + radius
+        g = g.max(disk)
+        if row[i].mid() > best.mid():
+            best, top = row[i], i
+    return g, top
