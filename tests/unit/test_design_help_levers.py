@@ -174,3 +174,64 @@ def test_lqr_gain_from_numpy_matches_scipy() -> None:
                 assert np.allclose(K, ref, rtol=1e-3, atol=1e-3 * np.max(np.abs(ref))), (A, B)
                 compared += 1
     assert compared == 240
+
+
+def _chain(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The bench's chain of 2 x 2 non-normal blocks, driven at its last state: its Hamiltonian
+    has nearly repeated eigenvalues, so the eigenvector basis of the Riccati solution is
+    singular to working accuracy (residual ~1e-4 at n = 32)."""
+    A = np.zeros((n, n))
+    for b in range(n // 2):
+        i = 2 * b
+        A[i, i], A[i, i + 1], A[i + 1, i + 1] = -1 - b / 16, 3.0, -2 - b / 16
+        if i + 2 < n:
+            A[i + 1, i + 2] = 0.25
+    B = np.zeros(n)
+    B[-1] = 1.0
+    return A, B
+
+
+def test_lqr_gain_by_the_sign_function_where_eigenvectors_fail(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """At n = 32 on the chain the eigenvector solution fails its residual test; the matrix
+    sign function gives scipy's gain without scipy (its solver is not called)."""
+    import scipy.linalg
+    from scipy.linalg import solve_continuous_are
+
+    A, B = _chain(32)
+    n = 32
+    refs = {rr: -(B.reshape(1, n) @ solve_continuous_are(A, B.reshape(n, 1), np.eye(n),
+                                                          np.array([[rr]]))).ravel() / rr
+            for rr in (0.1, 1.0, 10.0)}
+
+    def no_scipy(*args: object, **kwargs: object) -> None:
+        raise AssertionError("scipy's Riccati solver was called")
+
+    monkeypatch.setattr(scipy.linalg, "solve_continuous_are", no_scipy)
+    for rr, ref in refs.items():
+        K = estimate_lqr_gain(A, B, rr)
+        assert K is not None
+        # rounded to 4 digits: agreement to rounding (5e-4 relative of the largest component;
+        # the components below 1e-12 of it are rounding noise of either solver)
+        assert np.allclose(K, ref, rtol=1e-3, atol=1e-3 * np.max(np.abs(ref)))
+
+
+def test_advice_estimates_each_sup_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """One run of the advice asks for sup |e^{(A+BK+sigma I)t}| once per distinct exact input
+    (the step, M and D levers share the base's A + BK and sigma), with the same advice."""
+    from certify.constants import exp_bound as eb
+
+    r = run_check(read_plant(str(MOTOR)))
+    plain = lever_advice(r)
+    calls: list[object] = []
+    real = eb.estimate_exp_sup
+
+    def counted(Acl: object, sigma: object) -> float:
+        calls.append((Acl, sigma))
+        return real(Acl, sigma)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(eb, "estimate_exp_sup", counted)
+    assert lever_advice(r) == plain
+    assert calls and len(calls) == len(set(calls))
+    # base + the LQR gains + the pole placement, never one per lever
+    assert len(calls) <= 5

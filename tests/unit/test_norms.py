@@ -213,3 +213,41 @@ def test_norm_evidence_is_what_the_checker_accepts(M: Matrix) -> None:
     assert ev.upper - lower <= abs(ref) * Fraction(1, 10**60) + slack  # tight to ~256 bits
     if M[0][0] == 2:
         assert ev.upper == 2 and ev.vector == (Fraction(1), Fraction(0))
+
+
+def _loop_frobenius(M: arb_mat) -> arb:
+    s = arb(0)
+    for i in range(M.nrows()):
+        for j in range(M.ncols()):
+            s += M[i, j] * M[i, j]
+    return s.nonnegative_part().sqrt()
+
+
+def _loop_holder(M: arb_mat) -> arb:
+    r, c = M.nrows(), M.ncols()
+    rows, cols = [arb(0)] * r, [arb(0)] * c
+    for i in range(r):
+        for j in range(c):
+            rows[i] += abs(M[i, j])
+            cols[j] += abs(M[i, j])
+    n_inf, n_1 = rows[0], cols[0]
+    for x in rows[1:]:
+        n_inf = n_inf.max(x)
+    for x in cols[1:]:
+        n_1 = n_1.max(x)
+    return (n_1 * n_inf).sqrt()
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (1, 5), (5, 1), (3, 4), (32, 32)])
+def test_bulk_norm_bounds_are_the_entry_loops(shape: tuple[int, int]) -> None:
+    """frobenius_upper / holder_upper sum over arb_mat.entries() in C-level maps: the same
+    additions in the same order as the entry-by-entry loops, so the same balls exactly."""
+    from certify.numeric.norms import frobenius_upper, holder_upper
+
+    rng = random.Random(5)
+    r, c = shape
+    with ctx.workprec(128):
+        M = arb_mat(r, c, [arb(rng.uniform(-3, 3)) for _ in range(r * c)]) / 3  # balls
+        for got, ref in ((frobenius_upper(M), _loop_frobenius(M)),
+                         (holder_upper(M), _loop_holder(M))):
+            assert got.mid() == ref.mid() and got.rad() == ref.rad()
