@@ -85,7 +85,7 @@ def chain_plant(n: int) -> dict:
         "B": ["0"] * (n - 1) + ["1"], "K": ["0"] * (n - 1) + ["-1/2"], "D": "1/2",
         "quantizer": {"mode": "state", "type": "uniform", "M": 2, "Delta": "1e-12"},
         "design": {"lambda": "auto", "sigma": "auto", "M_sigma": "auto", "epsilon": "auto",
-                   "nu": "auto", "mu0": 1, "tau": 1},
+                   "nu": "auto", "mu0": 1, "tau": "auto"},
         "initial": {"X0": ["1/1000"] * n, "u0": "0"},
     }
 
@@ -214,7 +214,7 @@ def _timed_rc(cmd: list[str]) -> tuple[float, float, int]:
 
 def scale32(repeat: int) -> None:
     """``certify check`` on the all-"auto" chain n = 32 (``chain_plant``: lambda, sigma,
-    M_sigma, epsilon, nu all "auto"; the plant format has no "auto" for mu0 and tau), whole
+    M_sigma, epsilon, nu and tau all "auto"; the plant format has no "auto" for mu0), whole
     process, best of ``repeat`` (at least 3) after one warm-up run, against 2 s; the exit code
     must say certified (0), or the time does not count."""
     tmp = tempfile.mkdtemp(prefix="certify-bench-")
