@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from certify.constants.expb_numbers import FloatMat
 from certify.numeric.float_expm import estimate_expm
 
-__all__ = ["estimate_sup", "estimate_norm2"]
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+__all__ = ["estimate_sup", "estimate_norm2", "estimate_norms2"]
 
 #: steps of the march whose cheap norm bounds are computed together (numpy on a stack)
 _CHUNK = 64
@@ -33,12 +37,30 @@ def estimate_norm2(G: FloatMat) -> float:
     return float(np.linalg.norm(G, 2))
 
 
+def estimate_norms2(Gs: NDArray[np.float64]) -> NDArray[np.float64]:
+    """estimate_norm2 of each matrix of a stack of shape (m, n, n), the same floats, in a few
+    numpy calls instead of m (steering only; a stacked SVD runs the same LAPACK routine on
+    each matrix as ``np.linalg.norm(G, 2)``)."""
+    out = np.full(Gs.shape[0], math.inf)
+    finite = np.isfinite(Gs).all(axis=(1, 2))
+    G = Gs[finite]
+    if G.shape[0] == 0:
+        return out
+    if G.shape[1:] == (2, 2):
+        with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf, no warning
+            f2 = np.sum(G * G, axis=(1, 2))
+            det = G[:, 0, 0] * G[:, 1, 1] - G[:, 0, 1] * G[:, 1, 0]
+            disc = np.maximum(f2 * f2 - 4 * det * det, 0.0)
+            out[finite] = np.sqrt(np.maximum((f2 + np.sqrt(disc)) / 2, 0.0))
+    else:
+        out[finite] = np.linalg.norm(G, 2, axis=(1, 2))
+    return out
+
+
 def _norm2_many(S: FloatMat) -> list[float]:
-    """estimate_norm2 of each matrix of the stack S, with the same values (a stacked SVD runs
-    the same LAPACK routine on each matrix as ``np.linalg.norm(G, 2)``)."""
-    if S.shape[1:] == (2, 2) or not np.all(np.isfinite(S)):
-        return [estimate_norm2(G) for G in S]
-    return [float(x) for x in np.linalg.svd(S, compute_uv=False).max(axis=1)]
+    """estimate_norm2 of each matrix of the stack S, with the same values."""
+    values: list[float] = estimate_norms2(S).tolist()
+    return values
 
 
 class _March:
