@@ -84,10 +84,10 @@ class _March:
         if not first:
             self.before = S[-1].copy()
         prev = self.before
-        for i in range(_CHUNK):
-            np.matmul(self.E, prev, out=S[i])
-            prev = S[i]
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"):  # past a stop, the powers may overflow
+            for i in range(_CHUNK):
+                np.matmul(self.E, prev, out=S[i])
+                prev = S[i]
             fro = np.sqrt(np.einsum("kij,kij->k", S, S))
             aS = np.abs(S)
             up = np.minimum(fro, np.sqrt(aS.sum(axis=1).max(axis=1) * aS.sum(axis=2).max(axis=1)))

@@ -18,8 +18,10 @@ the enclosure is tight to the working precision (relative width ~ 2^-prec).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import operator
+from collections.abc import Iterable
 from fractions import Fraction
 
 import numpy as np
@@ -55,9 +57,15 @@ def _interval(lo: arb, hi: arb) -> arb:
     return arb(lo.lower()).union(arb(hi.upper()))
 
 
+def _ball_sum(xs: Iterable[arb]) -> arb:
+    """((0 + x_0) + x_1) + ..., in this order: Arb's own additions, folded at C level."""
+    total: arb = functools.reduce(operator.add, xs, arb(0))
+    return total
+
+
 def _sum_squares(entries: list[arb]) -> arb:
-    """0 + x_0^2 + x_1^2 + ..., in this order (the C-level map of one Python sum)."""
-    return sum(map(operator.mul, entries, entries), arb(0))
+    """0 + x_0^2 + x_1^2 + ..., in this order."""
+    return _ball_sum(map(operator.mul, entries, entries))
 
 
 def frobenius_upper(M: arb_mat) -> arb:
@@ -70,8 +78,8 @@ def holder_upper(M: arb_mat) -> arb:
     r, c = M.nrows(), M.ncols()
     a = list(map(abs, M.entries()))
     # sums 0 + |x_0| + |x_1| + ... of each row and each column, in index order
-    row_sums = [sum(a[i * c:(i + 1) * c], arb(0)) for i in range(r)]
-    col_sums = [sum(a[j::c], arb(0)) for j in range(c)]
+    row_sums = [_ball_sum(a[i * c:(i + 1) * c]) for i in range(r)]
+    col_sums = [_ball_sum(a[j::c]) for j in range(c)]
     n_inf = row_sums[0]
     for x in row_sums[1:]:
         n_inf = n_inf.max(x)
@@ -223,7 +231,7 @@ def _gershgorin(h: list[arb], k: int) -> tuple[arb, int]:
     best = arb(0)
     for i in range(k):
         row = h[i * k:(i + 1) * k]
-        radius = sum(map(abs, itertools.chain(row[:i], row[i + 1:])), arb(0))
+        radius = _ball_sum(map(abs, itertools.chain(row[:i], row[i + 1:])))
         disk = row[i] + radius
         g = g.max(disk)
         if row[i].mid() > best.mid():
