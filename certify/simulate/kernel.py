@@ -28,18 +28,19 @@ import numpy as np
 from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q_mu_inv
-from certify.simulate.borrow import alive, borrowed
+from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
+from certify.simulate.packed import close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import (
     Work,
     borrow_work,
     full_sum,
-    new_work,
     requantize,
     w_nodes,
     w_sup,
+    work_in,
 )
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
 from certify.simulate.sliding import add_in, slide, w_entering
@@ -52,14 +53,15 @@ from certify.simulate.state import (
     PlantView,
     Rec,
     borrow_rec,
+    plant_index,
     plant_view,
 )
 from certify.simulate.window import (
     Suffixes,
     Window,
     borrow_suffixes,
-    new_suffixes,
     push_w,
+    suffixes_in,
     u_max,
     u_min,
     w_max,
@@ -126,7 +128,7 @@ def _resync(cx: Ctx, z: Zoom, requant: bool, wk: Work, G: np.ndarray, head: int)
         full_sum(wk.SRp, G, wk.R, head, cx.N, cx.dx)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _start(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init, z: Zoom) -> Window:
     """Initial state, buffers, sums and window of trajectory cx.b."""
     b, N1 = cx.b, cx.N + 1
@@ -166,18 +168,21 @@ def grid_time(cx: Ctx, X: np.ndarray, umax: float, umin: float, z: Zoom, t: floa
 
 
 @njit(cache=True, error_model="numpy")
-def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
+                scratch: np.ndarray) -> None:
     """One trajectory b of :func:`run_characteristics`."""
-    p = init.plant_of[b]
+    p = plant_index(init, b)
     N1 = init.U0.shape[1]
     N = N1 - 1
     cx = make_context(b, plan, mats, p, N)
     pv = plant_view(mats, p)
-    wk = new_work(init.X0.shape[1], N1)
-    dq = new_suffixes(N1)
+    n = init.X0.shape[1]
+    wk = work_in(scratch, n, N1)  # the worker's region of the outputs (certify.simulate.packed)
+    dq = suffixes_in(scratch[3 * N1 + 9 * n:], N1)
     z = zoom_start(cx.zp)
     win = _start(cx, wk, dq, pv, init, z)
-    # the loop works on borrowed views (no reference counting): wk and dq stay alive to the end
+    # the loop works on borrowed views (no reference counting): wk and dq are views of the
+    # output array, a kernel argument
     w, d = borrow_work(wk), borrow_suffixes(dq)
     R, Q, X, Xn, tmp, S, Sp, SR, SRp = w.R, w.Q, w.X, w.Xn, w.tmp, w.S, w.Sp, w.SR, w.SRp
     smax, smin, sw, wr = d
@@ -231,23 +236,40 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
             next_rec = rec_step(r, plan.steps, plan.n_rec)
             sat = 0
     finish(rb, b, X, R, head, nm, z.t0, z.nsw)
-    alive(wk, dq)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def run_characteristics(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
-    """Run ``plan.steps`` steps of every trajectory b (outputs filled in place)."""
-    nb = init.X0.shape[0]
-    counter = new_counter()  # trajectories shared out dynamically (certify.simulate.workers)
-    for _ in prange(init.workers):
-        b = claim(counter)
-        while b < nb:
-            _trajectory(b, plan, mats, init, rec)
-            b = claim(counter)
+def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
+           hi: int) -> None:
+    """Trajectories lo..hi-1 on numba's threads, shared out dynamically
+    (:mod:`certify.simulate.workers`)."""
+    counter = new_counter()
+    for w in prange(init.workers):
+        b = lo + claim(counter)
+        while b < hi:
+            _trajectory(b, plan, mats, init, rec, scratch[w])
+            b = lo + claim(counter)
 
 
 @njit(cache=True, error_model="numpy")
-def run_characteristics_serial(plan: Plan, mats: Mats, init: Init, rec: Rec) -> None:
+def run_characteristics(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of: np.ndarray,
+        workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
+    """Run ``plan.steps`` steps of trajectories rows[0]..rows[1]-1 (outputs filled in place).
+    Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
+    largest switch count."""
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    # (a parfor cannot take unpack's tuples: they are _batch's arguments)
+    _batch(plan, mats, init, rec, scratch, rows[0], rows[1])
+    return close_batch(plan, rec, rows[0], rows[1])
+
+
+@njit(cache=True, error_model="numpy")
+def run_characteristics_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
+        plant_of: np.ndarray, workers: int, out: np.ndarray,
+        rows: tuple[int, int, int, int]) -> int:
     """:func:`run_characteristics` on one thread (no thread-pool start-up)."""
-    for b in range(init.X0.shape[0]):
-        _trajectory(b, plan, mats, init, rec)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
+    for b in range(rows[0], rows[1]):
+        _trajectory(b, plan, mats, init, rec, scratch[0])
+    return close_batch(plan, rec, rows[0], rows[1])
