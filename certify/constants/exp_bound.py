@@ -41,7 +41,7 @@ from certify.evidence import ExpBoundEvidence
 from certify.numeric.balls import ball, decimal_up, upper_q
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
-from certify.record import Record
+from certify.record import Record, field
 from certify.spec.plant import Matrix
 
 __all__ = [
@@ -80,6 +80,9 @@ class ExpSup(Record):
     #: the sweep's tail certificate and the time where its test passed (finite-time sweeps)
     tail: Tail | None = None
     horizon: Fraction | None = None
+    #: evidence already built from this enclosure in this run (the auto M_sigma headroom asks
+    #: again for the same tail proposal, witness and checker answers); not part of its value
+    memo: dict[object, object] = field(default_factory=dict, compare=False, repr=False)
 
 
 class ExpBoundCheck(Record):

@@ -15,16 +15,12 @@ if TYPE_CHECKING:
 
 __all__ = ["estimate_sup", "estimate_norm2", "estimate_norms2"]
 
-#: steps of the stepping phase of estimate_sup
+#: steps of the march whose cheap norm bounds are computed together (numpy on a stack)
+_CHUNK = 64
+#: at most this many SVDs in one stacked call (steps in a row that all need the value)
+_SVD_BATCH = 16
+#: the march's step count (h = horizon / _STEPS at most)
 _STEPS = 2000
-#: |G| beyond this counts as unbounded; below _SMALL later values cannot reach the maximum
-_HUGE, _SMALL = 1e12, 1e-3
-#: G_k is converged when |G_k - G_{k-1}|_F < _CONVERGED * max(1, |G_k|), past the horizon
-_CONVERGED = 1e-14
-#: the blocked Frobenius norms differ from np.linalg.norm's by a few ulps (a sum of at most
-#: n^2 squares in another order: relative error <= n^2 * 2^-52 ~ 2e-13 for n = 32): within this
-#: slack of the threshold the test is repeated with np.linalg.norm itself
-_SLACK = 1e-9
 
 
 def estimate_norm2(G: FloatMat) -> float:
@@ -43,7 +39,8 @@ def estimate_norm2(G: FloatMat) -> float:
 
 def estimate_norms2(Gs: NDArray[np.float64]) -> NDArray[np.float64]:
     """estimate_norm2 of each matrix of a stack of shape (m, n, n), the same floats, in a few
-    numpy calls instead of m (steering only)."""
+    numpy calls instead of m (steering only; a stacked SVD runs the same LAPACK routine on
+    each matrix as ``np.linalg.norm(G, 2)``)."""
     out = np.full(Gs.shape[0], math.inf)
     finite = np.isfinite(Gs).all(axis=(1, 2))
     G = Gs[finite]
@@ -60,93 +57,103 @@ def estimate_norms2(Gs: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
-def _powers(E: FloatMat, G: FloatMat, m: int) -> NDArray[np.float64]:
-    """E G, E^2 G, ..., E^m G, one product at a time (the floats of a plain loop)."""
-    out = np.empty((m, *G.shape))
-    with np.errstate(over="ignore", invalid="ignore"):  # past a stop, powers may overflow
-        for i in range(m):
-            G = E @ G
-            out[i] = G
-    return out
+def _norm2_many(S: FloatMat) -> list[float]:
+    """estimate_norm2 of each matrix of the stack S, with the same values."""
+    values: list[float] = estimate_norms2(S).tolist()
+    return values
 
 
-def _block_norms(Gs: NDArray[np.float64],
-                 best: float) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """|G| for each G of a block where the stepping's tests may depend on it, else an upper
-    bound; and where the value is |G| itself.  Above 2 x 2 the SVD is skipped where
-    |G|_F / sqrt(n) <= |G| <= min(|G|_F, sqrt(|G|_1 |G|_inf)) already decides every test: the
-    bound is at most ``best`` (the best before the block: no new maximum, not beyond _HUGE) and
-    |G| >= _SMALL (no early stop).  The 1e-12 slack covers the bounds' float rounding."""
-    n = Gs.shape[1]
-    exact = np.ones(Gs.shape[0], dtype=bool)
-    if n <= 2:  # the closed form costs no more than the bounds
-        return estimate_norms2(Gs), exact
-    with np.errstate(over="ignore", invalid="ignore"):
-        aG = np.abs(Gs)
-        fro = np.sqrt(np.sum(Gs * Gs, axis=(1, 2)))
-        holder = np.sqrt(aG.sum(axis=1).max(axis=1) * aG.sum(axis=2).max(axis=1))
-        up = np.minimum(fro, holder) * (1 + 1e-12)
-        known = np.isfinite(fro) & (up <= min(best, _HUGE)) \
-            & (fro * (1 - 1e-12) >= _SMALL * math.sqrt(n))
-    exact &= ~known
-    v = up.copy()
-    v[exact] = estimate_norms2(Gs[exact])
-    return v, exact
+class _March:
+    """G_k = E^k for k = 1, 2, ..., a chunk of steps at a time, with cheap bounds of |G_k|_2
+    computed for the whole chunk: ``up`` >= |G_k| (Frobenius, Hölder) and ``low`` <= |G_k|
+    (Frobenius / sqrt(n), and |G_k x| for a unit x near the top right singular vector, one
+    power step per chunk).  In floats the bounds hold up to rounding (~1e-15 relative), which
+    the 1e-12 margins of :func:`_walk` absorb."""
+
+    def __init__(self, E: FloatMat) -> None:
+        n = E.shape[0]
+        self.E, self.n = E, n
+        self.S = np.empty((_CHUNK, n, n))
+        self.before = np.eye(n)  # the G of the step before the chunk in ``S``
+        self.x = np.full(n, 1.0 / math.sqrt(n))
+
+    def next_chunk(self, first: bool) -> tuple[list[float], list[float], list[bool]]:
+        """The next _CHUNK steps into ``S`` (the same products, in the same order, as
+        ``G = E @ G``); (up, low, finite) of each."""
+        S = self.S
+        if not first:
+            self.before = S[-1].copy()
+        prev = self.before
+        with np.errstate(all="ignore"):  # past a stop, the powers may overflow
+            for i in range(_CHUNK):
+                np.matmul(self.E, prev, out=S[i])
+                prev = S[i]
+            fro = np.sqrt(np.einsum("kij,kij->k", S, S))
+            aS = np.abs(S)
+            up = np.minimum(fro, np.sqrt(aS.sum(axis=1).max(axis=1) * aS.sum(axis=2).max(axis=1)))
+            w = S @ self.x
+            low = np.maximum(fro / math.sqrt(self.n), np.sqrt(np.einsum("ki,ki->k", w, w)))
+            y = S[-1].T @ (S[-1] @ self.x)
+            ny = float(np.linalg.norm(y))
+            if math.isfinite(ny) and ny > 0:
+                self.x = y / ny
+            finite = np.isfinite(fro) & np.isfinite(low)
+        return up.tolist(), low.tolist(), finite.tolist()
 
 
-def _converged(Gs: NDArray[np.float64], prev: FloatMat, v: NDArray[np.float64],
-               exact: NDArray[np.bool_], late: NDArray[np.bool_]) -> int | None:
-    """The first i where ``late`` holds and |G_i - G_{i-1}|_F < _CONVERGED max(1, |G_i|),
-    exactly as ``float(np.linalg.norm(G_i - G_{i-1}))`` and estimate_norm2(G_i) decide it (the
-    blocked norms and, where not ``exact``, the upper bounds ``v`` only preselect); None if
-    there is none."""
-    if not late.any():
-        return None
-    prevs = np.concatenate([prev[None], Gs[:-1]])
-    with np.errstate(over="ignore", invalid="ignore"):
-        diff = Gs - prevs
-        frob = np.sqrt(np.sum(diff * diff, axis=(1, 2)))
-    thr = _CONVERGED * np.maximum(1.0, v)
-    for i in np.flatnonzero(late & (frob < thr * (1 + _SLACK))):
-        t = thr[i] if exact[i] else _CONVERGED * max(1.0, estimate_norm2(Gs[i]))
-        if float(np.linalg.norm(diff[i])) < t:
-            return int(i)
-    return None
+def _walk(Ff: FloatMat, h: float, horizon: float) -> tuple[float, float, int, FloatMat] | None:
+    """March |e^{F k h}| for k = 1 .. _STEPS: (best, its t, the last k, the last G); None when
+    a value leaves float range or passes 1e12.
 
-
-def _step(E: FloatMat, n: int, h: float, horizon: float) -> tuple[float, float, int, FloatMat]:
-    """The stepping phase: G_k = E^k for k = 1, 2, ... until |G_k| is small, or G_k has
-    converged past the horizon, or _STEPS; (best |G_k| (1 at k = 0), its first k times h, the
-    last k, G_k), or best = inf when some |G_k| is not finite or beyond _HUGE first."""
-    G = np.eye(n)
-    best, tbest, k0, block = 1.0, 0.0, 0, 16
-    while k0 < _STEPS:
-        m = min(block, _STEPS - k0)
-        Gs = _powers(E, G, m)
-        v, exact = _block_norms(Gs, best)
-        ks = np.arange(k0 + 1, k0 + m + 1)
-        stop = ~np.isfinite(v) | (v > _HUGE)
-        brk = v < _SMALL
-        conv = _converged(Gs, G, v, exact, ~stop & ~brk & (ks * h > horizon))
-        if conv is not None:
-            brk[conv] = True
-        first = np.flatnonzero(stop | brk)
-        j = int(first[0]) if first.size else m - 1
-        if stop[j]:
-            return math.inf, math.inf, k0 + j + 1, Gs[j]
-        # the first maximum, as a strict "v > best" keeps it (a bound is <= best: never taken)
-        i = int(np.argmax(v[: j + 1]))
-        if v[i] > best:
-            best, tbest = float(v[i]), (k0 + i + 1) * h
-        if first.size:
-            return best, tbest, k0 + j + 1, Gs[j]
-        G, k0, block = Gs[-1], k0 + m, min(2 * block, 512)
-    return best, tbest, _STEPS, G
+    The exact value (an SVD) is taken only where it can change a test: a step whose upper
+    bound is below the best so far cannot raise it, and one whose lower bound is >= 1e-3
+    cannot end the march; the result is that of taking every value exactly.
+    """
+    march = _March(estimate_expm(Ff * h))
+    best, tbest, k = 1.0, 0.0, 0
+    G = march.before
+    while k < _STEPS:
+        up, low, finite = march.next_chunk(k == 0)
+        S = march.S
+        bar = min(best, 1e12)  # the running best only grows: a superset of the steps to solve
+        need = [not (f and u * (1 + 1e-12) <= bar and lo * (1 - 1e-12) >= 1e-3)
+                for u, lo, f in zip(up, low, finite, strict=True)]
+        exact: dict[int, float] = {}
+        run = 1
+        for i in range(min(_CHUNK, _STEPS - k)):
+            k += 1
+            prev, G = G, S[i]
+            known = finite[i] and up[i] * (1 + 1e-12) <= min(best, 1e12) \
+                and low[i] * (1 - 1e-12) >= 1e-3
+            if known:
+                v = up[i] * (1 + 1e-12)  # an upper bound only
+                run = 1
+            else:
+                if i not in exact:
+                    j = i + 1
+                    while j < len(need) and j - i < run and need[j]:
+                        j += 1
+                    exact.update(zip(range(i, j), _norm2_many(S[i:j]), strict=True))
+                    run = min(2 * run, _SVD_BATCH)
+                v = exact[i]
+            if not math.isfinite(v) or v > 1e12:
+                return None
+            if v > best:
+                best, tbest = v, k * h
+            if v < 1e-3:  # later values are <= best * v < best
+                return best, tbest, k, G.copy()
+            if k * h > horizon:
+                d = float(np.linalg.norm(G - prev))
+                if known and d < 1e-14 * max(1.0, v):  # decided by the upper bound: take the value
+                    v = estimate_norm2(G)
+                if d < 1e-14 * max(1.0, v):
+                    return best, tbest, k, G.copy()
+        G = G.copy()  # ``S`` is overwritten by the next chunk
+    return best, tbest, k, G
 
 
 def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     """(estimated S, estimated argmax t; inf when the limit dominates) by stepping + refinement."""
-    n = Ff.shape[0]
     ev = np.linalg.eigvals(Ff)
     nu = max(estimate_norm2(Ff), 1e-300)
     if float(np.max(ev.real)) > 1e-9 * max(1.0, nu):
@@ -157,9 +164,10 @@ def estimate_sup(Ff: FloatMat) -> tuple[float, float]:
     decay = float(-np.max(stable)) if stable.size else 1.0
     horizon = 40.0 / decay + 4.0 / nu
     h = max(0.1 / nu, horizon / _STEPS)
-    best, tbest, k, G = _step(estimate_expm(Ff * h), n, h, horizon)
-    if not math.isfinite(best):
+    walked = _walk(Ff, h, horizon)
+    if walked is None:
         return math.inf, math.inf
+    best, tbest, k, G = walked
     if tbest >= (k - 1) * h:  # still increasing at the end: the limit dominates
         return max(best, estimate_norm2(G)), math.inf
     lo, hi = max(0.0, tbest - h), tbest + h
