@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import enum
 import math
+from collections import OrderedDict
 from fractions import Fraction
 
 import numpy as np
@@ -51,6 +52,7 @@ __all__ = [
     "ExpBoundCheck",
     "estimate_exp_sup",
     "enclose_exp_sup",
+    "forget_enclosures",
     "prove_exp_bound",
     "auto_M_sigma",
     "witness_above",
@@ -156,9 +158,36 @@ def enclose_exp_sup(Acl: Matrix, sigma: Fraction, *, rel_tol: Fraction = Fractio
     return _enclose(Acl, sigma, rel_tol, prec, None)
 
 
+#: enclosures already computed in this process, keyed by their exact inputs, newest last.  A
+#: campaign's cases of one generation group share (A+BK, sigma, M_sigma), and so did their
+#: sweeps and the checker-form evidence kept in ``ExpSup.memo`` (itself keyed by exact inputs):
+#: the value is a pure function of the key, so sharing it changes no answer, only the time.
+_ENCLOSURES: OrderedDict[tuple[object, ...], ExpSup] = OrderedDict()
+_ENCLOSURES_MAX = 16
+
+
+def forget_enclosures() -> None:
+    """Empty the process-wide memo (tests start from a cold one, so call counts are theirs)."""
+    _ENCLOSURES.clear()
+
+
 def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
              fixed: Fraction | None) -> ExpSup:
     """enclose_exp_sup; with ``fixed`` = M, sweep against the bound M instead (no raising)."""
+    key = (Acl, sigma, rel_tol, prec, fixed)
+    hit = _ENCLOSURES.get(key)
+    if hit is not None:
+        _ENCLOSURES.move_to_end(key)
+        return hit
+    sup = _sweep_enclosure(Acl, sigma, rel_tol, prec, fixed)
+    _ENCLOSURES[key] = sup
+    if len(_ENCLOSURES) > _ENCLOSURES_MAX:
+        _ENCLOSURES.popitem(last=False)
+    return sup
+
+
+def _sweep_enclosure(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
+                     fixed: Fraction | None) -> ExpSup:
     F = shifted(Acl, sigma)
     n = F.nrows()
     spec = classify(F)
