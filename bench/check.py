@@ -41,6 +41,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 from certify.check import run_check  # noqa: E402
+from certify.constants.exp_bound import forget_enclosures  # noqa: E402
 from certify.constants.formulas import FloatContext, Inputs, theorem_constants  # noqa: E402
 from certify.spec.reader import read_plant  # noqa: E402
 
@@ -189,6 +190,7 @@ def in_process(repeat: int) -> None:
     best = {"check": float("inf"), "cert": float("inf"), "check_cpu": float("inf"),
             "cert_cpu": float("inf")}
     for _ in range(repeat):
+        forget_enclosures()  # a cold memo: a first check in a process, not a repeated one
         t, c = time.perf_counter(), time.process_time()
         r = run_check(plant)
         t1, c1 = time.perf_counter(), time.process_time()
