@@ -4,68 +4,14 @@ keep certificates byte-identical)."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from certify.constants.expb_estimate import estimate_norm2, estimate_norms2, estimate_sup
-from certify.numeric.float_expm import estimate_expm
+from tests.reference.plain_sup import plain_sup
 from tests.reference.profile import examples
-
-
-def _plain_loop(Ff: np.ndarray) -> tuple[float, float]:
-    """The one-matrix-at-a-time loop estimate_sup used before (the reference)."""
-    n = Ff.shape[0]
-    ev = np.linalg.eigvals(Ff)
-    nu = max(estimate_norm2(Ff), 1e-300)
-    if float(np.max(ev.real)) > 1e-9 * max(1.0, nu):
-        return math.inf, math.inf
-    if float(np.max(np.linalg.eigvalsh((Ff + Ff.T) / 2))) <= 0.0:
-        return 1.0, 0.0
-    stable = ev.real[ev.real < -1e-9 * max(1.0, nu)]
-    decay = float(-np.max(stable)) if stable.size else 1.0
-    horizon = 40.0 / decay + 4.0 / nu
-    h = max(0.1 / nu, horizon / 2000.0)
-    E = estimate_expm(Ff * h)
-    G = np.eye(n)
-    best, tbest = 1.0, 0.0
-    prev = G
-    for k in range(1, 2001):
-        G = E @ G
-        v = estimate_norm2(G)
-        if not math.isfinite(v) or v > 1e12:
-            return math.inf, math.inf
-        if v > best:
-            best, tbest = v, k * h
-        if v < 1e-3:
-            break
-        if k * h > horizon and float(np.linalg.norm(G - prev)) < 1e-14 * max(1.0, v):
-            break
-        prev = G
-    if tbest >= (k - 1) * h:
-        return max(best, estimate_norm2(G)), math.inf
-    lo, hi = max(0.0, tbest - h), tbest + h
-
-    def f(t: float) -> float:
-        return estimate_norm2(estimate_expm(Ff * t))
-
-    g = (math.sqrt(5) - 1) / 2
-    a, b = hi - g * (hi - lo), lo + g * (hi - lo)
-    fa, fb = f(a), f(b)
-    for _ in range(32):
-        if fa > fb:
-            hi, b, fb = b, a, fa
-            a = hi - g * (hi - lo)
-            fa = f(a)
-        else:
-            lo, a, fa = a, b, fb
-            b = lo + g * (hi - lo)
-            fb = f(b)
-    t = (lo + hi) / 2
-    return max(best, f(t)), t
 
 
 @st.composite
@@ -86,7 +32,7 @@ def _matrices(draw: st.DrawFn) -> np.ndarray:
 @settings(max_examples=examples(60))
 @given(_matrices())
 def test_blocked_stepping_gives_the_plain_loop_floats(F: np.ndarray) -> None:
-    assert estimate_sup(F) == _plain_loop(F)
+    assert estimate_sup(F) == plain_sup(F)
 
 
 @pytest.mark.parametrize("F", [
@@ -99,7 +45,7 @@ def test_blocked_stepping_gives_the_plain_loop_floats(F: np.ndarray) -> None:
 ])
 def test_cases_at_each_exit_of_the_stepping(F: list[list[float]]) -> None:
     Ff = np.array(F)
-    assert estimate_sup(Ff) == _plain_loop(Ff)
+    assert estimate_sup(Ff) == plain_sup(Ff)
 
 
 @pytest.mark.parametrize("F", [
@@ -110,7 +56,7 @@ def test_blocks_end_where_the_loop_ended(F: list[list[float]]) -> None:
     """The preselection by the blocked Frobenius norms never hides the first converged step,
     and the last block stops at the budget."""
     Ff = np.array(F)
-    assert estimate_sup(Ff) == _plain_loop(Ff)
+    assert estimate_sup(Ff) == plain_sup(Ff)
 
 
 @settings(max_examples=examples(40))
