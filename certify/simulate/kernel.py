@@ -69,7 +69,7 @@ from certify.simulate.window import (
     window_push,
     window_start,
 )
-from certify.simulate.workers import claim, new_counter
+from certify.simulate.workers import chunk_size, claim, new_counter
 
 __all__ = ["run_characteristics", "run_characteristics_serial"]
 
@@ -244,11 +244,13 @@ def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo
     """Trajectories lo..hi-1 on numba's threads, shared out dynamically
     (:mod:`certify.simulate.workers`)."""
     counter = new_counter()
+    chunk = chunk_size(hi - lo, init.workers)
     for w in prange(init.workers):
-        b = lo + claim(counter)
-        while b < hi:
-            _trajectory(b, plan, mats, init, rec, scratch[w])
-            b = lo + claim(counter)
+        first = lo + chunk * claim(counter)
+        while first < hi:
+            for b in range(first, min(first + chunk, hi)):
+                _trajectory(b, plan, mats, init, rec, scratch[w])
+            first = lo + chunk * claim(counter)
 
 
 @njit(cache=True, error_model="numpy")

@@ -63,7 +63,7 @@ from certify.simulate.window import (
     window_push,
     window_start,
 )
-from certify.simulate.workers import claim, new_counter
+from certify.simulate.workers import chunk_size, claim, new_counter
 
 __all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W",
            "WINDOW4_W"]
@@ -351,11 +351,13 @@ def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo
     """Trajectories lo..hi-1 on numba's threads, shared out dynamically
     (:mod:`certify.simulate.workers`)."""
     counter = new_counter()
+    chunk = chunk_size(hi - lo, init.workers)
     for w in prange(init.workers):
-        b = lo + claim(counter)
-        while b < hi:
-            _trajectory4(b, plan, mats, init, rec, scratch[w])
-            b = lo + claim(counter)
+        first = lo + chunk * claim(counter)
+        while first < hi:
+            for b in range(first, min(first + chunk, hi)):
+                _trajectory4(b, plan, mats, init, rec, scratch[w])
+            first = lo + chunk * claim(counter)
 
 
 @njit(cache=True, error_model="numpy")

@@ -4,9 +4,9 @@ numba's ``prange`` hands each thread a fixed, equal share of the iterations befo
 starts; when one core is also busy with another process, the thread there finishes its share
 late while the other idles.  Instead the parallel kernels start one worker per thread
 (``Init.workers``, from :func:`n_workers` on the Python side: numba's thread count cannot be
-read in a cached compiled function), and each worker takes the next trajectory index from a
-shared counter (:func:`claim`, an atomic fetch-and-add) until none is left: a faster thread
-simply takes more.
+read in a cached compiled function), and each worker takes the next run of :func:`chunk_size`
+consecutive trajectories from a shared counter (:func:`claim`, an atomic fetch-and-add) until
+none is left: a faster thread simply takes more.
 Each index is taken exactly once, so the outputs are those of the serial loop.
 """
 
@@ -20,7 +20,7 @@ from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-__all__ = ["claim", "n_workers", "new_counter"]
+__all__ = ["claim", "chunk_size", "n_workers", "new_counter"]
 
 
 @intrinsic
@@ -51,6 +51,19 @@ else:
 def new_counter() -> np.ndarray:
     """A counter at 0 for :func:`claim`."""
     return np.zeros(1, dtype=np.int64)
+
+
+#: the most consecutive trajectories one claim takes
+MAX_CHUNK = 16
+
+
+@njit(cache=True, inline="always")
+def chunk_size(count: int, workers: int) -> int:
+    """Trajectories per claim: consecutive ones, so that two workers rarely write neighbouring
+    outputs (rows of adjacent trajectories share a cache line at their ends; written by two
+    cores, that line moves between them on every write, which at N = 3 cost as much as the
+    trajectory itself), yet at least 8 claims per worker so a slow thread still sheds work."""
+    return max(1, min(MAX_CHUNK, count // (8 * workers)))
 
 
 def n_workers(nb: int) -> int:

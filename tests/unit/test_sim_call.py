@@ -12,9 +12,10 @@ import pytest
 from certify.laws.registry import Law
 from certify.simulate.call import KernelCall, as_input
 from certify.simulate.discretize import FloatPlant
-from certify.simulate.run import PARALLEL_MIN_STEPS, Scheme, Signal, _kernel, prepare
 from certify.simulate.packed import NO_PLANTS
+from certify.simulate.run import PARALLEL_MIN_STEPS, Scheme, Signal, _kernel, prepare
 from certify.simulate.trajectories import packed_trajectories
+from certify.simulate.workers import MAX_CHUNK, chunk_size
 
 A = np.array([[-1.0, 1.0], [0.0, -0.5]])
 FP = FloatPlant(A=A, B=np.array([0.0, 1.0]), K=np.array([0.0, -3.0]), D=1.0, M=2.0,
@@ -82,6 +83,8 @@ def test_dynamic_sharing_equals_the_serial_kernel(scheme: Scheme) -> None:
     X0 = rng.uniform(-1, 1, (nb, 2))
     u0 = rng.uniform(-1, 1, (nb, N + 1))
     po = rng.integers(0, 2, nb)
+    chunk = chunk_size(nb, 2)
+    assert chunk > 1 and nb % chunk != 0  # runs of consecutive trajectories, a short last run
     batch = pr.run(X0, u0, po)
     for b in range(0, nb, 7):
         one = pr.run(X0[b:b + 1], u0[b:b + 1], po[b:b + 1])
@@ -93,3 +96,9 @@ def test_dynamic_sharing_equals_the_serial_kernel(scheme: Scheme) -> None:
         np.testing.assert_array_equal(pr.run(X0, u0, po).X, batch.X)
     finally:
         numba.set_num_threads(before)
+
+
+def test_chunks_are_consecutive_runs_with_enough_claims_per_worker() -> None:
+    assert chunk_size(1, 2) == 1 and chunk_size(15, 2) == 1  # too few to split: one at a time
+    assert chunk_size(64, 2) == 4  # at least 8 claims per worker
+    assert chunk_size(1000, 2) == MAX_CHUNK and chunk_size(10**6, 8) == MAX_CHUNK
