@@ -205,6 +205,21 @@ def _judge(f: _Flat, judged: npt.NDArray[np.intp]) -> tuple[ClaimStatus, _Worst,
     return ClaimStatus.HOLDS, _worst(f, judged, bad), ""
 
 
+def _unjudged_excess(f: _Flat, left_out: npt.NDArray[np.intp],
+                     held: tuple[ClaimStatus, _Worst, str]) -> tuple[ClaimStatus, _Worst, str]:
+    """A claim that holds on the judged times but has lhs > rhs at a time without an error
+    estimate is not "holds": that time is neither confirmed nor refuted (within-error)."""
+    excess = f.lhs[left_out] > f.rhs[left_out]
+    if not np.any(excess):
+        return held
+    w = _worst(f, left_out, excess)
+    return ClaimStatus.WITHIN_ERROR, w, (
+        f"lhs > rhs at {int(np.count_nonzero(excess))} recorded time(s) without an error "
+        f"estimate (no half-step sample), the reported one t = {float(f.t[w.k]):.6g}: not "
+        "judged, so the claim is not confirmed there (a smaller dt or a longer rerun may "
+        "decide)")
+
+
 def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | None,
            covered: str = "") -> ClaimResult:
     """The claim's result, judged at the recorded times where it applies and both runs give
@@ -230,6 +245,8 @@ def decide(claim_id: str, paper_ref: str, sides: ClaimSides, half: ClaimSides | 
         judged_range: tuple[float, float] | None = None
     else:
         status, w, reason = _judge(f, judged)
+        if status is ClaimStatus.HOLDS:
+            status, w, reason = _unjudged_excess(f, left_out, (status, w, reason))
         if covered:
             status, reason = ClaimStatus.NOT_APPLICABLE, covered
         judged_range = (float(np.min(f.t[judged])), float(np.max(f.t[judged])))

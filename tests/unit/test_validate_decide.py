@@ -120,7 +120,7 @@ def _tail_cut(lhs: list[float], rhs: list[float], cut: int) -> tuple[ClaimSides,
 
 
 def test_the_tail_past_the_half_step_run_is_trimmed_and_stated() -> None:
-    full, half = _tail_cut([1, 3, 2, 5], [4, 4, 4, 4], 3)  # lhs > rhs only at t = 3
+    full, half = _tail_cut([1, 3, 2, 3], [4, 4, 4, 4], 3)  # lhs <= rhs at the unjudged t = 3
     r = decide("x", "eq. (x)", full, half)
     assert r.status is ClaimStatus.HOLDS  # on [0, 2]: formerly "unresolved" for the tail
     assert r.judged_range == (0.0, 2.0) and r.unjudged_times == 1
@@ -132,6 +132,15 @@ def test_the_tail_past_the_half_step_run_is_trimmed_and_stated() -> None:
     whole = decide("x", "", *_tail_cut([1, 3, 2, 3], [4, 4, 4, 4], 4))
     assert whole.judged_range == (0.0, 3.0) and whole.unjudged_times == 0
     assert whole.reason == ""
+
+
+def test_an_excess_at_a_time_without_error_estimate_is_not_holds() -> None:
+    """lhs > rhs only at t = 3, where the half-step run has no sample: the judged times hold,
+    but the claim is not confirmed at t = 3, so it is within-error there, never "holds"."""
+    r = decide("x", "eq. (x)", *_tail_cut([1, 3, 2, 5], [4, 4, 4, 4], 3))
+    assert r.status is ClaimStatus.WITHIN_ERROR and r.unjudged_times == 1
+    assert (r.worst_t, r.max_ratio) == (3.0, 1.25) and r.error_estimate is None
+    assert "without an error estimate" in r.reason and "judged on t in [0, 2] only" in r.reason
 
 
 def test_a_violation_inside_the_common_range_stands() -> None:
@@ -147,12 +156,15 @@ def test_an_uncovered_time_inside_the_range_is_left_out_and_counted() -> None:
     later): the gap is not judged, and the count says so."""
     t = np.arange(4.0)
     full = ClaimSides((Piece(t[:2], np.array([1.0, 1]), np.array([4.0, 4])),
-                       Piece(t[2:], np.array([9.0, 1]), np.array([4.0, 4]))))
+                       Piece(t[2:], np.array([3.0, 1]), np.array([4.0, 4]))))
     half = ClaimSides((Piece(t[:2], np.array([1.0, 1]), np.array([4.0, 4])),
                        Piece(t[3:], np.array([1.0]), np.array([4.0]))))
     r = decide("x", "", full, half)
     assert r.status is ClaimStatus.HOLDS and r.unjudged_times == 1
     assert r.judged_range == (0.0, 3.0) and "first at t = 2" in r.reason
+    # an excess at that unjudged time (9 > 4) is not "holds": it is not confirmed there
+    full = ClaimSides((full.pieces[0], Piece(t[2:], np.array([9.0, 1]), np.array([4.0, 4]))))
+    assert decide("x", "", full, half).status is ClaimStatus.WITHIN_ERROR
 
 
 _val = st.floats(min_value=-10, max_value=10, allow_nan=False)
