@@ -63,6 +63,7 @@ def _metadata_version(dist_info: str) -> str | None:
     return None
 
 
+@functools.cache
 def distribution_version(name: str) -> str | None:
     """The installed version of distribution ``name`` (None when it is not installed)."""
     path = _dist_infos().get(_normalize(name))

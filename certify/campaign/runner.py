@@ -14,7 +14,6 @@ Layout of DIR:
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import sys
@@ -30,6 +29,7 @@ from certify.campaign.shrink import DEFAULT_BUDGET
 from certify.campaign.summary import plots, summarize, summary_markdown
 from certify.errors import CertifyError
 from certify.io.output import OutputDir
+from certify.spec.digest import sha256_hex
 from certify.strategies import docs as dk
 
 __all__ = ["CampaignOptions", "CampaignResult", "CampaignInputError", "run_campaign"]
@@ -77,7 +77,7 @@ def _identity(o: CampaignOptions) -> dict[str, Any]:
     ident: dict[str, Any] = {"format": "certify/campaign@1", "seed": o.seed}
     if o.plant_doc is not None:
         text = json.dumps(o.plant_doc, sort_keys=True)
-        ident.update(plant_sha256=hashlib.sha256(text.encode()).hexdigest(),
+        ident.update(plant_sha256=sha256_hex(text.encode()),
                      plant_name=o.plant_name)
     else:
         ident["profile"] = o.profile.value

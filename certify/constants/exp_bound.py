@@ -26,8 +26,8 @@ of every evidence field):
 from __future__ import annotations
 
 import enum
+import functools
 import math
-from collections import OrderedDict
 from fractions import Fraction
 
 import numpy as np
@@ -158,32 +158,20 @@ def enclose_exp_sup(Acl: Matrix, sigma: Fraction, *, rel_tol: Fraction = Fractio
     return _enclose(Acl, sigma, rel_tol, prec, None)
 
 
-#: enclosures already computed in this process, keyed by their exact inputs, newest last.  A
-#: campaign's cases of one generation group share (A+BK, sigma, M_sigma), and so did their
-#: sweeps and the checker-form evidence kept in ``ExpSup.memo`` (itself keyed by exact inputs):
-#: the value is a pure function of the key, so sharing it changes no answer, only the time.
-_ENCLOSURES: OrderedDict[tuple[object, ...], ExpSup] = OrderedDict()
-_ENCLOSURES_MAX = 16
-
-
 def forget_enclosures() -> None:
     """Empty the process-wide memo (tests start from a cold one, so call counts are theirs)."""
-    _ENCLOSURES.clear()
+    _enclose.cache_clear()
 
 
+# The last 16 enclosures of this process, keyed by their exact inputs.  A campaign's cases of
+# one generation group share (A+BK, sigma, M_sigma), and so did their sweeps and the
+# checker-form evidence kept in ``ExpSup.memo`` (itself keyed by exact inputs): the value is a
+# pure function of the key, so sharing it changes no answer, only the time.
+@functools.lru_cache(maxsize=16)
 def _enclose(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,
              fixed: Fraction | None) -> ExpSup:
     """enclose_exp_sup; with ``fixed`` = M, sweep against the bound M instead (no raising)."""
-    key = (Acl, sigma, rel_tol, prec, fixed)
-    hit = _ENCLOSURES.get(key)
-    if hit is not None:
-        _ENCLOSURES.move_to_end(key)
-        return hit
-    sup = _sweep_enclosure(Acl, sigma, rel_tol, prec, fixed)
-    _ENCLOSURES[key] = sup
-    if len(_ENCLOSURES) > _ENCLOSURES_MAX:
-        _ENCLOSURES.popitem(last=False)
-    return sup
+    return _sweep_enclosure(Acl, sigma, rel_tol, prec, fixed)
 
 
 def _sweep_enclosure(Acl: Matrix, sigma: Fraction, rel_tol: Fraction, prec: int,

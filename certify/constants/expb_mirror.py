@@ -34,7 +34,7 @@ from flint import fmpz, fmpz_mat
 
 from certify.checker import expbound as chk
 from certify.checker import rational as R  # noqa: N812 - the checker's interval library
-from certify.checker.exact import Mat, is_psd_int
+from certify.checker.exact import Mat, eye, is_psd_int, lin, tr
 
 __all__ = ["IMat", "Enc", "up64", "psd_int", "psd_cut", "norm_bound", "inorm", "scaled", "imul",
            "mul", "step", "expm", "refuted", "lyapunov", "proved"]
@@ -271,25 +271,13 @@ def _qmul(a: Mat, b: Mat) -> Mat:
     return [[Fraction(x, da * db) for x in r] for r in imul(ai, bi)]
 
 
-def _lin(a: Mat, b: Mat, s: Fraction = Fraction(1)) -> Mat:
-    return [[x + s * y for x, y in zip(r, q, strict=True)] for r, q in zip(a, b, strict=True)]
-
-
-def _eye(n: int, s: Fraction = Fraction(1)) -> Mat:
-    return [[s if i == j else Fraction(0) for j in range(n)] for i in range(n)]
-
-
-def _tr(a: Mat) -> Mat:
-    return [list(r) for r in zip(*a, strict=True)]
-
-
 def lyapunov(G: Mat, P: Mat, c_lo: Fraction, c_hi: Fraction, M: Fraction) -> bool:
     """``expbound.lyapunov``: one Lyapunov matrix bounds |e^{Gt}| by sqrt(c_hi / c_lo) <= M."""
-    n, zero = len(G), _eye(len(G), Fraction(0))
-    return (_tr(P) == P and c_lo > 0 and c_hi <= M * M * c_lo
-            and is_psd(_lin(P, _eye(n, c_lo), Fraction(-1)))
-            and is_psd(_lin(_eye(n, c_hi), P, Fraction(-1)))
-            and is_psd(_lin(zero, _lin(_qmul(_tr(G), P), _qmul(P, G)), Fraction(-1))))
+    n, zero = len(G), eye(len(G), Fraction(0))
+    return (tr(P) == P and c_lo > 0 and c_hi <= M * M * c_lo
+            and is_psd(lin(P, eye(n, c_lo), Fraction(-1)))
+            and is_psd(lin(eye(n, c_hi), P, Fraction(-1)))
+            and is_psd(lin(zero, lin(_qmul(tr(G), P), _qmul(P, G)), Fraction(-1))))
 
 
 def _tail_p(Ez: fmpz_mat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...],
@@ -313,15 +301,15 @@ def _preconditions(G: Mat, ev: dict[str, object]) -> bool:
     assert isinstance(Pi, list) and isinstance(P, list)
     assert isinstance(pi_norm, Fraction) and isinstance(c_lo, Fraction)
     assert isinstance(c_hi, Fraction)
-    zero = _eye(n, Fraction(0))
-    Gh = _lin(G, Pi, Fraction(-1))
+    zero = eye(n, Fraction(0))
+    Gh = lin(G, Pi, Fraction(-1))
     checks = (  # all five evaluated, as in the checker (a malformed one raises the same way)
         _qmul(Pi, Pi) == Pi and _qmul(G, Pi) == zero and _qmul(Pi, G) == zero,
-        pi_norm >= 0 and is_psd(_lin(_eye(n, pi_norm * pi_norm), _qmul(_tr(Pi), Pi),
+        pi_norm >= 0 and is_psd(lin(eye(n, pi_norm * pi_norm), _qmul(tr(Pi), Pi),
                                      Fraction(-1))),
-        c_lo > 0 and is_psd(_lin(P, _eye(n, c_lo), Fraction(-1))),
-        is_psd(_lin(_eye(n, c_hi), P, Fraction(-1))),
-        is_psd(_lin(zero, _lin(_qmul(_tr(Gh), P), _qmul(P, Gh)), Fraction(-1))),
+        c_lo > 0 and is_psd(lin(P, eye(n, c_lo), Fraction(-1))),
+        is_psd(lin(eye(n, c_hi), P, Fraction(-1))),
+        is_psd(lin(zero, lin(_qmul(tr(Gh), P), _qmul(P, Gh)), Fraction(-1))),
     )
     return all(checks)
 
@@ -341,7 +329,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     assert isinstance(c_hi, Fraction)
     one = ONE
     kappa = up64(R.sqrt_up(c_hi / c_lo))
-    K_up = up64(pi_norm + kappa * norm_bound(_lin(_eye(n), Pi, Fraction(-1))))
+    K_up = up64(pi_norm + kappa * norm_bound(lin(eye(n), Pi, Fraction(-1))))
     Gi, dG = scaled(G)
     G2z = _z(Gi) * _z(Gi)
     Ps, dP = scaled(Pi)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass, field
 
 import certify
@@ -11,6 +10,7 @@ from certify.report.model import Report, Section, build_report
 from certify.report.provenance import Provenance, library_versions
 from certify.report.render import Format, render
 from certify.result import CheckResult
+from certify.spec.digest import sha256_hex
 
 __all__ = ["ReportFiles", "report_files", "make_report"]
 
@@ -31,7 +31,7 @@ def make_report(result: CheckResult, certificate_json: str, command: str,
         certify_version=certify.__version__, libraries=library_versions(),
         precision_bits=result.precision_bits,
         report_bits=max(REPORT_PREC, result.precision_bits), plant_sha256=result.plant.sha256,
-        certificate_sha256=hashlib.sha256(certificate_json.encode("utf-8")).hexdigest(),
+        certificate_sha256=sha256_hex(certificate_json.encode("utf-8")),
         command=command)
     return build_report(result, prov, sections)
 

@@ -147,7 +147,7 @@ def _start(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init, z: Zoom) 
     win = window_start(dq, wk.R)
     if cx.with_w:
         w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
-        win = w_start(dq, win, wk.wbuf)
+        w_start(dq, wk.wbuf)
     return win
 
 

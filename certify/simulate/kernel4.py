@@ -146,7 +146,7 @@ def _steady(pv: PlantView, N: int, dx: float, short: np.ndarray) -> Steady:
         return Steady(pv.Gam4[1], (_END0 - 1.0) * dx * kG[0], (_END1 - 1.0) * dx * kG[1],
                       (_END2 - 1.0) * dx * kG[2], (_END2 - 1.0) * dx * kG[N - 2],
                       (_END1 - 1.0) * dx * kG[N - 1], 1.0 / (1.0 - dx * _END0 * kG[N]), N + 2)
-    w = WINDOW4_W[N]  # N = 3, 4 (the scheme needs N >= 3); row 3 is SHORT_W's
+    w = short[N]  # N = 3, 4 (the scheme needs N >= 3): WINDOW4_W's row at N = 4
     last = (w[3] - 1.0) * dx * kG[3] if N == 4 else 0.0  # node N - 1 = 3 of N = 4
     return Steady(pv.Gam4[1], (w[0] - 1.0) * dx * kG[0], (w[1] - 1.0) * dx * kG[1],
                   (w[2] - 1.0) * dx * kG[2], 0.0, last, 1.0 / (1.0 - dx * w[N] * kG[N]),
@@ -245,8 +245,6 @@ def _corrections(R: np.ndarray, kG: np.ndarray, short: np.ndarray, head: int,
         c1, w1 = _piece(0, jn, N, head, N1, R, kG, short)
         c2, wN = _piece(jn, N - jn, N, head, N1, R, kG, short)
         return c1 + c2 + kG[jn] * R[_wrap(head + jn, N1)], wN  # the shared node once
-    if N == 4:
-        return _piece(0, N, N, head, N1, R, kG, WINDOW4_W)
     return _piece(0, N, N, head, N1, R, kG, short)
 
 
@@ -341,7 +339,7 @@ def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Windo
     win = window_start(dq, wk.R)
     if cx.with_w:
         w_nodes(wk, 0, pv.E, pv.B, pv.K, cx.dx)
-        win = w_start(dq, win, wk.wbuf)
+        w_start(dq, wk.wbuf)
     return win
 
 
@@ -365,7 +363,8 @@ def run_characteristics4(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_
         workers: int, out: np.ndarray,
         rows: tuple[int, int, int, int]) -> int:
     """Trajectories rows[0]..rows[1]-1; ``mats.Gam4[p, o + 2, m]`` are the cubic input weights
-    (offset o of the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`.
+    (offset o of the stencil), ``mats.kG[p, i] = K G[p, i]``, ``mats.short`` is :data:`SHORT_W`
+    (:data:`WINDOW4_W` at N = 4).
     Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
     largest switch count."""
     plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)

@@ -117,9 +117,12 @@ def _kernel(scheme: Scheme, many: bool) -> KernelCall:
     return call
 
 
-def _short_weights() -> F64:
-    from certify.simulate.kernel4 import SHORT_W
-    return SHORT_W
+def _short_weights(N: int) -> F64:
+    """The fourth-order scheme's weights of short pieces: at N = 4 the whole window's 4-cell
+    piece takes the rule without Simpson's parasitic root (:data:`kernel4.WINDOW4_W`); the
+    pieces of a split window have at most 3 cells there, where both tables agree."""
+    from certify.simulate.kernel4 import SHORT_W, WINDOW4_W
+    return WINDOW4_W if N == 4 else SHORT_W
 
 
 @dataclass(frozen=True, eq=False)
@@ -396,7 +399,7 @@ def _prepare(fps: tuple[FloatPlant, ...], req: _PrepareRequest) -> Prepared:
     qpar.setflags(write=False)
     zpar.setflags(write=False)
     mats = Mats(Phi=m["Phi"], Gam0=m["Gam0"], Gam1=m["Gam1"], E=m["E"], G=m["G"], B=m["B"],
-                K=m["K"], KeAD=m["KeAD"], Gam4=m["Gam4"], kG=m["kG"], short=_short_weights(),
+                K=m["K"], KeAD=m["KeAD"], Gam4=m["Gam4"], kG=m["kG"], short=_short_weights(N),
                 qpar=qpar, zpar=zpar)
     maxsw = 8
     if law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT):

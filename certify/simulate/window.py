@@ -106,12 +106,11 @@ def window_start(d: Suffixes, R: np.ndarray) -> Window:
 
 
 @njit(cache=True)
-def w_start(d: Suffixes, win: Window, w0: np.ndarray) -> Window:
+def w_start(d: Suffixes, w0: np.ndarray) -> None:
     """|w| at the initial nodes w0[0..N] (block 0)."""
     for i in range(w0.shape[0]):
         d.wr[i] = abs(w0[i])
     _suffix_max(d.wr, d.sw)
-    return win
 
 
 @njit(cache=True, inline="always")

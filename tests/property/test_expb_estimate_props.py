@@ -12,6 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from certify.constants.expb_estimate import estimate_sup
+from tests.reference.chain import as_float, chain_closed
 from tests.reference.plain_sup import plain_sup
 from tests.reference.profile import examples
 
@@ -40,13 +41,7 @@ def test_chunked_march_on_a_chain_of_blocks() -> None:
     """The bench's chain (2 x 2 non-normal blocks, n = 16): a long rise, a flat top and a slow
     tail, where most steps are decided by the bounds."""
     n = 16
-    A = np.zeros((n, n))
-    for b in range(n // 2):
-        i = 2 * b
-        A[i, i], A[i, i + 1], A[i + 1, i + 1] = -1 - b / 16, 3.0, -2 - b / 16
-        if i + 2 < n:
-            A[i + 1, i + 2] = 0.25
-    A[n - 1, n - 1] -= 0.5
+    A = as_float(chain_closed(n))
     for sigma in (0.0, 0.4, 0.9):
         F = A + sigma * np.eye(n)
         assert estimate_sup(F) == plain_sup(F)

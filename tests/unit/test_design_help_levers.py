@@ -16,6 +16,7 @@ from certify.design_help.gains import estimate_lqr_gain, estimate_place_gain, si
 from certify.design_help.levers import lever_advice
 from certify.design_help.tau import round_down
 from certify.spec.reader import read_plant
+from tests.reference.chain import as_float, chain_A
 
 ROOT = Path(__file__).resolve().parents[2]
 MOTOR = ROOT / "examples" / "dc_motor_lqr.json"
@@ -180,12 +181,7 @@ def _chain(n: int) -> tuple[np.ndarray, np.ndarray]:
     """The bench's chain of 2 x 2 non-normal blocks, driven at its last state: its Hamiltonian
     has nearly repeated eigenvalues, so the eigenvector basis of the Riccati solution is
     singular to working accuracy (residual ~1e-4 at n = 32)."""
-    A = np.zeros((n, n))
-    for b in range(n // 2):
-        i = 2 * b
-        A[i, i], A[i, i + 1], A[i + 1, i + 1] = -1 - b / 16, 3.0, -2 - b / 16
-        if i + 2 < n:
-            A[i + 1, i + 2] = 0.25
+    A = as_float(chain_A(n))
     B = np.zeros(n)
     B[-1] = 1.0
     return A, B

@@ -13,6 +13,7 @@ import pytest
 from certify.checker import exact
 from certify.checker import expbound as checker
 from certify.constants import expb_mirror as mirror
+from tests.reference.chain import chain_closed
 
 
 def _no_elimination(m: list[list[int]]) -> bool:
@@ -126,14 +127,7 @@ def test_one_runs_memo_tests_the_same_evidence_once(monkeypatch: pytest.MonkeyPa
 def test_the_bench_chain_at_n_8_gets_the_same_answers() -> None:
     # the 2x2 non-normal blocks of bench/check.py's chain_plant, n = 8, closed loop, sigma = 1/2:
     # the generator's evidence for M just above the enclosure of S and for M below S
-    n = 8
-    A = [[F(0)] * n for _ in range(n)]
-    for b in range(n // 2):
-        i = 2 * b
-        A[i][i], A[i][i + 1], A[i + 1][i + 1] = -1 - F(b, 16), F(3), -2 - F(b, 16)
-        if i + 2 < n:
-            A[i + 1][i + 2] = F(1, 4)
-    A[n - 1][n - 1] -= F(1, 2)  # B K = -1/2 e_n e_n^T
+    A = chain_closed(8)
     from certify.constants.exp_bound import enclose_exp_sup
 
     sup = enclose_exp_sup(tuple(tuple(r) for r in A), F(1, 2))

@@ -7,21 +7,12 @@ import numpy as np
 import scipy.linalg
 
 from certify.numeric import float_lyap
-
-
-def _chain(n: int) -> np.ndarray:
-    a = np.zeros((n, n))
-    for b in range(n // 2):
-        i = 2 * b
-        a[i, i], a[i, i + 1], a[i + 1, i + 1] = -1 - b / 16, 3.0, -2 - b / 16
-        if i + 2 < n:
-            a[i + 1, i + 2] = 0.25
-    return a
+from tests.reference.chain import as_float, chain_A
 
 
 def test_sign_function_matches_bartels_stewart() -> None:
     rng = np.random.default_rng(5)
-    for a in (_chain(32), rng.normal(size=(24, 24)) - 8 * np.eye(24)):
+    for a in (as_float(chain_A(32)), rng.normal(size=(24, 24)) - 8 * np.eye(24)):
         q = -np.eye(len(a))
         x = float_lyap.estimate_lyapunov(a, q)
         y = scipy.linalg.solve_continuous_lyapunov(a, q)

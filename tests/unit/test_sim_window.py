@@ -31,7 +31,7 @@ def test_window_extrema_equal_the_brute_force(N: int, stream: list[float],
     R = np.array(s[:L])  # the ring: stream j at slot j mod L
     d = new_suffixes(L)
     win = window_start(d, R)
-    win = w_start(d, win, np.array(w[:L]))
+    w_start(d, np.array(w[:L]))
     for k in range(len(s) - N):
         if k > 0:
             R[(k + N) % L] = s[k + N]  # the kernel stores the entering value, then pushes
