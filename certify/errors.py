@@ -29,6 +29,10 @@ class SpecError(CertifyError, ValueError):
         where = pointer if pointer else "(document)"  # "/" would be the key "" (RFC 6901)
         super().__init__(f"{source}: {where} = {value}: {expected}")
 
+    def __reduce__(self) -> tuple[type[SpecError], tuple[str, str, str, str]]:
+        # a worker process's SpecError (certify sweep --workers) reaches the parent whole
+        return type(self), (self.source, self.pointer, self.value, self.expected)
+
 
 class OutputError(CertifyError, OSError):
     """Writing a result failed (disk full, permission, ...); earlier outputs are intact."""

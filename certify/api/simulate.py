@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from certify.api.plant import as_spec_plant
 from certify.spec.plant import AUTO, Plant
+
+if TYPE_CHECKING:  # the simulator (numba) is imported when a simulation runs
+    from certify.simulate.run import Scheme
 
 __all__ = ["SimulationRun", "SimOptions", "simulate", "run_simulation", "LAW_NAMES"]
 
@@ -69,6 +72,20 @@ def _validate(o: SimOptions) -> None:
         raise ValueError("mu applies only to law fixed / nominal")
 
 
+def _cells(plant: Plant, N: int | None, scheme: Scheme) -> int:
+    """The grid: a given N of at least ``min_cells(scheme)`` (ValueError otherwise), else the
+    file's (:func:`certify.simulate.from_plant.file_cells`, SpecError naming simulation.dt)."""
+    from certify.simulate.from_plant import MIN_CELLS, file_cells, min_cells
+
+    if N is None:
+        return file_cells(plant, scheme)
+    need = min_cells(scheme)
+    if need > N:
+        raise ValueError(f"N = {N}: at least {need} cells with the {scheme.value} "
+                         f"scheme (the second-order one is unstable below {MIN_CELLS})")
+    return N
+
+
 def run_simulation(plant: Plant, o: SimOptions) -> SimulationRun:
     """Simulate ``plant`` (validated) with options ``o``; ValueError / CertifyError on misuse."""
     from certify.design_help.horizon import choose_horizon, step_warning
@@ -81,6 +98,7 @@ def run_simulation(plant: Plant, o: SimOptions) -> SimulationRun:
 
     _validate(o)
     scheme = Scheme(o.scheme)
+    N = _cells(plant, o.N, scheme)  # before any numerics: a grid too coarse is an input error
     law = (switched_law_for(plant) if o.law == "switched" else
            Law.FIXED if o.law in ("fixed", "nominal") else Law.UNQUANTIZED)
     switched = law in (Law.SWITCHED_STATE, Law.SWITCHED_INPUT)
@@ -122,7 +140,7 @@ def run_simulation(plant: Plant, o: SimOptions) -> SimulationRun:
     warn = step_warning(plant) if law is not Law.UNQUANTIZED else None
     if warn is not None:
         msgs.append(warn)
-    tr = simulate_plant(plant, law, constants=constants, mu=o.mu, N=o.N, scheme=scheme,
+    tr = simulate_plant(plant, law, constants=constants, mu=o.mu, N=N, scheme=scheme,
                         horizon=hc.horizon, tau=tau)
     name = {Law.SWITCHED_STATE: "switched-state", Law.SWITCHED_INPUT: "switched-input",
             Law.FIXED: "fixed", Law.UNQUANTIZED: "unquantized"}[law]

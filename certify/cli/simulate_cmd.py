@@ -12,7 +12,7 @@ import math
 import sys
 from typing import TYPE_CHECKING, Any
 
-from certify.errors import CertifyError
+from certify.errors import CertifyError, SpecError
 
 if TYPE_CHECKING:  # the simulator (numba) is imported by run(), not by ``certify --help``
     from certify.simulate.constants import SwitchingConstants
@@ -91,6 +91,14 @@ def run(args: argparse.Namespace) -> int:
 
     if args.N is not None and args.N < 2:
         return _fail(f"--N = {args.N}: needs at least 2 cells")
+    if args.N is not None:
+        from certify.simulate.from_plant import MIN_CELLS, min_cells
+        from certify.simulate.run import Scheme
+
+        need = min_cells(Scheme(args.scheme))
+        if need > args.N:
+            return _fail(f"--N = {args.N}: at least {need} cells with --scheme {args.scheme} "
+                         f"(the second-order scheme is unstable below {MIN_CELLS})")
     if args.horizon is not None and not (args.horizon > 0 and math.isfinite(args.horizon)):
         return _fail(f"--horizon = {args.horizon}: must be a positive number")
     if args.tau is not None and not (args.tau > 0 and math.isfinite(args.tau)):
@@ -109,6 +117,8 @@ def run(args: argparse.Namespace) -> int:
         with status("certify simulate: running (the first run compiles the kernel)",
                     force=args.progress):
             sim = run_simulation(plant, opts)
+    except SpecError:
+        raise  # the plant file's own field (simulation.dt): the input-error line, exit 2
     except (CertifyError, ValueError) as exc:
         return _fail(str(exc))
     d = sim.summary

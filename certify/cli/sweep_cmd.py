@@ -68,6 +68,10 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise SpecError("--workers", "", str(args.workers), "at least 1")
     plant = read_plant(args.file)
+    if args.empirical:  # before any numerics: a simulation grid too coarse is an input error
+        from certify.simulate.from_plant import file_cells
+
+        file_cells(plant)
     doc = plain_document(plant.document)
     pointer = resolve_pointer(doc, args.param)
     opts = SweepOptions(pointer=pointer, start=_number("--from", args.start),

@@ -49,6 +49,10 @@ def run(args: argparse.Namespace) -> int:
     from certify.tuning.tune import TuneOptions, tune_plant
 
     plant = read_plant(args.file)
+    if args.empirical:  # before any numerics: a simulation grid too coarse is an input error
+        from certify.simulate.from_plant import file_cells
+
+        file_cells(plant)
     show = args.progress or sys.stderr.isatty()
     bar = None
     if show:

@@ -29,6 +29,10 @@ def assemble(req: ReportRequest) -> ReportFiles:
     from certify.spec.reader import read_plant
 
     plant = read_plant(req.plant_file)
+    if req.simulate:  # before any numerics: a simulation grid too coarse is an input error
+        from certify.simulate.from_plant import file_cells
+
+        file_cells(plant)
     result = run_check(plant, prec_cap=req.max_prec)
     cert = to_json(result)  # the certificate never carries the advice
     if req.advice:

@@ -36,7 +36,7 @@ from certify.quantizers.pair import pair_constants
 from certify.result import CheckResult
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import FloatPlant, float_plant, sample_u0
-from certify.simulate.from_plant import switched_law_for
+from certify.simulate.from_plant import file_cells, switched_law_for
 from certify.simulate.run import simulate
 from certify.spec.plant import Plant
 
@@ -166,7 +166,7 @@ def estimate_empirical_threshold(plant: Plant, result: CheckResult,
     with workprec(64):
         dps = float(pair.enclose_Delta_P().mid()) / float(plant.quantizer.Delta)
     dt = float(plant.simulation.dt)
-    N = max(2, round(fp.D / dt))
+    N = file_cells(plant)  # round(D / dt); SpecError naming simulation.dt when too coarse
     base = _constants(result, plant)
     t0 = result.constants["t0_bound"].mid or 0.0
     # a whole number of recording blocks: the simulator records every k-th step only when k

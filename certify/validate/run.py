@@ -14,7 +14,7 @@ import numpy.typing as npt
 from certify.errors import CertifyError
 from certify.record import replace
 from certify.result import CheckResult, Verdict
-from certify.simulate.run import Trajectories
+from certify.simulate.run import Scheme, Trajectories
 from certify.spec.limits import MAX_SIMULATION_STEPS
 from certify.spec.plant import U0, Initial, Plant, U0Constant
 from certify.validate.bounds import ClaimConstants, claim_constants
@@ -146,33 +146,45 @@ def _with_initial(plant: Plant, o: ValidationOptions) -> Plant:
     return replace(plant, initial=Initial(X0=X0, u0=u0))
 
 
-def _grid(plant: Plant, o: ValidationOptions, result: CheckResult, cc: ClaimConstants
-          ) -> tuple[int, float, list[str]]:
-    """(N, horizon, notes)."""
+def _cells(plant: Plant, o: ValidationOptions) -> int:
+    """N = round(D / dt) for ``o.dt`` (ValidationInputError when it is too coarse) or the
+    file's dt (SpecError naming simulation.dt, :func:`certify.simulate.from_plant.file_cells`)."""
+    from certify.simulate.from_plant import coarse_grid, file_cells, grid_cells
+
+    if o.dt is None:
+        return file_cells(plant)
+    if not (o.dt > 0 and math.isfinite(o.dt)):
+        raise ValidationInputError(f"dt = {o.dt}: must be a positive number")
+    D = float(plant.D)
+    N = grid_cells(D, o.dt)
+    why = coarse_grid(D, N, Scheme.CHARACTERISTICS)
+    if why is not None:
+        raise ValidationInputError(f"dt = {o.dt}: {why}")
+    return N
+
+
+def _grid(plant: Plant, o: ValidationOptions, result: CheckResult, cc: ClaimConstants,
+          N: int) -> tuple[float, list[str]]:
+    """(horizon, notes) on the grid of N cells."""
     from certify.design_help.horizon import step_warning
 
     warn = step_warning(plant)  # a step below binary64 resolution: said plainly
     notes: list[str] = [warn] if warn is not None else []
-    dt = o.dt if o.dt is not None else float(plant.simulation.dt)
-    if not (dt > 0 and math.isfinite(dt)):
-        raise ValidationInputError(f"dt = {dt}: must be a positive number")
-    D = float(plant.D)
-    N = max(2, int(round(D / dt)))
-    step = D / N
+    step = float(plant.D) / N
     if o.horizon is not None:
         if not (o.horizon > 0 and math.isfinite(o.horizon)):
             raise ValidationInputError(f"horizon = {o.horizon}: must be a positive number")
         if o.horizon / step > MAX_SIMULATION_STEPS:
             raise ValidationInputError(f"horizon / dt = {o.horizon / step:.3g}: at most "
                                        f"{MAX_SIMULATION_STEPS} time steps")
-        return N, o.horizon, notes
+        return o.horizon, notes
     H, why = auto_horizon(result, o.intervals, cc.t0_bound_lo, float(plant.simulation.horizon))
     notes.append(why)
     if H / step > o.max_steps:
         notes.append(f"auto horizon {H:.6g} capped at {o.max_steps} steps of dt = {step:.6g} "
                      f"(t = {o.max_steps * step:.6g}): fewer zoom-in intervals are seen")
         H = o.max_steps * step
-    return N, max(H, 2 * step), notes
+    return max(H, 2 * step), notes
 
 
 def _start_errors(full: Series, half: Series | None) -> list[float] | None:
@@ -248,6 +260,7 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
     initial data (or ``options``' overrides).  ``result``: the check of ``plant`` (run here
     when None); with overrides its N0-dependent constants are re-derived for the new N0."""
     pv = _with_initial(plant, options)
+    N = _cells(pv, options)  # before any numerics: a grid too coarse is an input error
     overridden = pv is not plant
     if result is None:
         from certify.check import run_check
@@ -255,7 +268,7 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
         result, overridden = run_check(pv), False
     cc = claim_constants(result, pv, overridden)
     refs = PAPER_REFS[result.theorem]
-    N, H, notes = _grid(pv, options, result, cc)
+    H, notes = _grid(pv, options, result, cc, N)
     sc, why = switching_constants(result)
     base = dict(verdict=result.verdict, theorem=result.theorem, horizon=H, dt=float(pv.D) / N,
                 N=N, plant_name=pv.name, plant_sha256=pv.sha256)
