@@ -154,11 +154,13 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     out: dict[str, I | None] = {}
     one, two = I(1), I(2)
 
-    def put(name: str, f: Callable[[], I]) -> None:
-        try:
+    def put(name: str, f: Callable[[], I], lo: Callable[[], I] | None = None) -> None:
+        try:  # lo: a lower bound, "_name_lo", only where f fails (beyond exp's range)
             out[name] = f()
         except (ZeroDivisionError, ValueError, TypeError):  # TypeError: a dependency is None
             out[name] = None
+            if lo is not None:
+                put(f"_{name}_lo", lo)
 
     def g(name: str) -> I:
         v = out[name]
@@ -185,10 +187,10 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("M2", lambda: _recip_exp(nK * mx, nAcl * D))
     put("M3", lambda: nK * g("_eAD") * (one + nB * D))
     put("Mbar1", lambda: one + D * nB)
-    put("small_gain_lhs", lambda: g("_eD") / (one + lam) * (ms + one))
-    put("_small_gain_lhs_lo", lambda: I(exp_lower(D.v[0])) / (one + lam) * (ms + one))
-    put("phi", lambda: ope / (one + lam) * exp(D * (nu + one)))
-    put("_phi_lo", lambda: ope / (one + lam) * I(exp_lower((D * (nu + one)).v[0])))  # phi >= it
+    put("small_gain_lhs", lambda: g("_eD") / (one + lam) * (ms + one),
+        lambda: I(exp_lower(D.v[0])) / (one + lam) * (ms + one))
+    put("phi", lambda: ope / (one + lam) * exp(D * (nu + one)),
+        lambda: ope / (one + lam) * I(exp_lower((D * (nu + one)).v[0])))
     put("varphi1", lambda: ope / (one - g("phi")) * g("phi") * ms)
     put("small_gain2_lhs", lambda: g("phi") * (ms * ope + one))
     put("inv", lambda: one / ((one - g("phi")) * (one - g("varphi1"))))
@@ -197,9 +199,8 @@ def _constants(p: _Plant, prm: dict[str, Fraction], nA: I, nAcl: I,
     put("M0", lambda: g("C0") + g("C1"))
     put("Mbar", lambda: g("M2") / (g("M1") * (one + g("M0"))))
     put("Omega", lambda: (one + lam) * (one + g("M0")) * (one + g("M0")) * g("Delta_P")
-        * g("M3") / (g("M2") * M))
-    put("_Omega_lo", lambda: (one + lam) * (one + g("M0")) * (one + g("M0")) * g("Delta_P")
-        * g("M3") / (I(g("M2").v[1]) * M))  # M2 <= its upper end: Omega >= this
+        * g("M3") / (g("M2") * M), lambda: (one + lam) * (one + g("M0")) * (one + g("M0"))
+        * g("Delta_P") * g("M3") / (I(g("M2").v[1]) * M))  # M2 <= its upper end
     put("delta1", lambda: sig * eps / ope)
     put("delta2", lambda: bmin(nu, one) / ope)
     put("delta", lambda: bmin(g("delta1"), g("delta2")))
@@ -375,8 +376,8 @@ def _check_truths(p: _Plant, prm: dict[str, Fraction], k: dict[str, I | None],
     ratio = None if k["Delta_P"] is None else k["Delta_P"] / I(prm["M"])
 
     def above(name: str) -> bool | None:  # not enclosed (beyond exp's range): refuted if the
-        lo = k[f"_{name}_lo"]  # lower bound from e^x >= e^(2^20) is >= 1
-        return False if k[name] is None and lo is not None and lo.v[0] >= 1 else None
+        lo = k.get(f"_{name}_lo")  # lower bound from e^x >= e^(2^20) is >= 1 (put's lo)
+        return False if lo is not None and lo.v[0] >= 1 else None
     return {
         "stabilizable": (stabilizable(p.A, p.B), None),
         "hurwitz": (hurwitz_poly(charpoly(Acl)), None),
