@@ -31,6 +31,12 @@ def fro2(a: Mat) -> Fraction:
     return sum((x * x for r in a for x in r), Fraction(0))
 
 
+def scaled(m: Mat) -> tuple[list[list[int]], int]:
+    """m = mi / d with integers (d the lcm of the denominators)."""
+    d = math.lcm(*(x.denominator for r in m for x in r))
+    return [[int(x * d) for x in r] for r in m], d
+
+
 def is_psd(s: Mat) -> bool:
     """True iff the symmetric rational matrix s is positive semidefinite: times its common
     denominator (a positive factor, which keeps the answer) it is an integer matrix for
@@ -38,8 +44,7 @@ def is_psd(s: Mat) -> bool:
     n = len(s)
     if any(s[i][j] != s[j][i] for i in range(n) for j in range(n)):
         return False
-    den = math.lcm(*(x.denominator for r in s for x in r))
-    return is_psd_int([[int(x * den) for x in r] for r in s])
+    return is_psd_int(scaled(s)[0])
 
 
 def is_psd_int(m: list[list[int]]) -> bool:

@@ -14,7 +14,7 @@ import math
 from fractions import Fraction
 
 from . import rational as R  # noqa: N812 - R is the interval library, as in the docs
-from .exact import Mat, eye, fro2, is_psd, is_psd_int, lin, matmul, tr
+from .exact import Mat, eye, fro2, is_psd, is_psd_int, lin, matmul, scaled, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
 PD_BITS = 64  # significant bits the PSD tests of the partition keep (see _psd_cut)
@@ -25,8 +25,8 @@ Enc = tuple[IMat, int]
 
 def norm_bound(m: Mat) -> Fraction:
     """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf))."""
-    r = max(sum(abs(x) for x in row) for row in m)
-    c = max(sum(abs(x) for x in col) for col in zip(*m, strict=True))
+    r = max(sum((abs(x) for x in row), Fraction(0)) for row in m)
+    c = max(sum((abs(x) for x in col), Fraction(0)) for col in zip(*m, strict=True))
     return R.sqrt_up(min(fro2(m), r * c))
 
 
@@ -58,7 +58,7 @@ def step(G: Mat, h: Fraction) -> Enc:
     g = norm_bound(G) * h
     if g > 1:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
-    Gi, dG = _scaled(G)
+    Gi, dG = scaled(G)
     den, Xi = dG * h.denominator, [[x * h.numerator for x in r] for r in Gi]  # X = Xi / den
     term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]
     total = [list(r) for r in term]
@@ -113,15 +113,6 @@ def _up64(q: Fraction) -> Fraction:
     return Fraction(-(-q.numerator * (1 << 64) // q.denominator), 1 << 64)
 
 
-def _scaled(m: Mat) -> tuple[list[list[int]], int]:
-    """m = mi / d with integers (d the lcm of the denominators)."""
-    d = 1
-    for r in m:
-        for x in r:
-            d = d * x.denominator // math.gcd(d, x.denominator)
-    return [[int(x * d) for x in r] for r in m], d
-
-
 def jordan(G: Mat, c: Fraction | None, v: list[Fraction]) -> bool:
     """N^2 v = 0 != N v for N = G (c None) or N = G^2 + c I (c > 0): v's minimal polynomial is
     x^2 or (x^2 + c)^2, a double root on the imaginary axis, so |e^{Gt} v| is unbounded (S = inf,
@@ -158,7 +149,7 @@ def _tail_p(Em: IMat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...], M: Fra
     mu = R.isqrt_iv(R.iv(c_lo))[0] * (M - pi_norm) - R.sqrt_up(c_hi) * Fraction(rad, ONE)
     if mu <= 0:
         return False
-    (Ps, dP), (Qs, dQ) = _scaled(Pi), _scaled(P)
+    (Ps, dP), (Qs, dQ) = scaled(Pi), scaled(P)
     X = [[Em[i][j] * dP - Ps[i][j] * ONE for j in range(len(Em))] for i in range(len(Em))]
     xpx = _imul([list(c) for c in zip(*X, strict=True)], _imul(Qs, X))  # / (ONE dP)^2 dQ
     d = math.floor(mu * mu * (ONE * dP) ** 2 * dQ)
@@ -197,9 +188,9 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     one = ONE
     kappa = _up64(R.sqrt_up(c_hi / c_lo))
     K_up = _up64(pi_norm + kappa * norm_bound(lin(eye(n), Pi, Fraction(-1))))
-    Gi, dG = _scaled(G)
+    Gi, dG = scaled(G)
     G2i = _imul(Gi, Gi)  # G^2 = G2i / dG^2
-    Ps, dP = _scaled(Pi)
+    Ps, dP = scaled(Pi)
     g = _up64(norm_bound(G))
     Em, acc = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
     need: Fraction | None = None  # the previous piece's bound on the current end point

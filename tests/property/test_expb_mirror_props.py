@@ -56,7 +56,7 @@ def test_psd_cut_is_the_checkers(m: list[list[int]], d: int) -> None:
 @given(rational_matrices(6))
 def test_norms_and_scaling_are_the_checkers(G: Mat) -> None:
     assert mirror.norm_bound(G) == checker.norm_bound(G)
-    assert mirror.scaled(G) == checker._scaled(G)
+    assert mirror.scaled(G) == exact.scaled(G)
     mi, _ = mirror.scaled(G)
     assert mirror.inorm(mi) == checker._inorm(mi)
     assert mirror.imul(mi, mi) == checker._imul(mi, mi)
