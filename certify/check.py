@@ -26,6 +26,7 @@ from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose
 from certify.constants.exact_values import exact_values
 from certify.constants.exp_bound_proof import decide_exp_bound
 from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
+from certify.design_help.floats import float_matrix, float_vector
 from certify.design_help.notes import practical_notes
 from certify.design_help.suggestions import suggestions_for
 from certify.design_help.tau import choose_auto_tau
@@ -99,9 +100,7 @@ def _exact_checks(plant: Plant) -> _Exact:
 
 def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
     """Float data for the parameter search (estimates only)."""
-    A = np.array([[safe_float(x) for x in r] for r in plant.A])  # +-inf beyond float range
-    B = np.array([safe_float(x) for x in plant.B])
-    K = np.array([safe_float(x) for x in plant.K])
+    A, B, K = float_matrix(plant.A), float_vector(plant.B), float_vector(plant.K)  # +-inf
     with np.errstate(all="ignore"):
         Acl = A + np.outer(B, K)
     with workprec(64):
@@ -125,7 +124,7 @@ def _norm2(m: np.ndarray) -> float:
 
 def _decay_rate_estimate(Acl: tuple[tuple[Fraction, ...], ...]) -> float:
     """-max Re eig(A + BK) (float estimate; nan when an entry is beyond float range)."""
-    m = np.array([[safe_float(x) for x in r] for r in Acl])
+    m = float_matrix(Acl)
     if not np.all(np.isfinite(m)):
         return math.nan
     return float(-np.max(np.linalg.eigvals(m).real))

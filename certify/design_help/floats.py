@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from certify.tuning.search import SearchResult
 
 __all__ = ["WhatIf", "SupMemo", "estimate_design", "estimate_constants", "float_matrix",
-           "decay_margin"]
+           "float_vector", "decay_margin"]
 
 
 @dataclass(frozen=True)
@@ -41,8 +41,8 @@ class WhatIf:
 
     @classmethod
     def of(cls, plant: Plant, Delta_P: float, norm_initial: float, tau: float) -> WhatIf:
-        return cls(float_matrix(plant.A), np.array([safe_float(x) for x in plant.B]),
-                   np.array([safe_float(x) for x in plant.K]), safe_float(plant.D),
+        return cls(float_matrix(plant.A), float_vector(plant.B), float_vector(plant.K),
+                   safe_float(plant.D),
                    safe_float(plant.quantizer.M), Delta_P, safe_float(plant.design.mu0),
                    tau, norm_initial)
 
@@ -58,7 +58,13 @@ class WhatIf:
 
 
 def float_matrix(m: tuple[tuple[Fraction, ...], ...]) -> np.ndarray:
+    """The exact matrix as float64 estimates (+-inf beyond float range, never an error)."""
     return np.array([[safe_float(x) for x in row] for row in m], dtype=float)
+
+
+def float_vector(v: tuple[Fraction, ...]) -> np.ndarray:
+    """:func:`float_matrix` of a vector."""
+    return np.array([safe_float(x) for x in v], dtype=float)
 
 
 def decay_margin(A: np.ndarray, B: np.ndarray, K: np.ndarray) -> float:
