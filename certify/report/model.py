@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from certify.constants.registry import BY_NAME
+from certify.design_help.numbers import fmt_g
 from certify.numeric.truth import Truth
 from certify.report.errata import Erratum, applicable_errata
 from certify.report.escape import Trusted
@@ -104,18 +105,9 @@ def _practical(r: CheckResult) -> tuple[Practical, ...]:
     out = []
     for n in r.practical:
         finding, _, change = n.message.partition("; change: ")
-        nums = tuple((k, _estimate(v)) for k, v in sorted(n.numbers.items()))
+        nums = tuple((k, fmt_g(v, 4)) for k, v in sorted(n.numbers.items()))
         out.append(Practical(n.id, finding, nums, change))
     return tuple(out)
-
-
-def _estimate(x: float) -> str:
-    """A float estimate as text (4 significant digits; inf as "inf")."""
-    if x != x:
-        return "nan"
-    if x in (float("inf"), float("-inf")):
-        return "inf" if x > 0 else "-inf"
-    return f"{x:.4g}"
 
 
 @dataclass(frozen=True)
