@@ -59,8 +59,12 @@ def check(plant: Any, *, max_prec: int = 4096, advice: bool = False) -> CheckRes
     return result
 
 
-def with_advice(result: CheckResult) -> CheckResult:
-    """``result`` with each lever's estimated effect in ``advice``."""
-    from certify.advice import lever_advice
+def with_advice(result: CheckResult, *, only_if_due: bool = False) -> CheckResult:
+    """``result`` with each lever's estimated effect in ``advice``; ``only_if_due``: only when
+    :func:`certify.advice.advice_is_due` (the default of ``certify check``'s text and of
+    ``certify report``), else ``result`` itself."""
+    from certify.advice import advice_is_due, lever_advice
 
+    if only_if_due and not advice_is_due(result):
+        return result
     return replace(result, advice=tuple(lever_advice(result)))

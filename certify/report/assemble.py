@@ -36,12 +36,9 @@ def assemble(req: ReportRequest) -> ReportFiles:
     result = run_check(plant, prec_cap=req.max_prec)
     cert = to_json(result)  # the certificate never carries the advice
     if req.advice:
-        from certify.advice import advice_is_due
+        from certify.api.check import with_advice
 
-        if advice_is_due(result):
-            from certify.api.check import with_advice
-
-            result = with_advice(result)
+        result = with_advice(result, only_if_due=True)
     sections: list[Section] = []
     figures: dict[str, bytes] = {}
     if req.simulate:
