@@ -202,16 +202,13 @@ def _start_errors(full: Series, half: Series | None) -> list[float] | None:
     return out
 
 
-def _common_horizon(full: Series, half: Series | None, notes: list[str]) -> float:
-    """The last recorded time both runs cover; a note when the half-step run ends earlier
-    (its grid of dt/2 rounds the horizon differently): later times have no error estimate."""
+def _common_horizon(full: Series, half: Series | None) -> float:
+    """The last recorded time both runs cover: the run at dt's end, since the rerun is run to
+    it (round(end / (h/2)) = 2k steps of h/2 = RN(D/N)/2 end at RN(2k h/2) = RN(k h), the same
+    float).  Should the rerun ever end earlier, the claims' ``reason`` and ``judged_range``
+    say where judging stopped (times without an error estimate are never judged)."""
     end = float(full.t[-1])
-    if half is None or float(half.t[-1]) >= end:
-        return end
-    h = float(half.t[-1])
-    notes.append(f"the half-step run ends at t = {h:.6g}, before the run at dt ({end:.6g}): "
-                 f"claims are judged up to t = {h:.6g} (no error estimate after it)")
-    return h
+    return end if half is None else min(end, float(half.t[-1]))
 
 
 def _builders(cc: ClaimConstants, horizon: float, se: list[float] | None
@@ -291,7 +288,7 @@ def validate_plant(plant: Plant, result: CheckResult | None = None,
                    for i in CLAIM_IDS)
     if math.isinf(sc.T):
         notes.append("Omega < 1 not proved: mu is held after t0 (no zoom in)")
-    common = _common_horizon(full.series, hs, notes)
+    common = _common_horizon(full.series, hs)
     return ValidationReport(
         claims=claims, trajectory=full.trajectory,
         curves=_curves(full.series, full.trajectory, cc),
