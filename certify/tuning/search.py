@@ -25,6 +25,7 @@ Chosen values are rounded to 4 significant digits (short exact rationals).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
@@ -35,7 +36,7 @@ import numpy as np
 from certify.constants.formulas import FloatContext, Inputs, theorem_constants
 
 __all__ = ["SearchSpace", "SearchResult", "estimate_best_parameters", "round_sig",
-           "PRACTICAL_T_FACTOR", "THRESHOLD_SLACK", "practical_T"]
+           "PRACTICAL_T_FACTOR", "THRESHOLD_SLACK", "practical_T", "penalized_rate"]
 
 _GRID = 24
 _ZOOMS = 3
@@ -111,11 +112,21 @@ def _score(theorem: int, v: dict[str, Any], Delta_P: float, M: float,
         feas = feas & (M * v["Mbar"] > 2 * Delta_P)
     rate = np.where(feas, -v["rate"], -np.inf)
     rate = np.where(np.isfinite(rate), rate, -np.inf)
-    with np.errstate(all="ignore"):
-        pen = np.minimum(1.0, t_prac / _zoom_period(v))
-        pen = np.where(np.isnan(pen), 1.0, pen)  # t_prac = inf (no preference): no penalty
-        score = np.where(np.isfinite(rate), rate * pen, -np.inf)
+    score = penalized_rate(rate, _zoom_period(v), t_prac)
     return rate, score, np.where(np.isfinite(thr), thr, -np.inf)
+
+
+def penalized_rate(rate: Any, period: Any, t_prac: float) -> Any:
+    """The search's score: ``rate`` x min(1, t_prac / T) where ``rate`` is finite, -inf
+    elsewhere.  ``t_prac`` = inf (no practicality preference, ``certify tune``): the rate
+    itself, whatever T (the zoom period is not looked at).  ``period`` T > 0, inf where
+    undefined: with a finite t_prac such a point scores 0 (an infinitely long period), below
+    every feasible point with a finite T."""
+    if math.isinf(t_prac):
+        return np.where(np.isfinite(rate), rate, -np.inf)
+    with np.errstate(all="ignore"):
+        pen = np.minimum(1.0, t_prac / period)
+        return np.where(np.isfinite(rate), rate * pen, -np.inf)
 
 
 _Point = tuple[float, float, float, float]  # lam, sigma, eps, nu

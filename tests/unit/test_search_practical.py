@@ -11,6 +11,7 @@ import math
 from functools import cache
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from certify.check import run_check
@@ -20,6 +21,7 @@ from certify.tuning.search import (
     PRACTICAL_T_FACTOR,
     THRESHOLD_SLACK,
     estimate_best_parameters,
+    penalized_rate,
     practical_T,
 )
 
@@ -97,3 +99,16 @@ def test_designs_within_the_practical_T_are_unchanged(monkeypatch: pytest.Monkey
     assert r.verdict.value == "certified"
     assert {k: r.params[k] for k in ("lambda", "sigma", "epsilon", "nu")} == {
         k: old.params[k] for k in ("lambda", "sigma", "epsilon", "nu")}
+
+
+def test_the_score_is_well_defined_at_every_period() -> None:
+    # rates of a feasible, an infeasible (-inf) and a feasible point; zoom periods T of 10 s,
+    # 1e4 s and an undefined one (inf)
+    rate = np.array([2.0, -np.inf, 3.0, 4.0])
+    T = np.array([10.0, 10.0, 1e4, np.inf])
+    # no practicality preference (certify tune): the rate itself, whatever T, never nan
+    assert np.array_equal(penalized_rate(rate, T, math.inf), rate)
+    # T_prac = 100 s: 10 s unpenalized, 1e4 s scaled by 100 / 1e4, an undefined T scores 0
+    got = penalized_rate(rate, T, 100.0)
+    assert np.array_equal(got, np.array([2.0, -np.inf, 3.0 * (100.0 / 1e4), 0.0]))
+    assert not np.isnan(got).any()
