@@ -32,13 +32,14 @@ class Evaluation:
 
 
 def evaluate_doc(doc: dk.Doc, result: CheckResult | None = None,
-                 options: Any = None) -> Evaluation:
-    """Read, check (unless ``result`` is given) and validate ``doc``; errors become values."""
+                 options: Any = None, text: bytes | None = None) -> Evaluation:
+    """Read, check (unless ``result`` is given) and validate ``doc``; errors become values.
+    ``text``: ``dk.doc_json(doc)`` when the caller has it already (read instead of ``doc``)."""
     from certify.check import run_check
     from certify.validate import ValidationOptions, validate_plant
 
     try:
-        plant = dk.plant_from_doc(doc)
+        plant = dk.plant_from_doc(doc) if text is None else dk.plant_from_text(text)
         res = run_check(plant) if result is None else result
         rep = validate_plant(plant, res, options if options is not None else ValidationOptions())
     except CertifyError as exc:

@@ -124,16 +124,16 @@ def _candidates(doc: dk.Doc) -> Iterator[tuple[str, dk.Doc]]:
                 yield f"number {idx} to {digits} digits", c
 
 
-def _memo_evaluate() -> Callable[[dk.Doc, Any], Evaluation]:
-    """``evaluate_doc`` that checks each distinct document once: the horizon steps validate
-    the same document again (the check is a function of the document alone)."""
+def _memo_evaluate() -> Callable[[dk.Doc, Any, bytes], Evaluation]:
+    """``evaluate_doc`` of a document and its text (``dk.doc_json``, written once by the
+    caller) that checks each distinct document once: the horizon steps validate the same
+    document again (the check is a function of the document alone)."""
     checks: dict[bytes, Any] = {}
 
-    def ev(d: dk.Doc, o: Any) -> Evaluation:
-        key = dk.doc_json(d)
-        out = evaluate_doc(d, checks.get(key), o)
+    def ev(d: dk.Doc, o: Any, text: bytes) -> Evaluation:
+        out = evaluate_doc(d, checks.get(text), o, text)
         if out.result is not None:
-            checks[key] = out.result
+            checks[text] = out.result
         return out
 
     return ev
@@ -147,19 +147,21 @@ def shrink(doc: dk.Doc, claim_id: str, *, budget: int = DEFAULT_BUDGET,
     options of an evaluation (default: validate's defaults with that horizon)."""
     from certify.validate import ValidationOptions
 
-    ev_fn = evaluate if evaluate is not None else _memo_evaluate()
+    memo = _memo_evaluate()
     opts = options if options is not None else (lambda h: ValidationOptions(horizon=h))
     used = 0
     steps: list[str] = []
     last_horizon: list[float] = []  # horizon of the last evaluation that violated
-    seen: dict[tuple[str, float | None], Evaluation] = {}
+    seen: dict[tuple[bytes, float | None], Evaluation] = {}
 
     def violates(d: dk.Doc, horizon: float | None) -> Evaluation | None:
         nonlocal used
         used += 1
-        key = (dk.doc_json(d).decode(), horizon)
+        text = dk.doc_json(d)  # the document's one serialization: key, memo and reader
+        key = (text, horizon)
         if key not in seen:  # the accepted candidate is evaluated again as "best"
-            seen[key] = ev_fn(d, opts(horizon))
+            seen[key] = (evaluate(d, opts(horizon)) if evaluate is not None
+                         else memo(d, opts(horizon), text))
         ev = seen[key]
         if ev.report is None:
             return None

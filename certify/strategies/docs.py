@@ -19,8 +19,8 @@ from certify.strategies.source import Source
 from certify.strategies.systems import System
 
 __all__ = ["Doc", "q", "magnitude", "draw_quantizer", "draw_design", "draw_X0", "draw_u0",
-           "draw_initial", "make_doc", "plant_from_doc", "doc_json", "DESIGN_KEYS",
-           "MAG_MIN_EXP", "MAG_MAX_EXP", "with_initial"]
+           "draw_initial", "make_doc", "plant_from_doc", "plant_from_text", "doc_json",
+           "DESIGN_KEYS", "MAG_MIN_EXP", "MAG_MAX_EXP", "with_initial"]
 
 Doc = dict[str, Any]
 DESIGN_KEYS = ("lambda", "sigma", "M_sigma", "epsilon", "nu")
@@ -130,7 +130,12 @@ def doc_json(doc: Doc) -> bytes:
 
 def plant_from_doc(doc: Doc, source: str = "generated.json") -> Plant:
     """Read a document with certify's reader (raises SpecError exactly as for a file)."""
-    return parse_plant_bytes(doc_json(doc), source)
+    return plant_from_text(doc_json(doc), source)
+
+
+def plant_from_text(text: bytes, source: str = "generated.json") -> Plant:
+    """:func:`plant_from_doc` of a document already written by :func:`doc_json`."""
+    return parse_plant_bytes(text, source)
 
 
 def with_initial(doc: Doc, X0: Sequence[str], u0: Any) -> Doc:
