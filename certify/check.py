@@ -26,7 +26,6 @@ from certify.constants.enclose import ExactDesign, Perturb, enclose_all, enclose
 from certify.constants.exact_values import exact_values
 from certify.constants.exp_bound_proof import decide_exp_bound
 from certify.constants.registry import BY_NAME, CONSTANTS, needs_reason
-from certify.design_help.floats import float_matrix, float_vector
 from certify.design_help.notes import practical_notes
 from certify.design_help.suggestions import suggestions_for
 from certify.design_help.tau import choose_auto_tau
@@ -43,7 +42,7 @@ from certify.numeric.balls import (
     workprec,
 )
 from certify.numeric.exact import closed_loop
-from certify.numeric.float_view import safe_float
+from certify.numeric.float_view import float_matrix, float_vector, safe_float
 from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants

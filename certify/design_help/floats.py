@@ -16,13 +16,13 @@ import numpy as np
 from certify.constants import exp_bound as eb
 from certify.constants.formulas import FloatContext, Inputs, theorem_constants
 from certify.design_help.numbers import safe_float
+from certify.numeric.float_view import float_matrix, float_vector
 from certify.spec.plant import AUTO, Plant
 
 if TYPE_CHECKING:
     from certify.tuning.search import SearchResult
 
-__all__ = ["WhatIf", "SupMemo", "estimate_design", "estimate_constants", "float_matrix",
-           "float_vector", "decay_margin"]
+__all__ = ["WhatIf", "SupMemo", "estimate_design", "estimate_constants", "decay_margin"]
 
 
 @dataclass(frozen=True)
@@ -55,16 +55,6 @@ class WhatIf:
                 "norm_K": float(np.linalg.norm(self.K)), "norm_Acl": float(np.linalg.norm(Acl, 2)),
                 "D": self.D, "mu0": self.mu0, "tau": self.tau, "M": self.M,
                 "Delta_P": self.Delta_P, "norm_initial": self.norm_initial}
-
-
-def float_matrix(m: tuple[tuple[Fraction, ...], ...]) -> np.ndarray:
-    """The exact matrix as float64 estimates (+-inf beyond float range, never an error)."""
-    return np.array([[safe_float(x) for x in row] for row in m], dtype=float)
-
-
-def float_vector(v: tuple[Fraction, ...]) -> np.ndarray:
-    """:func:`float_matrix` of a vector."""
-    return np.array([safe_float(x) for x in v], dtype=float)
 
 
 def decay_margin(A: np.ndarray, B: np.ndarray, K: np.ndarray) -> float:

@@ -7,9 +7,14 @@ OverflowError; no decision is ever taken from the result.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
-__all__ = ["safe_float"]
+if TYPE_CHECKING:  # numpy is imported by the two array views, not by safe_float's users
+    import numpy as np
+
+__all__ = ["safe_float", "float_matrix", "float_vector"]
 
 
 def safe_float(q: Fraction | int | float) -> float:
@@ -18,3 +23,17 @@ def safe_float(q: Fraction | int | float) -> float:
         return float(q)
     except OverflowError:
         return math.inf if q > 0 else -math.inf
+
+
+def float_matrix(m: Sequence[Sequence[Fraction]]) -> np.ndarray:
+    """The exact matrix as float64 estimates (:func:`safe_float` of every entry)."""
+    import numpy as np
+
+    return np.array([[safe_float(x) for x in row] for row in m], dtype=float)
+
+
+def float_vector(v: Sequence[Fraction]) -> np.ndarray:
+    """:func:`float_matrix` of a vector."""
+    import numpy as np
+
+    return np.array([safe_float(x) for x in v], dtype=float)
