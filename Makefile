@@ -33,7 +33,7 @@ reports: $(STAMP)
 	done
 
 lint: $(STAMP)
-	$(BIN)/ruff check certify
+	$(BIN)/ruff check certify tests
 	$(BIN)/mypy certify
 
 proofs: $(STAMP)

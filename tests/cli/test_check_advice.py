@@ -98,7 +98,8 @@ def test_the_rule_itself() -> None:
     # --no-advice: never; --advice: always, except for a bare certificate on stdout
     assert not any(wants_advice(ok, f, w, ADVICE_OFF) for f in ("text", "json", "md")
                    for w in (False, True))
-    assert wants_advice(quiet, "text", False, ADVICE_ON) and wants_advice(quiet, "md", False, ADVICE_ON)
+    assert wants_advice(quiet, "text", False, ADVICE_ON)
+    assert wants_advice(quiet, "md", False, ADVICE_ON)
     assert wants_advice(quiet, "json", True, ADVICE_ON)  # the --out reports get it
     assert not wants_advice(quiet, "json", False, ADVICE_ON)  # the certificate never carries it
 

@@ -1,4 +1,4 @@
-"""Every malformed-input category of docs/input-errors.md is refused by ``certify check`` with exit 2.
+"""Every malformed-input category of docs/input-errors.md is refused by ``certify check``, exit 2.
 
 Each case asserts: exit code 2, exactly one stderr line naming the file and the JSON pointer,
 no traceback, nothing on stdout, and an untouched ``--out`` directory (both an existing one with

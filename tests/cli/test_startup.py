@@ -115,7 +115,7 @@ def test_simulate_scheme_choices_are_the_schemes() -> None:
     from certify.cli import simulate_cmd
     from certify.simulate.run import Scheme
 
-    assert simulate_cmd._SCHEMES == tuple(s.value for s in Scheme)
+    assert tuple(s.value for s in Scheme) == simulate_cmd._SCHEMES
     assert simulate_cmd._SCHEMES[0] == Scheme.CHARACTERISTICS.value  # the default
 
 
@@ -124,8 +124,8 @@ def test_tune_and_sweep_choices_are_the_library_ones() -> None:
     from certify.tuning.problem import Objective
     from certify.tuning.sweep import ALIASES
 
-    assert tune_cmd._OBJECTIVES == tuple(o.value for o in Objective)
-    assert sweep_cmd._ALIASES == tuple(ALIASES)
+    assert tuple(o.value for o in Objective) == tune_cmd._OBJECTIVES
+    assert tuple(ALIASES) == sweep_cmd._ALIASES
 
 
 def test_every_command_has_a_light_help() -> None:

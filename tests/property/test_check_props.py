@@ -88,7 +88,8 @@ def _float_refutes(doc) -> bool:
     if not refuted and phi < 1 and sg2 < 1:
         vp = (1 + eps) * phi / (1 - phi) * Ms / sig * nB
         a = 1 / ((1 - phi) * (1 - vp))
-        M0 = max(a * np.exp(D), a * phi * Ms) + max(Ms / (1 - vp), (1 + eps) * a * np.exp(D) * Ms / sig * nB)
+        M0 = (max(a * np.exp(D), a * phi * Ms)
+              + max(Ms / (1 - vp), (1 + eps) * a * np.exp(D) * Ms / sig * nB))
         n = len(B)
         step = float(Fraction(doc["quantizer"]["Delta"]))
         dP = step / 2 * ((np.sqrt(n) + 1) if doc["quantizer"]["mode"] == "state" else 1)

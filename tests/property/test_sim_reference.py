@@ -25,7 +25,7 @@ from scipy.linalg import expm
 
 from certify.laws.registry import Law
 from certify.simulate.from_plant import simulate_plant
-from certify.strategies import plant_from_doc, plant_docs
+from certify.strategies import plant_docs, plant_from_doc
 
 PLANTS = plant_docs(n=None).filter(lambda d: Fraction(d["D"]) >= Fraction(1, 4))
 

@@ -39,7 +39,8 @@ def test_known_bad_not_certified(path: str, failing: set[str]) -> None:
 def _borderline_doc(rel: Fraction) -> bytes:
     """The paper plant with every parameter explicit and the step Delta chosen so that
     Delta_P / M = threshold * (1 + rel), from a 1024-bit enclosure of the threshold."""
-    base = json.loads(open("examples/paper_theorem1_holds.json").read())
+    with open("examples/paper_theorem1_holds.json") as f:
+        base = json.loads(f.read())
     plant = parse_plant_bytes(json.dumps(base).encode(), "base.json")
     r = run_check(plant, start_prec=1024)
     thr = r.constants["threshold"]

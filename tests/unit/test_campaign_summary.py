@@ -9,7 +9,7 @@ from certify.validate.claims import CLAIM_IDS, ClaimStatus
 
 
 def test_statuses_are_validates() -> None:
-    assert STATUSES == tuple(s.value for s in ClaimStatus)
+    assert tuple(s.value for s in ClaimStatus) == STATUSES
     assert CLAIMS == CLAIM_IDS
 
 

@@ -83,12 +83,9 @@ GENERATED = {
 }
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def certificate(key: str) -> str:
-    if key in GENERATED:
-        plant = parse_plant_bytes(GENERATED[key], f"<{key}>")
-    else:
-        plant = read_plant(key)
+    plant = parse_plant_bytes(GENERATED[key], f"<{key}>") if key in GENERATED else read_plant(key)
     return to_json(run_check(plant))
 
 

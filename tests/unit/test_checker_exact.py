@@ -46,6 +46,8 @@ def test_routh_hurwitz_agrees_with_eigenvalues() -> None:
 
 def test_stabilizable() -> None:
     assert stabilizable(_q([[-1, 1], [0, 1]]), [Fraction(0), Fraction(1)])  # the paper's
-    assert not stabilizable(_q([[1, 0], [0, -1]]), [Fraction(0), Fraction(1)])  # unstable, uncontrollable
-    assert stabilizable(_q([[-1, 0], [0, 1]]), [Fraction(0), Fraction(1)])  # stable uncontrollable part
+    # unstable and uncontrollable
+    assert not stabilizable(_q([[1, 0], [0, -1]]), [Fraction(0), Fraction(1)])
+    # the uncontrollable part is stable
+    assert stabilizable(_q([[-1, 0], [0, 1]]), [Fraction(0), Fraction(1)])
     assert not stabilizable(_q([[0, 0], [0, -1]]), [Fraction(0), Fraction(1)])  # 0 is not stable

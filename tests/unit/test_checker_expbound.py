@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from fractions import Fraction as F
+from fractions import Fraction as F  # noqa: N817 - F keeps the 60 matrix literals short
 
 from certify.checker.expbound import ONE, dissipative, expm, lyapunov, proved, refuted
 

@@ -7,8 +7,7 @@ from fractions import Fraction
 import mpmath
 import pytest
 
-from certify.checker import rational as R
-
+from certify.checker import rational as R  # noqa: N812 - R is the interval library, as in the docs
 
 
 @pytest.fixture(autouse=True)
@@ -49,7 +48,8 @@ def test_log_encloses_and_is_narrow(y: Fraction) -> None:
     assert _rel(iv, ref) < mpmath.mpf(10) ** -80
 
 
-@pytest.mark.parametrize("q", [Fraction(2), Fraction(10**40 + 1), Fraction(5, 7), Fraction(1, 10**31)])
+@pytest.mark.parametrize("q", [Fraction(2), Fraction(10**40 + 1), Fraction(5, 7),
+                               Fraction(1, 10**31)])
 def test_sqrt_encloses(q: Fraction) -> None:
     iv = R.isqrt_iv(R.iv(q))
     assert _encloses(iv, mpmath.sqrt(_mp(q)))

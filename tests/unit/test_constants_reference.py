@@ -80,8 +80,9 @@ pos = st.fractions(min_value=Fraction(1, 9), max_value=5, max_denominator=9)
 
 @st.composite
 def plants(draw):
-    from certify.spec.reader import parse_plant_bytes
     import json
+
+    from certify.spec.reader import parse_plant_bytes
 
     n = draw(st.integers(1, 6))
     A = [[str(draw(small)) for _ in range(n)] for _ in range(n)]

@@ -10,9 +10,9 @@ import pytest
 
 from certify.certificate.writer import to_json
 from certify.check import run_check
-from certify.checker.verify import _plant as checker_plant  # noqa: PLC2701 - test of internals
 from certify.checker.verify import _constants as checker_constants  # noqa: PLC2701
 from certify.checker.verify import _load, _params
+from certify.checker.verify import _plant as checker_plant  # noqa: PLC2701 - test of internals
 from certify.constants.enclose import enclose_all
 from certify.constants.registry import BY_NAME, CONSTANTS, HYPOTHESIS_REASONS, needs_reason
 from certify.numeric.balls import workprec

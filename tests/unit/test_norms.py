@@ -133,7 +133,8 @@ def _rational_matrices(draw: st.DrawFn) -> Matrix:
     return tuple(tuple(draw(_entry) for _ in range(c)) for _ in range(r))
 
 
-@settings(max_examples=examples(60))  # determinism and deadlines come from the tests/conftest.py profile
+# determinism and deadlines come from the tests/conftest.py profile
+@settings(max_examples=examples(60))
 @given(_rational_matrices())
 def test_random_rational_matrices(M: Matrix) -> None:
     assert_tight_enclosure(M)

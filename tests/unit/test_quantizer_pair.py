@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import pair_constants
-from certify.spec.plant import Floor, QuantMode, Quantizer, QuantType
+from certify.spec.plant import Floor, Quantizer, QuantMode, QuantType
 
 
 def q_exact(s: Fraction, M: Fraction, step: Fraction, paper_floor: bool) -> Fraction:

@@ -120,7 +120,8 @@ def test_samples() -> None:
 
 def test_name_length() -> None:
     parse(with_(name="n" * lim.MAX_NAME_CHARS))
-    assert_refused(with_(name="n" * (lim.MAX_NAME_CHARS + 1)), "/name", f"at most {lim.MAX_NAME_CHARS}")
+    assert_refused(with_(name="n" * (lim.MAX_NAME_CHARS + 1)), "/name",
+                   f"at most {lim.MAX_NAME_CHARS}")
 
 
 def test_simulation_steps() -> None:

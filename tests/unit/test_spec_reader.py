@@ -120,7 +120,8 @@ def test_pointers(mutate: Callable[[dict[str, Any]], None], pointer: str,
 
 
 def test_control_characters_in_keys_are_escaped() -> None:
-    e = assert_refused(doc(lambda d: d.__setitem__("bad\nkey\x1b", 1)), "/bad\\nkey\\u001b", "known key")
+    e = assert_refused(doc(lambda d: d.__setitem__("bad\nkey\x1b", 1)), "/bad\\nkey\\u001b",
+                       "known key")
     assert "\x1b" not in str(e)
 
 

@@ -28,7 +28,7 @@ def test_cayley_of_a_skew_matrix_is_exactly_orthogonal() -> None:
     S = [[Fraction(0), Fraction(1, 2), Fraction(-1)], [Fraction(-1, 2), Fraction(0), Fraction(1)],
          [Fraction(1), Fraction(-1), Fraction(0)]]
     Q = la.cayley(S)
-    assert la.is_orthogonal(Q) and Q != la.identity(3)
+    assert la.is_orthogonal(Q) and la.identity(3) != Q
     assert not la.is_orthogonal([[Fraction(1), Fraction(1)], [Fraction(0), Fraction(1)]])
 
 
