@@ -68,12 +68,14 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise SpecError("--workers", "", str(args.workers), "at least 1")
     plant = read_plant(args.file)
-    if args.empirical:  # before any numerics: a simulation grid too coarse is an input error
+    doc = plain_document(plant.document)
+    pointer = resolve_pointer(doc, args.param)
+    if args.empirical and pointer not in ("/D", "/simulation/dt"):
+        # before any numerics: a simulation grid too coarse is an input error (a swept D or dt
+        # is refused where it makes the grid too coarse, by the empirical search itself)
         from certify.simulate.from_plant import file_cells
 
         file_cells(plant)
-    doc = plain_document(plant.document)
-    pointer = resolve_pointer(doc, args.param)
     opts = SweepOptions(pointer=pointer, start=_number("--from", args.start),
                         stop=_number("--to", args.stop), steps=args.steps, log=args.log,
                         empirical=args.empirical, coarsest=not args.no_coarsest,

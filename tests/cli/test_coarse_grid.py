@@ -78,7 +78,9 @@ def test_lax_friedrichs_keeps_its_coarse_grids() -> None:
 
 @pytest.mark.parametrize("command", [
     ["simulate"], ["simulate", "--law", "unquantized"], ["validate"], ["report", "--simulate"],
-    ["tune", "--empirical"]])
+    ["tune", "--empirical"],
+    ["sweep", "--param", "Delta", "--from", "1e-9", "--to", "2e-9", "--steps", "2",
+     "--empirical"]])
 def test_cli_refuses_a_coarse_file_grid(capsys: pytest.CaptureFixture[str], tmp_path: Path,
                                         command: list[str]) -> None:
     f = _file(tmp_path, "1/3")
