@@ -42,7 +42,7 @@ from certify.numeric.balls import (
     workprec,
 )
 from certify.numeric.exact import closed_loop
-from certify.numeric.float_view import safe_float
+from certify.numeric.float_view import float_matrix, float_vector, safe_float
 from certify.numeric.norm_evidence import prove_norm2
 from certify.numeric.truth import Truth
 from certify.quantizers.pair import PairConstants, pair_constants
@@ -99,9 +99,7 @@ def _exact_checks(plant: Plant) -> _Exact:
 
 def _float_inputs(plant: Plant, pair: PairConstants) -> dict[str, float]:
     """Float data for the parameter search (estimates only)."""
-    A = np.array([[safe_float(x) for x in r] for r in plant.A])  # +-inf beyond float range
-    B = np.array([safe_float(x) for x in plant.B])
-    K = np.array([safe_float(x) for x in plant.K])
+    A, B, K = float_matrix(plant.A), float_vector(plant.B), float_vector(plant.K)  # +-inf
     with np.errstate(all="ignore"):
         Acl = A + np.outer(B, K)
     with workprec(64):
@@ -125,7 +123,7 @@ def _norm2(m: np.ndarray) -> float:
 
 def _decay_rate_estimate(Acl: tuple[tuple[Fraction, ...], ...]) -> float:
     """-max Re eig(A + BK) (float estimate; nan when an entry is beyond float range)."""
-    m = np.array([[safe_float(x) for x in r] for r in Acl])
+    m = float_matrix(Acl)
     if not np.all(np.isfinite(m)):
         return math.nan
     return float(-np.max(np.linalg.eigvals(m).real))

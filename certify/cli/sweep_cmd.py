@@ -70,6 +70,12 @@ def run(args: argparse.Namespace) -> int:
     plant = read_plant(args.file)
     doc = plain_document(plant.document)
     pointer = resolve_pointer(doc, args.param)
+    if args.empirical and pointer not in ("/D", "/simulation/dt"):
+        # before any numerics: a simulation grid too coarse is an input error (a swept D or dt
+        # is refused where it makes the grid too coarse, by the empirical search itself)
+        from certify.simulate.from_plant import file_cells
+
+        file_cells(plant)
     opts = SweepOptions(pointer=pointer, start=_number("--from", args.start),
                         stop=_number("--to", args.stop), steps=args.steps, log=args.log,
                         empirical=args.empirical, coarsest=not args.no_coarsest,
