@@ -59,7 +59,7 @@ def _plant_check(plant_json: str) -> Any:
 
 def _plant_case(shard: Shard, index: int) -> CaseInput:
     assert shard.plant_json is not None
-    doc = json.loads(shard.plant_json)
+    doc = with_sim(json.loads(shard.plant_json))  # dt = D / SIM_POINTS, as a generated case
     meta = {"profile": "plant", "search": "no"}
     if index % SEARCH_EVERY == SEARCH_EVERY - 1:
         from certify.campaign.search import worst_initial

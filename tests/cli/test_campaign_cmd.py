@@ -9,6 +9,7 @@ import struct
 import subprocess
 import sys
 import time
+from fractions import Fraction
 from pathlib import Path
 
 import pytest
@@ -156,3 +157,7 @@ def test_one_plant_campaign_with_a_search_case(tmp_path: Path) -> None:
     A = {json.dumps(r["plant"]["A"]) for r in rows}
     assert len(A) == 1  # one plant ...
     assert len({json.dumps(r["plant"]["initial"]) for r in rows}) == 10  # ... many initial data
+    # every case is validated on the campaign's own grid, dt = D / 40, the dt a finding file
+    # of a --plant campaign is written with (it was the plant-file default D / 100 before)
+    D = Fraction(json.loads(Path(plant).read_text())["D"])
+    assert {Fraction(r["plant"]["simulation"]["dt"]) for r in rows} == {D / 40}
