@@ -20,19 +20,20 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["KernelCall", "as_input"]
+__all__ = ["KernelCall", "as_input", "F64_DTYPE", "INPUT_FLAGS"]
 
 
-# numpy's flag bits (ndarray.flags.num): C-contiguous, aligned, writeable
-_REQUIRED = 0x0001 | 0x0100 | 0x0400
-_DTYPES: dict[type, np.dtype[Any]] = {np.float64: np.dtype(np.float64),
-                                     np.int64: np.dtype(np.int64)}
+#: numpy's flag bits (ndarray.flags.num) every input must have: C-contiguous, aligned,
+#: writeable (a caller that tests them itself, to spare a call, takes these two names)
+INPUT_FLAGS = 0x0001 | 0x0100 | 0x0400
+F64_DTYPE: np.dtype[Any] = np.dtype(np.float64)
+_DTYPES: dict[type, np.dtype[Any]] = {np.float64: F64_DTYPE, np.int64: np.dtype(np.int64)}
 
 
 def as_input(a: npt.NDArray[Any], dtype: type) -> npt.NDArray[Any]:
     """``a`` when it already is a C-contiguous, aligned, writable array of ``dtype`` (native
     byte order), else a copy that is (the one numba type the kernels are compiled for)."""
-    if a.dtype is _DTYPES[dtype] and a.flags.num & _REQUIRED == _REQUIRED:
+    if a.dtype is _DTYPES[dtype] and a.flags.num & INPUT_FLAGS == INPUT_FLAGS:
         return a
     return np.array(a, dtype=dtype, order="C")
 

@@ -13,11 +13,11 @@ content-keyed path decides).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Generic, NamedTuple, TypeVar
+from typing import Any, Generic, NamedTuple, TypeVar
 
 from certify.simulate.discretize import FloatPlant
 
-__all__ = ["IdentityMemo", "plant_contents"]
+__all__ = ["IdentityMemo", "LastCall", "plant_contents"]
 
 T = TypeVar("T")
 
@@ -61,3 +61,40 @@ class IdentityMemo(Generic[T]):
 
     def clear(self) -> None:
         self._d.clear()
+
+
+class LastCall(Generic[T]):
+    """The value of the last call with one plant, and what it was made from: the law member,
+    the plant object (kept alive, so compared by identity), the other settings (compared by
+    value: immutable tuples, the caller's sequences copied into them) and the bytes of the
+    plant's A, B and K at that call.  Its caller compares these with its own arguments field
+    by field (cheaper than building and hashing a key: the whole point, a short run costs a
+    few us); an in-place change of A, B or K is a miss, as in :class:`IdentityMemo`."""
+
+    __slots__ = ("law", "plant", "settings", "A", "B", "K", "value")
+    law: object
+    plant: FloatPlant | None
+    settings: tuple[Any, ...] | None
+    A: bytes
+    B: bytes
+    K: bytes
+    value: T  # read only after a put: before it, ``law`` is a private object nobody passes
+
+    def __init__(self) -> None:
+        self.clear()
+
+    def put(self, law: object, fp: FloatPlant, settings: tuple[Any, ...], value: T) -> None:
+        self.law = law
+        self.plant = fp
+        self.settings = settings
+        self.A, self.B, self.K = plant_contents((fp,))
+        self.value = value
+
+    def clear(self) -> None:
+        self.law = _NOTHING
+        self.plant = None
+        self.settings = None
+        self.A = self.B = self.K = b""
+
+
+_NOTHING = object()

@@ -13,13 +13,14 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
+from time import perf_counter
 from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
 from certify.laws.registry import Law
-from certify.simulate.call import KernelCall, as_input
+from certify.simulate.call import F64_DTYPE, INPUT_FLAGS, KernelCall, as_input
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import (
     FloatPlant,
@@ -29,7 +30,7 @@ from certify.simulate.discretize import (
     steps_for_key,
 )
 from certify.simulate.packed import NO_PLANTS, pack_constants, rec_offsets, scratch_size
-from certify.simulate.recent import IdentityMemo
+from certify.simulate.recent import IdentityMemo, LastCall
 from certify.simulate.state import SAT_COLUMNS, W_DIRECT, Mats, Plan, Signal
 from certify.simulate.trajectories import Header, Scheme, Trajectories, packed_trajectories
 from certify.simulate.workers import n_workers
@@ -205,11 +206,40 @@ class Prepared:
     def _sizes(self) -> dict[tuple[int, int], int]:
         return {}
 
+    @cached_property
+    def _one(self) -> tuple[tuple[int, int], tuple[int, int], int, tuple[int, int, int, int],
+                            KernelCall, F64, Header, int]:
+        """What a run of one trajectory on plant 0 passes and checks, formed once: the shapes
+        of X0 and u0, the output's length, the kernel's ``rows``, the serial kernel, ``cst``,
+        the header and the switch log's room."""
+        return ((1, self.n), (1, self.N + 1), self.out_size(1, 1),
+                (0, 1, self.samples_recorded, self.maxsw), self._kernels[0], self.cst,
+                self.header, self.maxsw)
+
     def run(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
             progress: bool = False, cpu_time: bool = False) -> Trajectories:
         """Trajectories from X0 (batch, n) and u0 at the nodes (batch, N + 1); ``plant_of[b]``
         is the plant (index into the prepared plants) of trajectory b (default all 0).
         ``cpu_time``: also measure ``kernel_cpu_seconds`` (for benchmarks)."""
+        xs, us, size, rows, kern, cst, head, maxsw = self._one
+        if X0.shape == xs and u0_nodes.shape == us and plant_of is None and not cpu_time:
+            # one trajectory, the common case written out (a short run's overhead): the checks
+            # of as_input, then the one output array, the compiled call and the result
+            if not (X0.dtype is F64_DTYPE and X0.flags.num & INPUT_FLAGS == INPUT_FLAGS):
+                X0 = as_input(X0, np.float64)
+            if not (u0_nodes.dtype is F64_DTYPE
+                    and u0_nodes.flags.num & INPUT_FLAGS == INPUT_FLAGS):
+                u0_nodes = as_input(u0_nodes, np.float64)
+            out = np.empty(size)
+            entry = kern.entry or kern
+            w0 = perf_counter()
+            most = entry(cst, X0, u0_nodes, NO_PLANTS, 1, out, rows)
+            return packed_trajectories(head, out, 1, most, perf_counter() - w0)
+        return self._run_batch(X0, u0_nodes, plant_of, progress, cpu_time)
+
+    def _run_batch(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None,
+                   progress: bool, cpu_time: bool) -> Trajectories:
+        """:meth:`run` in general: a batch, several plants, a progress bar or CPU time."""
         nb = X0.shape[0]
         if X0.shape != (nb, self.n) or u0_nodes.shape != (nb, self.N + 1):
             raise ValueError(f"X0 must be (batch, {self.n}) and u0_nodes (batch, "
@@ -222,14 +252,14 @@ class Prepared:
             most, tk, tc = self._call_chunks(_Args(X0c, U0c, po, workers, out), cpu_time)
         elif cpu_time:
             most, tk, tc = self._call(_Args(X0c, U0c, po, workers, out), 0, nb, True)
-        else:  # the common case, every step of _call written out (a short run's overhead)
-            kern = self._kernels[nb > 1 and nb * self.plan.steps >= PARALLEL_MIN_STEPS]
+        else:
+            kern = self.kernel_for(nb)
             entry = kern.entry or kern
             rows = (0, nb, self.samples_recorded, self.maxsw)
-            w0 = time.perf_counter()
+            w0 = perf_counter()
             most = entry(self.cst, X0c, U0c, po, workers, out, rows)
-            tk, tc = time.perf_counter() - w0, 0.0
-        return packed_trajectories(self.header, out, nb, most, (tk, tc))
+            tk, tc = perf_counter() - w0, 0.0
+        return packed_trajectories(self.header, out, nb, most, tk, tc)
 
     @cached_property
     def _kernels(self) -> tuple[KernelCall, KernelCall]:
@@ -246,9 +276,9 @@ class Prepared:
         kern = self.kernel_for(hi - lo)
         rows = (lo, hi, self.samples_recorded, self.maxsw)
         c0 = time.process_time() if cpu_time else 0.0
-        w0 = time.perf_counter()
+        w0 = perf_counter()
         most = kern(self.cst, a.X0, a.U0, a.plant_of, a.workers, a.out, rows)
-        tk = time.perf_counter() - w0
+        tk = perf_counter() - w0
         return most, tk, time.process_time() - c0 if cpu_time else 0.0
 
     def _call_chunks(self, a: _Args, cpu_time: bool) -> tuple[int, float, float]:
@@ -447,9 +477,20 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     tqdm bar on stderr over chunks of trajectories (a single trajectory is one compiled call
     of a few ms).
     """
-    # the identity-keyed memo first (certify.simulate.recent): law and scheme are enum members
-    # (singletons; an enum's hash is a Python-level call), the plants and constants are kept
-    # alive by the entry
+    # the last single-plant call first (certify.simulate.recent.LastCall: the same plant
+    # object holding the same numbers, the same law member and equal settings), then the
+    # identity-keyed memo of a few
+    settings = (N, horizon, scheme, dt, samples, want_w, signals, mu,
+                None if constants is None else tuple(constants), tuple(mu0), tuple(tau),
+                tuple(event_rhs))
+    last = _LAST
+    if law is last.law and len(fps) == 1:
+        fp = fps[0]
+        if (fp is last.plant and settings == last.settings and fp.A.tobytes() == last.A
+                and fp.B.tobytes() == last.B and fp.K.tobytes() == last.K):
+            return last.value.run(X0, u0_nodes, plant_of, progress)
+    # law and scheme are enum members (singletons; an enum's hash is a Python-level call),
+    # the plants and constants are kept alive by the entry
     cids = None if constants is None else tuple(map(id, constants))
     key = (id(law), N, horizon, id(scheme), dt, samples, want_w, int(signals), mu,
            tuple(map(id, fps)), cids, tuple(mu0), tuple(tau), tuple(event_rhs))
@@ -461,10 +502,13 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
                      want_w=want_w, signals=signals)
         if len(fps) <= 4:
             _RECENT.put(key, fps, (law, scheme, tuple(constants or ())), pr)
+    if len(fps) == 1:
+        _LAST.put(law, fps[0], settings, pr)
     return pr.run(X0, u0_nodes, plant_of, progress)
 
 
 _RECENT: IdentityMemo[Prepared] = IdentityMemo(8)
+_LAST: LastCall[Prepared] = LastCall()
 
 
 @dataclass(frozen=True)

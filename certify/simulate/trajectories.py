@@ -182,14 +182,18 @@ def _plain(values: dict[str, Any]) -> Trajectories:
 
 
 def packed_trajectories(head: Header, out: F64, nb: int, most_switches: int,
-                        seconds: tuple[float, float]) -> PackedTrajectories:
-    """The result of one run (``seconds``: the compiled loop's wall and CPU time)."""
-    tr = object.__new__(PackedTrajectories)  # no frozen-dataclass __setattr__ per field
+                        seconds: float, cpu_seconds: float = 0.0) -> PackedTrajectories:
+    """The result of one run (``seconds``, ``cpu_seconds``: the compiled loop's wall and CPU
+    time)."""
+    tr = _new(PackedTrajectories)  # no frozen-dataclass __setattr__ per field
     d = tr.__dict__
     d["_run"] = (head, out, nb)
-    d["kernel_seconds"] = seconds[0]
-    if seconds[1]:
-        d["kernel_cpu_seconds"] = seconds[1]
+    d["kernel_seconds"] = seconds
+    if cpu_seconds:
+        d["kernel_cpu_seconds"] = cpu_seconds
     if most_switches > head.maxsw:
         d["notes"] = ("switch log truncated",)
     return tr
+
+
+_new = object.__new__

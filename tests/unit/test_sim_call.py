@@ -66,7 +66,7 @@ def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) ->
         assert call.arg_types(*args) == call.key
         # and through the entry point the same numbers as through numba's dispatcher
         call.dispatcher(*args)
-        again = packed_trajectories(pr.header, out, nb, 0, (0.0, 0.0))
+        again = packed_trajectories(pr.header, out, nb, 0, 0.0)
         np.testing.assert_array_equal(again.X, tr.X)
         np.testing.assert_array_equal(again.u_end, tr.u_end)
         np.testing.assert_array_equal(again.norm_max, tr.norm_max)

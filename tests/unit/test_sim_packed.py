@@ -75,7 +75,7 @@ def test_one_layout_on_both_sides(signals: Signal, nb: int) -> None:
     out = np.empty(pr.out_size(nb))
     _mark_outputs(pr.cst, np.ones((nb, 2)), np.ones((nb, 6)), out,
                   (0, nb, pr.samples_recorded, pr.maxsw))
-    tr = packed_trajectories(pr.header, out, nb, 2, (0.0, 0.0))
+    tr = packed_trajectories(pr.header, out, nb, 2, 0.0)
     R = pr.samples_recorded
     expect = {"X": (1.0, (nb, R, 2)), "U": (2.0, (nb, R)), "mu": (3.0, (nb, R)),
               "norm": (4.0, (nb, R)), "w_sup": (5.0, (nb, R)), "t0": (10.0, (nb,)),
@@ -137,3 +137,30 @@ def test_the_identity_memo_sees_an_in_place_change() -> None:
     fresh = _run(dataclasses.replace(FP, A=A1.copy()))
     np.testing.assert_array_equal(changed.X, fresh.X)
     assert not np.array_equal(changed.X, first.X)
+
+
+def test_the_last_call_path_compares_every_setting() -> None:
+    """simulate()'s last-call record (certify.simulate.recent.LastCall) hits only for the same
+    plant object with the same numbers, the same law member and equal settings: a caller's
+    list changed in place, another plant object or a law given as a bare int is a miss."""
+    mu0 = [1.0]
+    tau = [1.0]
+
+    def run(fp: FloatPlant, law: object = Law.SWITCHED_STATE) -> Trajectories:
+        return simulate([fp], law, N=6, horizon=4.0,  # type: ignore[arg-type]
+                        X0=np.array([[1.0, 0.5]]), u0_nodes=np.full((1, 7), 0.2),
+                        constants=[_consts()], mu0=mu0, tau=tau, event_rhs=[1.0], samples=9)
+
+    first = run(FP)
+    assert run(FP).X.tobytes() == first.X.tobytes()  # the record's hit: the same numbers
+    tau[0] = 0.5  # the caller's list, changed in place
+    changed = run(FP)
+    tau_after = list(tau)
+    tau[:] = [1.0]
+    assert run(FP).X.tobytes() == first.X.tobytes()
+    tau[:] = tau_after
+    fresh = run(dataclasses.replace(FP))  # another plant object, the same numbers
+    np.testing.assert_array_equal(changed.X, fresh.X)
+    assert not np.array_equal(changed.X, first.X)  # tau changes the zoom-out schedule
+    with pytest.raises(TypeError, match="law must be"):  # an IntEnum's value is not a Law
+        run(FP, int(Law.SWITCHED_STATE))
