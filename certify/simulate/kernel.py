@@ -167,7 +167,7 @@ def grid_time(cx: Ctx, X: np.ndarray, umax: float, umin: float, z: Zoom, t: floa
     return z, nx, sup_u, bits
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
                 scratch: np.ndarray) -> None:
     """One trajectory b of :func:`run_characteristics`."""
@@ -238,6 +238,15 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
     finish(rb, b, X, R, head, nm, z.t0, z.nsw)
 
 
+@njit(cache=True, error_model="numpy")
+def _trajectory_call(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
+                     scratch: np.ndarray) -> None:
+    """:func:`_trajectory` as one compiled function, called by a batch's workers (the serial
+    entry inlines _trajectory itself: a call taking the four tuples costs ~0.4 us, as much as
+    20 steps of a short run)."""
+    _trajectory(b, plan, mats, init, rec, scratch)
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
            hi: int) -> None:
@@ -249,7 +258,7 @@ def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo
         first = lo + chunk * claim(counter)
         while first < hi:
             for b in range(first, min(first + chunk, hi)):
-                _trajectory(b, plan, mats, init, rec, scratch[w])
+                _trajectory_call(b, plan, mats, init, rec, scratch[w])
             first = lo + chunk * claim(counter)
 
 

@@ -257,7 +257,7 @@ def _lin_terms(rhs: float, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
     return rhs
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
                  scratch: np.ndarray) -> None:
     p = plant_index(init, b)
@@ -343,6 +343,15 @@ def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Windo
     return win
 
 
+@njit(cache=True, error_model="numpy")
+def _trajectory4_call(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
+                      scratch: np.ndarray) -> None:
+    """:func:`_trajectory4` as one compiled function, called by a batch's workers (the serial
+    entry inlines _trajectory4 itself: a call taking the four tuples costs ~0.4 us, as much as
+    20 steps of a short run)."""
+    _trajectory4(b, plan, mats, init, rec, scratch)
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
            hi: int) -> None:
@@ -354,7 +363,7 @@ def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo
         first = lo + chunk * claim(counter)
         while first < hi:
             for b in range(first, min(first + chunk, hi)):
-                _trajectory4(b, plan, mats, init, rec, scratch[w])
+                _trajectory4_call(b, plan, mats, init, rec, scratch[w])
             first = lo + chunk * claim(counter)
 
 
