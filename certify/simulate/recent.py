@@ -67,34 +67,26 @@ class LastCall(Generic[T]):
     """The value of the last call with one plant, and what it was made from: the law member,
     the plant object (kept alive, so compared by identity), the other settings (compared by
     value: immutable tuples, the caller's sequences copied into them) and the bytes of the
-    plant's A, B and K at that call.  Its caller compares these with its own arguments field
-    by field (cheaper than building and hashing a key: the whole point, a short run costs a
-    few us); an in-place change of A, B or K is a miss, as in :class:`IdentityMemo`."""
+    plant's A, B and K at that call.  Its caller reads :attr:`entry` once and compares these
+    with its own arguments field by field (cheaper than building and hashing a key: the whole
+    point, a short run costs a few us); an in-place change of A, B or K is a miss, as in
+    :class:`IdentityMemo`.  The entry is one tuple, replaced whole, so a reader on another
+    thread sees one call's fields and value, never a mixture."""
 
-    __slots__ = ("law", "plant", "settings", "A", "B", "K", "value")
-    law: object
-    plant: FloatPlant | None
-    settings: tuple[Any, ...] | None
-    A: bytes
-    B: bytes
-    K: bytes
-    value: T  # read only after a put: before it, ``law`` is a private object nobody passes
+    __slots__ = ("entry",)
 
     def __init__(self) -> None:
-        self.clear()
+        self.entry: tuple[object, FloatPlant | None, tuple[Any, ...] | None, bytes, bytes,
+                          bytes, T | None] = _EMPTY
 
     def put(self, law: object, fp: FloatPlant, settings: tuple[Any, ...], value: T) -> None:
-        self.law = law
-        self.plant = fp
-        self.settings = settings
-        self.A, self.B, self.K = plant_contents((fp,))
-        self.value = value
+        A, B, K = plant_contents((fp,))
+        self.entry = (law, fp, settings, A, B, K, value)
 
     def clear(self) -> None:
-        self.law = _NOTHING
-        self.plant = None
-        self.settings = None
-        self.A = self.B = self.K = b""
+        self.entry = _EMPTY
 
 
-_NOTHING = object()
+# before the first put: a law nobody passes
+_EMPTY: tuple[object, None, None, bytes, bytes, bytes, None] = (object(), None, None, b"", b"",
+                                                               b"", None)

@@ -483,12 +483,12 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     settings = (N, horizon, scheme, dt, samples, want_w, signals, mu,
                 None if constants is None else tuple(constants), tuple(mu0), tuple(tau),
                 tuple(event_rhs))
-    last = _LAST
-    if law is last.law and len(fps) == 1:
+    law1, fp1, settings1, A1, B1, K1, pr = _LAST.entry
+    if law is law1 and pr is not None and len(fps) == 1:
         fp = fps[0]
-        if (fp is last.plant and settings == last.settings and fp.A.tobytes() == last.A
-                and fp.B.tobytes() == last.B and fp.K.tobytes() == last.K):
-            return last.value.run(X0, u0_nodes, plant_of, progress)
+        if (fp is fp1 and settings == settings1 and fp.A.tobytes() == A1
+                and fp.B.tobytes() == B1 and fp.K.tobytes() == K1):
+            return pr.run(X0, u0_nodes, plant_of, progress)
     # law and scheme are enum members (singletons; an enum's hash is a Python-level call),
     # the plants and constants are kept alive by the entry
     cids = None if constants is None else tuple(map(id, constants))
