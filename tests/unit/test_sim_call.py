@@ -102,3 +102,28 @@ def test_chunks_are_consecutive_runs_with_enough_claims_per_worker() -> None:
     assert chunk_size(1, 2) == 1 and chunk_size(15, 2) == 1  # too few to split: one at a time
     assert chunk_size(64, 2) == 4  # at least 8 claims per worker
     assert chunk_size(1000, 2) == MAX_CHUNK and chunk_size(10**6, 8) == MAX_CHUNK
+
+
+@pytest.mark.parametrize("scheme", list(Scheme))
+def test_one_trajectory_from_strided_or_foreign_inputs(scheme: Scheme) -> None:
+    """run() of one trajectory (its written-out path, Prepared._one) copies a strided, a
+    read-only, a big-endian or an int input into the compiled type: the same numbers as from
+    plain C-contiguous float64 arrays."""
+    law = Law.UNQUANTIZED if scheme is Scheme.CHARACTERISTICS4 else Law.FIXED
+    pr = prepare([FP], law, N=N, horizon=0.5, mu=1.0, scheme=scheme,
+                 dt=0.1 if scheme is Scheme.LAX_FRIEDRICHS else None)
+    X0 = np.array([[1.0, 2.0]])
+    u0 = np.linspace(0.0, 0.5, N + 1)[None, :]
+    ref = pr.run(X0, u0)
+    wide = np.zeros((1, 4))
+    wide[0, ::2] = X0[0]
+    uwide = np.zeros((1, 2 * (N + 1)))
+    uwide[0, ::2] = u0[0]
+    ro = u0.copy()
+    ro.setflags(write=False)
+    for Xa, ua in ((wide[:, ::2], uwide[:, ::2]), (X0.astype(">f8"), ro),
+                   (np.array([[1, 2]]), u0)):
+        assert Xa.shape == X0.shape and ua.shape == u0.shape
+        tr = pr.run(Xa, ua)
+        np.testing.assert_array_equal(tr.X, ref.X)
+        np.testing.assert_array_equal(tr.u_end, ref.u_end)
