@@ -13,11 +13,11 @@ content-keyed path decides).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Generic, NamedTuple, TypeVar
+from typing import Any, Generic, NamedTuple, TypeVar
 
 from certify.simulate.discretize import FloatPlant
 
-__all__ = ["IdentityMemo", "plant_contents"]
+__all__ = ["IdentityMemo", "LastCall", "plant_contents"]
 
 T = TypeVar("T")
 
@@ -61,3 +61,32 @@ class IdentityMemo(Generic[T]):
 
     def clear(self) -> None:
         self._d.clear()
+
+
+class LastCall(Generic[T]):
+    """The value of the last call with one plant, and what it was made from: the law member,
+    the plant object (kept alive, so compared by identity), the other settings (compared by
+    value: immutable tuples, the caller's sequences copied into them) and the bytes of the
+    plant's A, B and K at that call.  Its caller reads :attr:`entry` once and compares these
+    with its own arguments field by field (cheaper than building and hashing a key: the whole
+    point, a short run costs a few us); an in-place change of A, B or K is a miss, as in
+    :class:`IdentityMemo`.  The entry is one tuple, replaced whole, so a reader on another
+    thread sees one call's fields and value, never a mixture."""
+
+    __slots__ = ("entry",)
+
+    def __init__(self) -> None:
+        self.entry: tuple[object, FloatPlant | None, tuple[Any, ...] | None, bytes, bytes,
+                          bytes, T | None] = _EMPTY
+
+    def put(self, law: object, fp: FloatPlant, settings: tuple[Any, ...], value: T) -> None:
+        A, B, K = plant_contents((fp,))
+        self.entry = (law, fp, settings, A, B, K, value)
+
+    def clear(self) -> None:
+        self.entry = _EMPTY
+
+
+# before the first put: a law nobody passes
+_EMPTY: tuple[object, None, None, bytes, bytes, bytes, None] = (object(), None, None, b"", b"",
+                                                               b"", None)
