@@ -49,14 +49,17 @@ class IdentityMemo(Generic[T]):
         if hit is None:
             return None
         if hit.contents != plant_contents(fps):
-            del self._d[key]
+            self._d.pop(key, None)  # another thread may have dropped it already
             return None
         return hit.value
 
     def put(self, key: tuple[object, ...], fps: Sequence[FloatPlant],
             pinned: tuple[object, ...], value: T) -> None:
         if len(self._d) >= self.size:
-            self._d.pop(next(iter(self._d)))
+            try:
+                self._d.pop(next(iter(self._d)), None)
+            except (StopIteration, RuntimeError):  # emptied or resized by another thread
+                pass
         self._d[key] = _Entry(value, tuple(fps) + pinned, plant_contents(fps))
 
     def clear(self) -> None:
