@@ -76,12 +76,20 @@ def run_ours(N: int, nb: int, law: Law = Law.SWITCHED_STATE, horizon: float = H,
                     mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100, want_w=False)
 
 
-def timed(fn, repeat: int = 3) -> float:
+def timed(fn, repeat: int = 3, budget: float = 0.0) -> float:
+    """Best wall seconds of ``repeat`` calls, or of as many more as fit in ``budget`` seconds
+    (short calls on a shared machine: the best of many is what the call costs, the rest is
+    other processes' time; jitcdde's runs get the same budget, JIT_BUDGET)."""
     best = math.inf
-    for _ in range(repeat):
+    spent = 0.0
+    done = 0
+    while done < repeat or (spent < budget and done < 100_000):
         t = time.perf_counter()
         fn()
-        best = min(best, time.perf_counter() - t)
+        dt = time.perf_counter() - t
+        best = min(best, dt)
+        spent += dt
+        done += 1
     return best
 
 
@@ -144,7 +152,7 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
     from jitcdde._jitcdde import UnsuccessfulIntegration
     A = np.array(json.loads(sys.argv[3])); B = np.array([0.0, 1.0]); K = np.array([0.0, -3.0])
     D = 1.0; X0 = np.array([10.0, 5.0]); c = float(sys.argv[1]); rtols = json.loads(sys.argv[2])
-    samples = int(sys.argv[4])
+    samples = int(sys.argv[4]); budget = float(sys.argv[5])
     eAD = scipy.linalg.expm(A * D); KeAD = K @ eAD; eADB = eAD @ B
     Mg = np.zeros((3, 3)); Mg[:2, :2] = A * D; Mg[:2, 2] = B * D
     Z0 = scipy.linalg.expm(Mg)[:2, 2] * c
@@ -161,8 +169,10 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
     out = []
     for rtol in rtols:
         best = cpu = math.inf
+        spent, done = 0.0, 0
         try:
-            for _ in range(3):
+            while done < 3 or (spent < budget and done < 10_000):
+                done += 1
                 dde.purge_past(); dde.constant_past([X0[0], X0[1], Z0[0], Z0[1]], time=0.0)
                 dde.set_integration_parameters(rtol=rtol, atol=rtol * 1e-3)
                 t1 = time.perf_counter()
@@ -173,6 +183,7 @@ JITCDDE_SCRIPT = textwrap.dedent(r'''
                 dde.step_on_discontinuities()
                 for tt in times:
                     s = dde.integrate(tt)
+                spent += time.perf_counter() - t1
                 best = min(best, time.perf_counter() - t1)
                 cpu = min(cpu, time.process_time() - c1)
         except UnsuccessfulIntegration:
@@ -210,7 +221,7 @@ def jitcdde_run(c: float, rtols: list[float], Amat: np.ndarray = A,
         # pyproject.toml
         with tempfile.TemporaryDirectory() as cwd:
             r = subprocess.run([str(py), "-c", JITCDDE_SCRIPT, repr(c), json.dumps(rtols),
-                                json.dumps(Amat.tolist()), str(samples)],
+                                json.dumps(Amat.tolist()), str(samples), str(JIT_BUDGET)],
                                capture_output=True, text=True, timeout=1800, cwd=cwd)
         if r.returncode != 0:
             last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "?"
@@ -234,6 +245,8 @@ NS = {Scheme.CHARACTERISTICS4: (3, 4, 5, 7, 10, 14, 20, 28, 40, 56, 80, 113, 160
       Scheme.CHARACTERISTICS: (2, 3, 4, 5, 7, 10, 20, 40, 80, 160, 320, 640, 1280, 2560)}
 JIT_RTOLS = [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
 SAMPLES = 100  # recorded times, ours and jitcdde's alike
+#: seconds of repeated runs behind each "best of" (at least 3 runs), ours and jitcdde's alike
+JIT_BUDGET = 0.1
 NB = 1000
 
 
@@ -264,10 +277,10 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             tr = pr.run(X0u[None, :], u0)
             err = float(np.linalg.norm(tr.X_end[0] - exact) / np.linalg.norm(exact))
             reps = 5 if quick else 30
-            t_run = timed(lambda pr=pr, u0=u0: pr.run(X0u[None, :], u0), reps)
+            t_run = timed(lambda pr=pr, u0=u0: pr.run(X0u[None, :], u0), reps, JIT_BUDGET)
             t_sim = timed(lambda N=N, u0=u0, scheme=scheme: simulate(
                 [fp], Law.UNQUANTIZED, N=N, horizon=H, X0=X0u[None, :], u0_nodes=u0,
-                samples=SAMPLES, want_w=False, scheme=scheme), reps)
+                samples=SAMPLES, want_w=False, scheme=scheme), reps, JIT_BUDGET)
             nb = 100 if quick else NB
             Xb = np.tile(X0u, (nb, 1))
             ub = np.full((nb, N + 1), c)
