@@ -35,8 +35,15 @@ from flint import arb, arb_mat, ctx
 
 from certify.constants.expb_estimate import estimate_sup
 from certify.constants.expb_lyapunov import Tail, dissipative, oscillatory_bound, prove_tail
-from certify.constants.expb_numbers import dyadic, float_matrix, frob_up, identity, short_up
-from certify.constants.expb_spectrum import classify, shifted
+from certify.constants.expb_numbers import (
+    FloatMat,
+    dyadic,
+    float_matrix,
+    frob_up,
+    identity,
+    short_up,
+)
+from certify.constants.expb_spectrum import classify, float_shifted, shifted
 from certify.constants.expb_sweep import Lower, Outcome, Sweep, lower_at, lower_of, run_sweep
 from certify.evidence import ExpBoundEvidence
 from certify.numeric.balls import ball, decimal_up, upper_q
@@ -51,6 +58,7 @@ __all__ = [
     "ExpSup",
     "ExpBoundCheck",
     "estimate_exp_sup",
+    "estimate_shifted_sup",
     "enclose_exp_sup",
     "forget_enclosures",
     "prove_exp_bound",
@@ -109,7 +117,11 @@ class ExpBoundCheck(Record):
 def estimate_exp_sup(Acl: Matrix, sigma: Fraction) -> float:
     """Float estimate of sup_{t>=0} |e^{(A+BK+sigma I)t}| (eq. expABK); proves nothing
     (inf when an entry is beyond float range)."""
-    Ff = float_matrix(shifted(Acl, sigma))
+    return estimate_shifted_sup(float_shifted(Acl, sigma))
+
+
+def estimate_shifted_sup(Ff: FloatMat) -> float:
+    """:func:`estimate_exp_sup` from the floats of F = A + BK + sigma I (``float_shifted``)."""
     return estimate_sup(Ff)[0] if np.all(np.isfinite(Ff)) else math.inf
 
 

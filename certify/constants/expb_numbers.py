@@ -3,6 +3,7 @@ rounding, short upper bounds, norm bounds of ball matrices, matrices as text."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias
 
@@ -16,8 +17,8 @@ from certify.numeric.norms import frobenius_upper, holder_upper
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
-__all__ = ["FloatMat", "frac", "float_matrix", "identity", "dyadic", "short_up", "mat_str",
-           "frob_up", "holder_up", "split_ball"]
+__all__ = ["FloatMat", "frac", "float_matrix", "float_rows", "identity", "dyadic", "short_up",
+           "mat_str", "frob_up", "holder_up", "split_ball"]
 
 #: a float matrix (estimates); a string, so that numpy.typing is imported only by type checkers
 FloatMat: TypeAlias = "NDArray[np.float64]"
@@ -28,10 +29,28 @@ def frac(x: fmpq) -> Fraction:
 
 
 def float_matrix(F: fmpq_mat) -> FloatMat:
-    """F in floats (estimates only); an entry beyond float range becomes +-inf, never an
-    OverflowError (callers test ``np.isfinite`` and give the estimate up)."""
+    """F (square) in floats (estimates only); an entry beyond float range becomes +-inf, never
+    an OverflowError (callers test ``np.isfinite`` and give the estimate up).
+
+    Each entry p/q (lowest terms, as FLINT keeps it) is the correctly rounded quotient of
+    Python ints, ``float(Fraction(p, q))``: the same floats as ``safe_float(frac(x))`` per entry,
+    without the Fraction objects and the per-entry indexing."""
     n = F.nrows()
-    return np.array([[safe_float(frac(F[i, j])) for j in range(n)] for i in range(n)])
+    e = F.entries()
+    try:
+        values = [int(x.p) / int(x.q) for x in e]
+    except OverflowError:
+        values = [safe_float(frac(x)) for x in e]
+    return np.array(values, dtype=float).reshape(n, n)
+
+
+def float_rows(m: Sequence[Sequence[Fraction]]) -> FloatMat:
+    """A rational matrix in floats, ``safe_float`` of each entry (estimates only)."""
+    try:
+        values = [[x.numerator / x.denominator for x in r] for r in m]
+    except OverflowError:
+        values = [[safe_float(x) for x in r] for r in m]
+    return np.array(values, dtype=float)
 
 
 def identity(n: int) -> fmpq_mat:

@@ -5,14 +5,16 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import numpy as np
 from flint import fmpq, fmpq_mat, fmpq_poly
 
-from certify.constants.expb_numbers import frac, identity
+from certify.constants.expb_numbers import FloatMat, float_rows, frac, identity
 from certify.numeric.exact import qmat
 from certify.record import Record
 from certify.spec.plant import Matrix
 
-__all__ = ["Spectrum", "shifted", "classify", "poly_at", "nullspace", "pivot_columns"]
+__all__ = ["Spectrum", "shifted", "float_shifted", "classify", "poly_at", "nullspace",
+           "pivot_columns"]
 
 
 def shifted(Acl: Matrix, sigma: Fraction) -> fmpq_mat:
@@ -21,6 +23,17 @@ def shifted(Acl: Matrix, sigma: Fraction) -> fmpq_mat:
         raise ValueError(f"A+BK must be a non-empty square matrix, got {len(Acl)} rows")
     return qmat(tuple(tuple(x + (sigma if i == j else 0) for j, x in enumerate(r))
                        for i, r in enumerate(Acl)))
+
+
+def float_shifted(Acl: Matrix, sigma: Fraction) -> FloatMat:
+    """``float_matrix(shifted(Acl, sigma))``, the same floats (each the correctly rounded value
+    of its exact entry), without building the fmpq matrix (estimates only)."""
+    n = len(Acl)
+    if n == 0 or any(len(r) != n for r in Acl):
+        raise ValueError(f"A+BK must be a non-empty square matrix, got {len(Acl)} rows")
+    F = float_rows(Acl)
+    F[np.diag_indices(n)] = float_rows([[Acl[i][i] + sigma for i in range(n)]])[0]
+    return F
 
 
 def _coeffs(p: fmpq_poly) -> list[Fraction]:

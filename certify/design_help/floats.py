@@ -21,8 +21,8 @@ from certify.spec.plant import AUTO, Plant
 if TYPE_CHECKING:
     from certify.tuning.search import SearchResult
 
-__all__ = ["WhatIf", "SupMemo", "estimate_design", "estimate_constants", "float_matrix",
-           "decay_margin"]
+__all__ = ["WhatIf", "SupMemo", "shifted_floats", "estimate_design", "estimate_constants",
+           "float_matrix", "decay_margin"]
 
 
 @dataclass(frozen=True)
@@ -72,21 +72,41 @@ class SupMemo:
     """One run's float estimates of sup_t |e^{(A+BK+sigma I)t}|, keyed by their exact inputs
     (A + BK as the exact values of its floats, and sigma): the levers that leave A + BK and
     sigma alone (the step, M, D) and a gain studied twice reuse them.  Create one per run; it
-    holds floats only and never decides anything."""
+    holds floats only and never decides anything.
+
+    A + BK enters as its float matrix: the exact value of a finite float is the float, so its
+    bytes (with -0.0 made 0.0, both the rational 0) key the exact input, and the estimate is
+    that of the rational matrix, ``estimate_exp_sup`` (the same floats of F, see
+    :func:`shifted_floats`)."""
 
     def __init__(self) -> None:
-        self._values: dict[tuple[tuple[tuple[Fraction, ...], ...], Fraction], float] = {}
+        self._values: dict[tuple[bytes, Fraction], float] = {}
 
-    def get(self, Acl: tuple[tuple[Fraction, ...], ...], sigma: Fraction) -> float:
-        key = (Acl, sigma)
+    def get(self, Acl: np.ndarray, sigma: Fraction) -> float:
+        if not np.all(np.isfinite(Acl)):  # no exact value: what the exact path raises
+            return float(eb.estimate_exp_sup(_exact(Acl), sigma))
+        F = Acl + 0.0  # a copy; -0.0 + 0.0 is 0.0
+        key = (F.tobytes(), sigma)
         if key not in self._values:
-            self._values[key] = float(eb.estimate_exp_sup(Acl, sigma))
+            self._values[key] = float(eb.estimate_shifted_sup(shifted_floats(F, sigma)))
         return self._values[key]
 
 
-def _exact_Acl(w: WhatIf) -> tuple[tuple[Fraction, ...], ...]:
-    Acl = w.A + np.outer(w.B, w.K)
+def shifted_floats(Acl: np.ndarray, sigma: Fraction) -> np.ndarray:
+    """``float_shifted(exact Acl, sigma)`` for a finite float Acl without -0.0: off the
+    diagonal each entry is its own exact value, on it the correctly rounded Acl_ii + sigma."""
+    F = Acl.copy()
+    for i in range(F.shape[0]):
+        F[i, i] = safe_float(Fraction(float(Acl[i, i])) + sigma)
+    return F
+
+
+def _exact(Acl: np.ndarray) -> tuple[tuple[Fraction, ...], ...]:
     return tuple(tuple(Fraction(float(x)) for x in row) for row in Acl)
+
+
+def _exact_Acl(w: WhatIf) -> tuple[tuple[Fraction, ...], ...]:
+    return _exact(w.A + np.outer(w.B, w.K))
 
 
 def estimate_design(plant: Plant, w: WhatIf, sigma_ratio: float | None = None,
@@ -111,7 +131,7 @@ def estimate_design(plant: Plant, w: WhatIf, sigma_ratio: float | None = None,
         lam=None if d.lam == AUTO else d.lam, sigma=sigma,
         epsilon=None if d.epsilon == AUTO else d.epsilon, nu=None if d.nu == AUTO else d.nu,
         sigma_max=0.95 * margin)
-    Acl = _exact_Acl(w)
+    Acl = w.A + np.outer(w.B, w.K)
     ms_fixed = None if d.M_sigma == AUTO else safe_float(d.M_sigma)
     sups = memo if memo is not None else SupMemo()
 

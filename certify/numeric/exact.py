@@ -30,11 +30,24 @@ def qcol(v: Sequence[Fraction]) -> fmpq_mat:
     return fmpq_mat(len(v), 1, [to_fmpq(x) for x in v])
 
 
+#: the last closed loop computed from tuples (immutable), and the very objects it came from: a
+#: check asks for A + BK of its plant six times (1024 Fraction sums and products each at n = 32)
+_LAST_CLOSED_LOOP: list[object] = [None, None, None, None]
+
+
 def closed_loop(A: Sequence[Sequence[Fraction]], B: Sequence[Fraction],
                 K: Sequence[Fraction]) -> tuple[tuple[Fraction, ...], ...]:
     """A + B K exactly, as Fractions."""
+    last = _LAST_CLOSED_LOOP[:]  # one consistent snapshot, even if another thread stores
+    if last[0] is A and last[1] is B and last[2] is K:
+        assert isinstance(last[3], tuple)
+        return last[3]
     n = len(A)
-    return tuple(tuple(A[i][j] + B[i] * K[j] for j in range(n)) for i in range(n))
+    Acl = tuple(tuple(A[i][j] + B[i] * K[j] for j in range(n)) for i in range(n))
+    if isinstance(A, tuple) and all(isinstance(r, tuple) for r in A) \
+            and isinstance(B, tuple) and isinstance(K, tuple):
+        _LAST_CLOSED_LOOP[:] = [A, B, K, Acl]
+    return Acl
 
 
 def _fraction(x: fmpq) -> Fraction:

@@ -220,13 +220,13 @@ def test_advice_estimates_each_sup_once(monkeypatch: pytest.MonkeyPatch) -> None
     r = run_check(read_plant(str(MOTOR)))
     plain = lever_advice(r)
     calls: list[object] = []
-    real = eb.estimate_exp_sup
+    real = eb.estimate_shifted_sup
 
-    def counted(Acl: object, sigma: object) -> float:
-        calls.append((Acl, sigma))
-        return real(Acl, sigma)  # type: ignore[arg-type]
+    def counted(Ff: np.ndarray) -> float:  # F = A + BK + sigma I in floats: the exact input
+        calls.append(Ff.tobytes())
+        return real(Ff)
 
-    monkeypatch.setattr(eb, "estimate_exp_sup", counted)
+    monkeypatch.setattr(eb, "estimate_shifted_sup", counted)
     assert lever_advice(r) == plain
     assert calls and len(calls) == len(set(calls))
     # base + the LQR gains + the pole placement, never one per lever
