@@ -23,6 +23,7 @@ every step and the final answer); a tampered piece of evidence is rejected by bo
 
 from __future__ import annotations
 
+import functools
 import math
 import operator
 from collections.abc import Callable, Sequence
@@ -67,8 +68,14 @@ def _map(z: fmpz_mat, op: Callable[[fmpz, int], fmpz], k: int) -> fmpz_mat:
     return fmpz_mat(z.nrows(), z.ncols(), list(map(op, e, repeat(k, len(e)))))
 
 
+@functools.lru_cache(maxsize=8)
+def _eye(n: int) -> fmpz_mat:
+    """The n x n identity (shared: never mutated, every operation on it returns a new matrix)."""
+    return fmpz_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+
+
 def _ident(n: int, s: int) -> fmpz_mat:
-    return fmpz_mat(n, n, [s if i == j else 0 for i in range(n) for j in range(n)])
+    return _eye(n) * s
 
 
 def imul(a: IMat, b: IMat) -> IMat:
@@ -76,9 +83,10 @@ def imul(a: IMat, b: IMat) -> IMat:
     return _ints(_z(a) * _z(b))
 
 
-def _floats(m: fmpz_mat) -> np.ndarray:
-    """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only)."""
-    e = list(map(int, m.entries()))
+def _floats(m: fmpz_mat, entries: Sequence[fmpz] | None = None) -> np.ndarray:
+    """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only);
+    ``entries``: m's entries (row-major) when the caller has them."""
+    e = list(map(int, m.entries() if entries is None else entries))
     s = max(0, max(map(abs, e), default=0).bit_length() - 60)
     return np.array([float(x >> s) for x in e]).reshape(m.nrows(), m.ncols())
 
@@ -98,8 +106,8 @@ def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     Xi = np.rint(np.ldexp(X, _X_BITS - math.frexp(top)[1]))  # integers below 2^64: exact
     if any(Xi[i, i] == 0 for i in range(n)):
         return False
-    Xz = fmpz_mat(n, n, [int(x) for x in Xi.ravel()])
-    e = list(map(int, (Xz.transpose() * m * Xz).entries()))  # N, row-major
+    Xz = fmpz_mat(n, n, list(map(int, Xi.ravel().tolist())))
+    e = (Xz.transpose() * m * Xz).entries()  # N, row-major (fmpz: exact, like ints)
     a = list(map(abs, e))
     # N_ii > sum_{j != i} |N_ij| (>= 0, so N_ii > 0) for every row i
     return all(e[i * n + i] > sum(a[i * n:(i + 1) * n]) - a[i * n + i] for i in range(n))
@@ -119,12 +127,13 @@ def _not_psd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     return bool((vz.transpose() * m * vz)[0, 0] < 0)
 
 
-def _psd_z(m: fmpz_mat) -> bool:
-    """Exactly ``checker.exact.is_psd_int`` of m, by exact certificates when floats find them."""
+def _psd_z(m: fmpz_mat, entries: Sequence[fmpz] | None = None) -> bool:
+    """Exactly ``checker.exact.is_psd_int`` of m, by exact certificates when floats find them
+    (``entries``: m's entries, row-major, when the caller has them)."""
     n = m.nrows()
     if n == 0 or m != m.transpose():
         return is_psd_int(_ints(m))
-    mf = _floats(m)
+    mf = _floats(m, entries)
     if np.isfinite(mf).all():
         if _pd_certificate(m, mf):
             return True
@@ -164,11 +173,11 @@ def norm_bound(m: Mat) -> Fraction:
 def _inorm_z(z: fmpz_mat) -> int:
     """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1."""
     n, c = z.nrows(), z.ncols()
-    e = list(map(int, z.entries()))  # row-major
+    e = z.entries()  # row-major, fmpz: exact, like ints (and no conversion of each entry)
     f = sum(map(operator.mul, e, e))
     a = list(map(abs, e))
     rc = max(sum(a[i * c:(i + 1) * c]) for i in range(n)) * max(sum(a[j::c]) for j in range(c))
-    return math.isqrt(min(f, rc)) + 1
+    return math.isqrt(int(min(f, rc))) + 1
 
 
 def inorm(m: IMat) -> int:
@@ -250,13 +259,19 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
 
 
 def _psd_cut_z(d: int, q: fmpz_mat) -> bool:
+    """``expbound._psd_cut`` on FLINT integers: the entries of m = d I - q (row-major), cut by
+    s bits and n I subtracted, form the matrix tested (its float view from the same entries)."""
     n = q.nrows()
-    m = _ident(n, d) - q
-    top = int(max(abs(x) for x in m.entries())).bit_length()
+    e = (-q).entries()
+    for k in range(0, n * n, n + 1):  # the diagonal
+        e[k] += d
+    top = int(max(map(abs, e))).bit_length()
     s = max(0, top - PD_BITS)
     if s:
-        m = _map(m, operator.rshift, s) - _ident(n, n)
-    return _psd_z(m)
+        e = list(map(operator.rshift, e, repeat(s, len(e))))
+        for k in range(0, n * n, n + 1):
+            e[k] -= n
+    return _psd_z(fmpz_mat(n, n, e), e)
 
 
 def psd_cut(d: int, q: IMat) -> bool:
