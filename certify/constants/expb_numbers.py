@@ -12,7 +12,7 @@ from flint import arb, arb_mat, fmpq, fmpq_mat
 
 from certify.numeric.balls import decimal_up, upper_q
 from certify.numeric.float_view import safe_float
-from certify.numeric.norms import frobenius_upper, holder_upper
+from certify.numeric.norms import frobenius_upper, holder_upper, sum_squares
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -82,8 +82,6 @@ def holder_up(X: arb_mat) -> arb:
 
 def split_ball(X: arb_mat) -> tuple[arb_mat, arb]:
     """X as (exact midpoint, eps) with |Y - mid|_2 <= eps for every Y in the ball X."""
-    s = arb(0)
-    for x in X.entries():
-        r = arb(x.rad())
-        s += r * r
+    radii = list(map(arb, map(arb.rad, X.entries())))
+    s = sum_squares(radii)  # 0 + r_0^2 + r_1^2 + ..., in this order, as the loop it replaced
     return X.mid(), arb(s.sqrt().upper())

@@ -29,8 +29,8 @@ from flint import arb, arb_mat, ctx
 
 from certify.numeric.exact import qmat
 
-__all__ = ["enclose_norm2", "upper_norm2", "frobenius_upper", "holder_upper", "arb_mat_q",
-           "refine_steps", "enclose_with_vector"]
+__all__ = ["enclose_norm2", "upper_norm2", "frobenius_upper", "holder_upper", "sum_squares",
+           "arb_mat_q", "refine_steps", "enclose_with_vector"]
 
 _EXTRA_BITS = 64
 
@@ -63,14 +63,14 @@ def _ball_sum(xs: Iterable[arb]) -> arb:
     return total
 
 
-def _sum_squares(entries: list[arb]) -> arb:
+def sum_squares(entries: list[arb]) -> arb:
     """0 + x_0^2 + x_1^2 + ..., in this order."""
     return _ball_sum(map(operator.mul, entries, entries))
 
 
 def frobenius_upper(M: arb_mat) -> arb:
     """sqrt(sum M_ij^2) = |M|_F >= |M|_2 for every matrix in the ball (exact-ish for vectors)."""
-    return _sum_squares(M.entries()).nonnegative_part().sqrt()
+    return sum_squares(M.entries()).nonnegative_part().sqrt()
 
 
 def holder_upper(M: arb_mat) -> arb:
@@ -102,8 +102,9 @@ def upper_norm2(M: arb_mat) -> arb:
 
 def _to_numpy(M: arb_mat) -> np.ndarray:
     """Float midpoints (for steering only: never used to decide); ``float`` of an arb is the
-    float of its midpoint."""
-    return np.array(M.tolist(), dtype=float).reshape(M.nrows(), M.ncols())
+    float of its midpoint (the floats numpy's conversion of ``M.tolist()`` gives)."""
+    r, c = M.nrows(), M.ncols()
+    return np.fromiter(map(float, M.entries()), float, r * c).reshape(r, c)
 
 
 def _from_numpy(X: np.ndarray) -> arb_mat:
@@ -111,7 +112,9 @@ def _from_numpy(X: np.ndarray) -> arb_mat:
     return arb_mat(X.tolist())
 
 
+@functools.lru_cache(maxsize=8)
 def _identity(n: int) -> arb_mat:
+    """The exact n x n identity (shared: never mutated, operations on it return new matrices)."""
     return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
 
 
@@ -127,7 +130,7 @@ def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
     d = list(s_e)
     for i in range(n):
         d[i * n + i] = s_e[i * n + i] - lam[i]
-    off = _sum_squares(d)
+    off = sum_squares(d)
     delta = (2 * (off.sqrt() + frobenius_upper(G) * frobenius_upper(R))).mid()
     e: list[arb] = []
     for i in range(n):
@@ -208,9 +211,9 @@ def enclose_with_vector(M: arb_mat, tight: bool = True) -> tuple[arb, list[arb] 
         H = NQ.transpose() * NQ
         g, top = _gershgorin(H.entries(), k)
         # lower: |N q| / |q| for the column q of Q with the largest Rayleigh quotient
-        col = NQ.transpose().entries()[top * N.nrows():(top + 1) * N.nrows()]
-        q = Q.transpose().entries()[top * k:(top + 1) * k]
-        num, den = _sum_squares(col), _sum_squares(q)
+        col = [NQ[i, top] for i in range(N.nrows())]  # column ``top`` of NQ and of Q
+        q = [Q[i, top] for i in range(k)]
+        num, den = sum_squares(col), sum_squares(q)
         lower = (num / den).nonnegative_part().sqrt() if den > 0 else arb(0)
         if one_minus_e > 0:
             upper = (arb(g.upper()).max(arb(0)) / one_minus_e).sqrt()
@@ -229,9 +232,10 @@ def _gershgorin(h: list[arb], k: int) -> tuple[arb, int]:
     g = arb(0)
     top = 0
     best = arb(0)
+    a = list(map(abs, h))
     for i in range(k):
         row = h[i * k:(i + 1) * k]
-        radius = _ball_sum(map(abs, itertools.chain(row[:i], row[i + 1:])))
+        radius = _ball_sum(itertools.chain(a[i * k:i * k + i], a[i * k + i + 1:(i + 1) * k]))
         disk = row[i] + radius
         g = g.max(disk)
         if row[i].mid() > best.mid():
