@@ -86,9 +86,11 @@ def imul(a: IMat, b: IMat) -> IMat:
 def _floats(m: fmpz_mat, entries: Sequence[fmpz] | None = None) -> np.ndarray:
     """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only);
     ``entries``: m's entries (row-major) when the caller has them."""
-    e = list(map(int, m.entries() if entries is None else entries))
-    s = max(0, max(map(abs, e), default=0).bit_length() - 60)
-    return np.array([float(x >> s) for x in e]).reshape(m.nrows(), m.ncols())
+    e = m.entries() if entries is None else entries
+    s = max(0, int(max(map(abs, e), default=0)).bit_length() - 60)
+    # float of an fmpz is that of the Python int (correctly rounded)
+    return np.array([float(x >> s) for x in e] if s else list(map(float, e)),
+                    dtype=float).reshape(m.nrows(), m.ncols())
 
 
 def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
@@ -170,11 +172,12 @@ def norm_bound(m: Mat) -> Fraction:
     return R.sqrt_up(Fraction(min(f, r * c), d * d))
 
 
-def _inorm_z(z: fmpz_mat) -> int:
-    """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1."""
+def _inorm_z(z: fmpz_mat, gram: fmpz_mat | None = None) -> int:
+    """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1 (``gram``: z^T z when
+    known, whose trace is the Frobenius^2, the same integer)."""
     n, c = z.nrows(), z.ncols()
     e = z.entries()  # row-major, fmpz: exact, like ints (and no conversion of each entry)
-    f = sum(map(operator.mul, e, e))
+    f = sum(map(operator.mul, e, e)) if gram is None else sum(gram[j, j] for j in range(c))
     a = list(map(abs, e))
     rc = max(sum(a[i * c:(i + 1) * c]) for i in range(n)) * max(sum(a[j::c]) for j in range(c))
     return math.isqrt(int(min(f, rc))) + 1
@@ -353,11 +356,18 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     g = up64(norm_bound(G))
     Ez, acc = _ident(n, one), 0
     need: Fraction | None = None
-    known: list[object] = [None, 0]  # (the current E, _inorm of E)
+    known: list[object] = [None, 0, None]  # (the current E, _inorm of E, E^T E)
+
+    def gram_e() -> fmpz_mat:
+        if known[0] is not Ez:
+            known[:] = [Ez, None, Ez.transpose() * Ez]
+        g2 = known[2]
+        assert isinstance(g2, fmpz_mat)
+        return g2
 
     def inorm_e() -> int:
-        if known[0] is not Ez:
-            known[0], known[1] = Ez, _inorm_z(Ez)
+        if known[0] is not Ez or known[1] is None:
+            known[1] = _inorm_z(Ez, gram_e())
         n_e = known[1]
         assert isinstance(n_e, int)
         return n_e
@@ -365,8 +375,8 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     def rad_of(a: int) -> int:
         return -(-K_up.numerator * a // K_up.denominator)
 
-    def below(m: Fraction) -> bool:  # the checker forms E^T E first: no side effect skipped
-        return m > 0 and _psd_cut_z(math.floor(m * m * one * one), Ez.transpose() * Ez)
+    def below(m: Fraction) -> bool:  # E^T E of the current E, formed once (inorm_e's trace)
+        return m > 0 and _psd_cut_z(math.floor(m * m * one * one), gram_e())
 
     def tail(rad: int) -> bool:
         dif = inorm_e() if pi_zero else _inorm_z(Ez * dP - PsO)
