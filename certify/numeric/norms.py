@@ -118,8 +118,9 @@ def _identity(n: int) -> arb_mat:
     return arb_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
 
 
-def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
-    """One eigenvector refinement step (Ogita & Aishima 2018, RefSyEv) in midpoint arithmetic."""
+def _ogita_aishima(G: arb_mat, X: arb_mat, g_fro: arb | None = None) -> arb_mat:
+    """One eigenvector refinement step (Ogita & Aishima 2018, RefSyEv) in midpoint arithmetic
+    (``g_fro``: ``frobenius_upper(G)`` when the caller has it, the same ball)."""
     n = G.nrows()
     R = (_identity(n) - X.transpose() * X).mid()
     S = (X.transpose() * G * X).mid()
@@ -131,19 +132,20 @@ def _ogita_aishima(G: arb_mat, X: arb_mat) -> arb_mat:
     for i in range(n):
         d[i * n + i] = s_e[i * n + i] - lam[i]
     off = sum_squares(d)
-    delta = (2 * (off.sqrt() + frobenius_upper(G) * frobenius_upper(R))).mid()
+    g_f = frobenius_upper(G) if g_fro is None else g_fro
+    delta = (2 * (off.sqrt() + g_f * frobenius_upper(R))).mid()
     e: list[arb] = []
+    append = e.append
     for i in range(n):
-        for j in range(n):
-            k = i * n + j
-            if i == j:
-                e.append((r_e[k] / 2).mid())
-                continue
-            gap = lam[j] - lam[i]
-            if abs(gap).mid() > delta:
-                e.append(((s_e[k] + lam[j] * r_e[k]) / gap).mid())
-            else:
-                e.append((r_e[k] / 2).mid())
+        lam_i, k0 = lam[i], i * n
+        for j, lam_j in enumerate(lam):
+            k = k0 + j
+            if i != j:
+                gap = lam_j - lam_i
+                if abs(gap).mid() > delta:
+                    append(((s_e[k] + lam_j * r_e[k]) / gap).mid())
+                    continue
+            append((r_e[k] / 2).mid())
     return (X + X * arb_mat(n, n, e)).mid()
 
 
@@ -170,8 +172,9 @@ def _approx_eigvecs(N: arb_mat, refine: bool, prec: int) -> arb_mat | None:
     if not refine:
         return X
     G = (N.mid().transpose() * N.mid()).mid()
+    g_fro = frobenius_upper(G)  # the same ball in every step
     for _ in range(refine_steps(prec)):
-        X = _ogita_aishima(G, X)
+        X = _ogita_aishima(G, X, g_fro)
     # Newton-Schulz re-orthonormalisation: keeps e = |X^T X - I| tiny even when tight clusters
     # of eigenvalues (rank-deficient G) slow the eigenvector refinement down
     ident = _identity(n)
