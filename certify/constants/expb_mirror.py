@@ -31,11 +31,12 @@ from fractions import Fraction
 from itertools import repeat
 
 import numpy as np
-from flint import fmpz, fmpz_mat
+from flint import fmpq_mat, fmpz, fmpz_mat
 
 from certify.checker import expbound as chk
 from certify.checker import rational as R  # noqa: N812 - the checker's interval library
 from certify.checker.exact import Mat, eye, is_psd_int, lin, tr
+from certify.numeric.exact import qmat, to_fmpq
 
 __all__ = ["IMat", "Enc", "up64", "psd_int", "psd_cut", "norm_bound", "inorm", "scaled", "imul",
            "mul", "step", "expm", "refuted", "lyapunov", "proved"]
@@ -311,8 +312,47 @@ def _tail_p(Ez: fmpz_mat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...],
     return _psd_cut_z(d, X.transpose() * (_z(Qs) * X))
 
 
+def _is_square_of_fractions(m: object, n: int) -> bool:
+    return isinstance(m, list) and len(m) == n and all(
+        isinstance(r, list) and len(r) == n and all(type(x) is Fraction for x in r) for r in m)
+
+
+def _psd_q(m: fmpq_mat) -> bool:
+    """``checker.exact.is_psd`` of the rational matrix m: symmetric, and its integer multiple by
+    the lcm of the denominators (``numer_denom``, as ``is_psd`` scales) positive semidefinite."""
+    if m != m.transpose():
+        return False
+    return _psd_z(m.numer_denom()[0])
+
+
 def _preconditions(G: Mat, ev: dict[str, object]) -> bool:
-    """The projector, |Pi| and Lyapunov conditions at the start of ``expbound.proved``."""
+    """The projector, |Pi| and Lyapunov conditions at the start of ``expbound.proved``, in
+    FLINT's exact rationals (the same matrices, the same answers); evidence of another shape
+    or type goes through the checker's own list arithmetic, which raises as the checker does."""
+    n = len(G)
+    Pi, P = ev["Pi"], ev["P"]
+    pi_norm, c_lo, c_hi = ev["pi_norm"], ev["c_lo"], ev["c_hi"]
+    if not (n and all(_is_square_of_fractions(m, n) for m in (G, Pi, P))
+            and all(type(x) is Fraction for x in (pi_norm, c_lo, c_hi))):
+        return _preconditions_lists(G, ev)
+    assert isinstance(Pi, list) and isinstance(P, list)
+    assert isinstance(pi_norm, Fraction) and isinstance(c_lo, Fraction)
+    assert isinstance(c_hi, Fraction)
+    Gq, Piq, Pq = qmat(G), qmat(Pi), qmat(P)
+    zero, one = fmpq_mat(n, n), fmpq_mat(n, n, [int(i == j) for i in range(n) for j in range(n)])
+    Gh = Gq - Piq
+    checks = (  # all five evaluated, as in the checker
+        Piq * Piq == Piq and Gq * Piq == zero and Piq * Gq == zero,
+        pi_norm >= 0 and _psd_q(one * to_fmpq(pi_norm * pi_norm) - Piq.transpose() * Piq),
+        c_lo > 0 and _psd_q(Pq - one * to_fmpq(c_lo)),
+        _psd_q(one * to_fmpq(c_hi) - Pq),
+        _psd_q(-(Gh.transpose() * Pq + Pq * Gh)),
+    )
+    return all(checks)
+
+
+def _preconditions_lists(G: Mat, ev: dict[str, object]) -> bool:
+    """:func:`_preconditions` on the checker's list matrices (any evidence)."""
     n = len(G)
     Pi, P = ev["Pi"], ev["P"]
     pi_norm, c_lo, c_hi = ev["pi_norm"], ev["c_lo"], ev["c_hi"]
