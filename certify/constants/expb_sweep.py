@@ -19,7 +19,7 @@ from certify.constants.expb_numbers import (
     short_up,
     split_ball,
 )
-from certify.numeric.balls import ball, decimal_down, le, lower_q
+from certify.numeric.balls import ball, decimal_down, le, lower_q, upper_q
 from certify.numeric.float_view import safe_float
 from certify.numeric.norms import enclose_norm2
 from certify.numeric.truth import Truth
@@ -99,8 +99,11 @@ class Sweep(Record):
         return Sample(t, Gm, eps, g, "frobenius", d, fro, acc)
 
     def tighten(self, s: Sample, spectral: bool = False) -> Sample:
-        """One rung up the ladder Frobenius -> Hölder -> spectral (or straight to spectral)."""
-        if s.how == "frobenius" and not spectral:
+        """One rung up the ladder Frobenius -> Hölder -> spectral (or straight to spectral).
+
+        The Hölder rung is skipped where it cannot lower g (:func:`_holder_loses`): then the
+        ladder goes on to the spectral bound, as it did after computing the Hölder bound."""
+        if s.how == "frobenius" and not spectral and not _holder_loses(s):
             g = short_up(holder_up(s.Gm) + s.eps, self.infl)
             if g < s.g:
                 return Sample(s.t, s.Gm, s.eps, g, "holder", s.d, s.fro, s.acc)
@@ -137,6 +140,28 @@ class Sweep(Record):
         h = arb(2) ** j
         # sup_{u <= h} |e^{Fu}| <= min(e^{h nu}, K): K from the tail certificate bounds all u
         return h * h / 8 * (h * ball(self.nu)).exp().min(ball(self.K)) * ball(cur.d)
+
+
+#: the float Hölder bound must exceed the float Frobenius bound by this factor before the
+#: rung is skipped: both floats are within ~n 2^-53 relative of the exact values (n <= 10^4)
+_HOLDER_SKIP = 1 + 1e-9
+
+
+def _holder_loses(s: Sample) -> bool:
+    """Steering only (floats): sqrt(|Gm|_1 |Gm|_inf) is above |Gm|_F by more than float error,
+    so the Hölder rung's g, short_up(holder_up(Gm) + eps) >= (H + eps)(1 + infl) with H the
+    exact Hölder bound, is >= the Frobenius g, short_up(fro + eps) <= (F (1 + 2^-100) + eps)
+    (1 + infl)(1 + 10^-19): tighten would not take it (``g < s.g`` fails) and would go on to
+    the spectral bound; skipping its Arb computation leaves the Sample the same.  Any doubt
+    (a non-finite float, a margin below 1e-9) computes the rung as before."""
+    Gm = s.Gm
+    r, c = Gm.nrows(), Gm.ncols()
+    with np.errstate(all="ignore"):
+        X = np.abs(np.fromiter(map(float, Gm.entries()), float, r * c).reshape(r, c))
+        hol = math.sqrt(float(X.sum(axis=0).max()) * float(X.sum(axis=1).max()))
+    fro, eps = safe_float(lower_q(s.fro)), safe_float(upper_q(s.eps))
+    return (math.isfinite(hol) and math.isfinite(fro) and hol > fro * _HOLDER_SKIP
+            and eps <= fro / 16)  # eps << |Gm|_F: the 1e-18 gap is not absorbed by eps
 
 
 class Outcome(Record):
