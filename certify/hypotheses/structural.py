@@ -43,6 +43,12 @@ def decide_stabilizable(A: Sequence[Sequence[Fraction]],
     n = len(A)
     Aq = qmat(A)
     col = qcol(B)
+    krylov = [col]
+    for _ in range(n - 1):
+        krylov.append(Aq * krylov[-1])
+    if _rank(krylov, n) == n:  # the greedy pick below would keep every column: one rank test
+        return StructuralDecision(Truth.TRUE, "(A, B) is controllable (exact rank test), "
+                                              "hence stabilizable")
     basis: list[fmpq_mat] = []
     v = col
     for _ in range(n):
