@@ -60,14 +60,14 @@ def _vector(q: list[arb], M: fmpq_mat, c: Fraction) -> tuple[Fraction, ...]:
     if big == 0:
         return (Fraction(1),) + (Fraction(0),) * (len(q) - 1)
     best = [Fraction(round(x / big * (1 << _VEC_BITS)), 1 << _VEC_BITS) for x in mids]
+    c2 = qmat(((c * c,),))
     for k in range(12):  # an exact rational singular vector, when there is one
         vc = [Fraction(round(x * 10**k), 10**k) for x in best]
         if any(vc):
-            mv = M * qmat(tuple((x,) for x in vc))
-            f2 = sum((Fraction(int(mv[i, 0].p), int(mv[i, 0].q)) ** 2 for i in range(mv.nrows())),
-                     Fraction(0))
-            v2 = sum((x * x for x in vc), Fraction(0))  # soundness-guard: ok (exact Fractions)
-            if f2 == c * c * v2:
+            vq = qmat(tuple((x,) for x in vc))
+            mv = M * vq
+            # |M v|^2 == c^2 |v|^2, exactly (fmpq: the sums of squares as 1 x 1 products)
+            if mv.transpose() * mv == c2 * (vq.transpose() * vq):
                 return tuple(vc)
     return tuple(best)
 
