@@ -191,10 +191,12 @@ def inorm(m: IMat) -> int:
 
 def _mul_z(a: ZEnc, b: ZEnc, nb: int | None = None) -> ZEnc:
     """``expbound._mul`` (``nb``: _inorm of b's matrix when known); a norm that a zero radius
-    multiplies is not computed (the sum is the same)."""
+    multiplies is not computed (the sum is the same), nor twice for a square (B is A)."""
     (A, ra), (B, rb) = a, b
     C = _map(A * B, operator.rshift, K_BITS)
     na = _inorm_z(A) if rb else 0
+    if nb is None and B is A and rb:
+        nb = na
     nb = (_inorm_z(B) if nb is None else nb) if ra else 0
     return C, -(-(na * rb + ra * nb + ra * rb) // ONE) + A.nrows()
 
