@@ -23,6 +23,7 @@ every step and the final answer); a tampered piece of evidence is rejected by bo
 
 from __future__ import annotations
 
+import functools
 import math
 import operator
 from collections.abc import Callable, Sequence
@@ -30,11 +31,12 @@ from fractions import Fraction
 from itertools import repeat
 
 import numpy as np
-from flint import fmpz, fmpz_mat
+from flint import fmpq_mat, fmpz, fmpz_mat
 
 from certify.checker import expbound as chk
 from certify.checker import rational as R  # noqa: N812 - the checker's interval library
 from certify.checker.exact import Mat, eye, is_psd_int, lin, tr
+from certify.numeric.exact import qmat, to_fmpq
 
 __all__ = ["IMat", "Enc", "up64", "psd_int", "psd_cut", "norm_bound", "inorm", "scaled", "imul",
            "mul", "step", "expm", "refuted", "lyapunov", "proved"]
@@ -67,8 +69,14 @@ def _map(z: fmpz_mat, op: Callable[[fmpz, int], fmpz], k: int) -> fmpz_mat:
     return fmpz_mat(z.nrows(), z.ncols(), list(map(op, e, repeat(k, len(e)))))
 
 
+@functools.lru_cache(maxsize=8)
+def _eye(n: int) -> fmpz_mat:
+    """The n x n identity (shared: never mutated, every operation on it returns a new matrix)."""
+    return fmpz_mat(n, n, [1 if i == j else 0 for i in range(n) for j in range(n)])
+
+
 def _ident(n: int, s: int) -> fmpz_mat:
-    return fmpz_mat(n, n, [s if i == j else 0 for i in range(n) for j in range(n)])
+    return _eye(n) * s
 
 
 def imul(a: IMat, b: IMat) -> IMat:
@@ -76,11 +84,14 @@ def imul(a: IMat, b: IMat) -> IMat:
     return _ints(_z(a) * _z(b))
 
 
-def _floats(m: fmpz_mat) -> np.ndarray:
-    """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only)."""
-    e = list(map(int, m.entries()))
-    s = max(0, max(map(abs, e), default=0).bit_length() - 60)
-    return np.array([float(x >> s) for x in e]).reshape(m.nrows(), m.ncols())
+def _floats(m: fmpz_mat, entries: Sequence[fmpz] | None = None) -> np.ndarray:
+    """m / 2^s in binary64 for some s >= 0 (a float view that never overflows; heuristic only);
+    ``entries``: m's entries (row-major) when the caller has them."""
+    e = m.entries() if entries is None else entries
+    s = max(0, int(max(map(abs, e), default=0)).bit_length() - 60)
+    # float of an fmpz is that of the Python int (correctly rounded)
+    return np.array([float(x >> s) for x in e] if s else list(map(float, e)),
+                    dtype=float).reshape(m.nrows(), m.ncols())
 
 
 def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
@@ -98,8 +109,8 @@ def _pd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     Xi = np.rint(np.ldexp(X, _X_BITS - math.frexp(top)[1]))  # integers below 2^64: exact
     if any(Xi[i, i] == 0 for i in range(n)):
         return False
-    Xz = fmpz_mat(n, n, [int(x) for x in Xi.ravel()])
-    e = list(map(int, (Xz.transpose() * m * Xz).entries()))  # N, row-major
+    Xz = fmpz_mat(n, n, list(map(int, Xi.ravel().tolist())))
+    e = (Xz.transpose() * m * Xz).entries()  # N, row-major (fmpz: exact, like ints)
     a = list(map(abs, e))
     # N_ii > sum_{j != i} |N_ij| (>= 0, so N_ii > 0) for every row i
     return all(e[i * n + i] > sum(a[i * n:(i + 1) * n]) - a[i * n + i] for i in range(n))
@@ -119,12 +130,13 @@ def _not_psd_certificate(m: fmpz_mat, mf: np.ndarray) -> bool:
     return bool((vz.transpose() * m * vz)[0, 0] < 0)
 
 
-def _psd_z(m: fmpz_mat) -> bool:
-    """Exactly ``checker.exact.is_psd_int`` of m, by exact certificates when floats find them."""
+def _psd_z(m: fmpz_mat, entries: Sequence[fmpz] | None = None) -> bool:
+    """Exactly ``checker.exact.is_psd_int`` of m, by exact certificates when floats find them
+    (``entries``: m's entries, row-major, when the caller has them)."""
     n = m.nrows()
     if n == 0 or m != m.transpose():
         return is_psd_int(_ints(m))
-    mf = _floats(m)
+    mf = _floats(m, entries)
     if np.isfinite(mf).all():
         if _pd_certificate(m, mf):
             return True
@@ -161,14 +173,15 @@ def norm_bound(m: Mat) -> Fraction:
     return R.sqrt_up(Fraction(min(f, r * c), d * d))
 
 
-def _inorm_z(z: fmpz_mat) -> int:
-    """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1."""
+def _inorm_z(z: fmpz_mat, gram: fmpz_mat | None = None) -> int:
+    """``expbound._inorm``: isqrt(min(Frobenius^2, |z|_1 |z|_inf)) + 1 (``gram``: z^T z when
+    known, whose trace is the Frobenius^2, the same integer)."""
     n, c = z.nrows(), z.ncols()
-    e = list(map(int, z.entries()))  # row-major
-    f = sum(map(operator.mul, e, e))
+    e = z.entries()  # row-major, fmpz: exact, like ints (and no conversion of each entry)
+    f = sum(map(operator.mul, e, e)) if gram is None else sum(gram[j, j] for j in range(c))
     a = list(map(abs, e))
     rc = max(sum(a[i * c:(i + 1) * c]) for i in range(n)) * max(sum(a[j::c]) for j in range(c))
-    return math.isqrt(min(f, rc)) + 1
+    return math.isqrt(int(min(f, rc))) + 1
 
 
 def inorm(m: IMat) -> int:
@@ -178,10 +191,12 @@ def inorm(m: IMat) -> int:
 
 def _mul_z(a: ZEnc, b: ZEnc, nb: int | None = None) -> ZEnc:
     """``expbound._mul`` (``nb``: _inorm of b's matrix when known); a norm that a zero radius
-    multiplies is not computed (the sum is the same)."""
+    multiplies is not computed (the sum is the same), nor twice for a square (B is A)."""
     (A, ra), (B, rb) = a, b
     C = _map(A * B, operator.rshift, K_BITS)
     na = _inorm_z(A) if rb else 0
+    if nb is None and B is A and rb:
+        nb = na
     nb = (_inorm_z(B) if nb is None else nb) if ra else 0
     return C, -(-(na * rb + ra * nb + ra * rb) // ONE) + A.nrows()
 
@@ -250,13 +265,19 @@ def refuted(G: Mat, M: Fraction, t: Fraction, v: list[Fraction], strict: bool = 
 
 
 def _psd_cut_z(d: int, q: fmpz_mat) -> bool:
+    """``expbound._psd_cut`` on FLINT integers: the entries of m = d I - q (row-major), cut by
+    s bits and n I subtracted, form the matrix tested (its float view from the same entries)."""
     n = q.nrows()
-    m = _ident(n, d) - q
-    top = int(max(abs(x) for x in m.entries())).bit_length()
+    e = (-q).entries()
+    for k in range(0, n * n, n + 1):  # the diagonal
+        e[k] += d
+    top = int(max(map(abs, e))).bit_length()
     s = max(0, top - PD_BITS)
     if s:
-        m = _map(m, operator.rshift, s) - _ident(n, n)
-    return _psd_z(m)
+        e = list(map(operator.rshift, e, repeat(s, len(e))))
+        for k in range(0, n * n, n + 1):
+            e[k] -= n
+    return _psd_z(fmpz_mat(n, n, e), e)
 
 
 def psd_cut(d: int, q: IMat) -> bool:
@@ -293,8 +314,47 @@ def _tail_p(Ez: fmpz_mat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...],
     return _psd_cut_z(d, X.transpose() * (_z(Qs) * X))
 
 
+def _is_square_of_fractions(m: object, n: int) -> bool:
+    return isinstance(m, list) and len(m) == n and all(
+        isinstance(r, list) and len(r) == n and all(type(x) is Fraction for x in r) for r in m)
+
+
+def _psd_q(m: fmpq_mat) -> bool:
+    """``checker.exact.is_psd`` of the rational matrix m: symmetric, and its integer multiple by
+    the lcm of the denominators (``numer_denom``, as ``is_psd`` scales) positive semidefinite."""
+    if m != m.transpose():
+        return False
+    return _psd_z(m.numer_denom()[0])
+
+
 def _preconditions(G: Mat, ev: dict[str, object]) -> bool:
-    """The projector, |Pi| and Lyapunov conditions at the start of ``expbound.proved``."""
+    """The projector, |Pi| and Lyapunov conditions at the start of ``expbound.proved``, in
+    FLINT's exact rationals (the same matrices, the same answers); evidence of another shape
+    or type goes through the checker's own list arithmetic, which raises as the checker does."""
+    n = len(G)
+    Pi, P = ev["Pi"], ev["P"]
+    pi_norm, c_lo, c_hi = ev["pi_norm"], ev["c_lo"], ev["c_hi"]
+    if not (n and all(_is_square_of_fractions(m, n) for m in (G, Pi, P))
+            and all(type(x) is Fraction for x in (pi_norm, c_lo, c_hi))):
+        return _preconditions_lists(G, ev)
+    assert isinstance(Pi, list) and isinstance(P, list)
+    assert isinstance(pi_norm, Fraction) and isinstance(c_lo, Fraction)
+    assert isinstance(c_hi, Fraction)
+    Gq, Piq, Pq = qmat(G), qmat(Pi), qmat(P)
+    zero, one = fmpq_mat(n, n), fmpq_mat(n, n, [int(i == j) for i in range(n) for j in range(n)])
+    Gh = Gq - Piq
+    checks = (  # all five evaluated, as in the checker
+        Piq * Piq == Piq and Gq * Piq == zero and Piq * Gq == zero,
+        pi_norm >= 0 and _psd_q(one * to_fmpq(pi_norm * pi_norm) - Piq.transpose() * Piq),
+        c_lo > 0 and _psd_q(Pq - one * to_fmpq(c_lo)),
+        _psd_q(one * to_fmpq(c_hi) - Pq),
+        _psd_q(-(Gh.transpose() * Pq + Pq * Gh)),
+    )
+    return all(checks)
+
+
+def _preconditions_lists(G: Mat, ev: dict[str, object]) -> bool:
+    """:func:`_preconditions` on the checker's list matrices (any evidence)."""
     n = len(G)
     Pi, P = ev["Pi"], ev["P"]
     pi_norm, c_lo, c_hi = ev["pi_norm"], ev["c_lo"], ev["c_hi"]
@@ -338,11 +398,18 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     g = up64(norm_bound(G))
     Ez, acc = _ident(n, one), 0
     need: Fraction | None = None
-    known: list[object] = [None, 0]  # (the current E, _inorm of E)
+    known: list[object] = [None, 0, None]  # (the current E, _inorm of E, E^T E)
+
+    def gram_e() -> fmpz_mat:
+        if known[0] is not Ez:
+            known[:] = [Ez, None, Ez.transpose() * Ez]
+        g2 = known[2]
+        assert isinstance(g2, fmpz_mat)
+        return g2
 
     def inorm_e() -> int:
-        if known[0] is not Ez:
-            known[0], known[1] = Ez, _inorm_z(Ez)
+        if known[0] is not Ez or known[1] is None:
+            known[1] = _inorm_z(Ez, gram_e())
         n_e = known[1]
         assert isinstance(n_e, int)
         return n_e
@@ -350,8 +417,8 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     def rad_of(a: int) -> int:
         return -(-K_up.numerator * a // K_up.denominator)
 
-    def below(m: Fraction) -> bool:  # the checker forms E^T E first: no side effect skipped
-        return m > 0 and _psd_cut_z(math.floor(m * m * one * one), Ez.transpose() * Ez)
+    def below(m: Fraction) -> bool:  # E^T E of the current E, formed once (inorm_e's trace)
+        return m > 0 and _psd_cut_z(math.floor(m * m * one * one), gram_e())
 
     def tail(rad: int) -> bool:
         dif = inorm_e() if pi_zero else _inorm_z(Ez * dP - PsO)
