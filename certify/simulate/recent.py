@@ -13,6 +13,7 @@ content-keyed path decides).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from contextlib import suppress
 from typing import Any, Generic, NamedTuple, TypeVar
 
 from certify.simulate.discretize import FloatPlant
@@ -56,10 +57,8 @@ class IdentityMemo(Generic[T]):
     def put(self, key: tuple[object, ...], fps: Sequence[FloatPlant],
             pinned: tuple[object, ...], value: T) -> None:
         if len(self._d) >= self.size:
-            try:
+            with suppress(StopIteration, RuntimeError):  # emptied or resized by another thread
                 self._d.pop(next(iter(self._d)), None)
-            except (StopIteration, RuntimeError):  # emptied or resized by another thread
-                pass
         self._d[key] = _Entry(value, tuple(fps) + pinned, plant_contents(fps))
 
     def clear(self) -> None:
