@@ -9,8 +9,9 @@ Mat = list[list[Fraction]]
 
 
 def matmul(a: Mat, b: Mat) -> Mat:
-    bt = list(zip(*b, strict=True))
-    return [[sum((x * y for x, y in zip(r, c, strict=True)), Fraction(0)) for c in bt] for r in a]
+    """a b, as integers over the product of the common denominators (the same rationals)."""
+    (ai, da), (bi, db) = scaled(a), scaled(b)
+    return [[Fraction(x, da * db) for x in r] for r in imul(ai, bi)]
 
 
 def tr(a: Mat) -> Mat:
@@ -34,57 +35,65 @@ def fro2(a: Mat) -> Fraction:
 def scaled(m: Mat) -> tuple[list[list[int]], int]:
     """m = mi / d with integers (d the lcm of the denominators)."""
     d = math.lcm(*(x.denominator for r in m for x in r))
-    return [[int(x * d) for x in r] for r in m], d
+    return [[x.numerator * (d // x.denominator) for x in r] for r in m], d
+
+
+def imul(a: list[list[int]], b: list[list[int]]) -> list[list[int]]:
+    """Product of integer matrices (sums over zipped rows and columns)."""
+    bt = list(zip(*b, strict=True))
+    return [[sum(map(int.__mul__, r, c)) for c in bt] for r in a]
 
 
 def is_psd(s: Mat) -> bool:
     """True iff the symmetric rational matrix s is positive semidefinite: times its common
-    denominator (a positive factor, which keeps the answer) it is an integer matrix for
-    :func:`is_psd_int`."""
-    n = len(s)
-    if any(s[i][j] != s[j][i] for i in range(n) for j in range(n)):
-        return False
+    denominator (a positive factor, which keeps the answer and the symmetry) it is an integer
+    matrix for :func:`is_psd_int`."""
     return is_psd_int(scaled(s)[0])
 
 
 def is_psd_int(m: list[list[int]]) -> bool:
-    """True iff the symmetric integer matrix m is positive semidefinite, by fraction-free
-    elimination: the Schur complement of a positive pivot p, scaled by p (p a_ij - a_ik a_kj)
-    and divided by the gcd of its entries, is PSD iff m is; a zero pivot of a PSD matrix has a
-    zero row; a negative one refutes.  A completed elimination writes m = L D L^T, D >= 0."""
+    """True iff the integer matrix m is symmetric and positive semidefinite, by fraction-free
+    (Bareiss) elimination on the upper triangle (a symmetric matrix stays symmetric): the Schur
+    complement of a positive pivot p, scaled by p (p a_ij - a_ik a_kj) and divided exactly by
+    the previous positive pivot, is a positive multiple of the exact one, so it is PSD iff m is;
+    a zero pivot of a PSD matrix has a zero row (its row and column are dropped, the rest is
+    unchanged); a negative one refutes.  A completed elimination writes m = L D L^T, D >= 0.
+    (Sylvester's identity: the entries after each step are minors of m, so the division is
+    exact.)"""
     n = len(m)
-    a = [list(r) for r in m]
-    for k in range(n):
-        p = a[k][k]
-        if p < 0:
+    if any(len(r) != n for r in m) or any(m[i][j] != m[j][i] for i in range(n) for j in range(i)):
+        return False
+    a, last = [r[i:] for i, r in enumerate(m)], 1  # row i: a_ii, a_i(i+1), ...
+    while a:
+        p, t = a[0][0], a[0][1:]  # t: the pivot row right of the pivot, t[i] = a_0(i+1)
+        if p < 0 or (p == 0 and any(t)):
             return False
         if p == 0:
-            if any(a[k][j] for j in range(k + 1, n)):
-                return False
+            a = a[1:]
             continue
-        for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                a[i][j] = p * a[i][j] - a[i][k] * a[k][j]
-        d = 0
-        for i in range(k + 1, n):
-            for j in range(k + 1, n):
-                d = math.gcd(d, a[i][j])
-        if d > 1:
-            for i in range(k + 1, n):
-                for j in range(k + 1, n):
-                    a[i][j] //= d
+        a = [[(p * x - t[i] * y) // last for x, y in zip(r, t[i:], strict=True)]
+             for i, r in enumerate(a[1:])]
+        last = p
     return True
 
 
 def charpoly(a: Mat) -> list[Fraction]:
-    """Monic characteristic polynomial, highest degree first (Faddeev-LeVerrier)."""
+    """Monic characteristic polynomial, highest degree first (Faddeev-LeVerrier on ai = d a,
+    d the common denominator: M_1 = I, M_k = ai M_(k-1) + e_(k-1) I, e_k = -tr(ai M_k) / k are
+    the integer coefficients of ai's polynomial, so a's are e_k / d^k, the same rationals)."""
+    ai, d = scaled(a)
     n = len(a)
-    c = [Fraction(1)]
-    m = eye(n, Fraction(0))
+    e, m = [1], [[0] * n for _ in range(n)]
     for k in range(1, n + 1):
-        m = lin(matmul(a, m), eye(n, c[-1]))
-        c.append(-sum((matmul(a, m)[i][i] for i in range(n)), Fraction(0)) / k)
-    return c
+        m = imul(ai, m)
+        for i in range(n):
+            m[i][i] += e[-1]
+        cols = zip(*m, strict=True)
+        t = -sum(sum(map(int.__mul__, r, c)) for r, c in zip(ai, cols, strict=True))  # tr
+        if t % k:  # Newton's identities: never for an integer matrix
+            raise ValueError("Faddeev-LeVerrier: a non-integer coefficient")
+        e.append(t // k)
+    return [Fraction(x, d**k) for k, x in enumerate(e)]
 
 
 def hurwitz_poly(c: list[Fraction]) -> bool:

@@ -14,7 +14,7 @@ import math
 from fractions import Fraction
 
 from . import rational as R  # noqa: N812 - R is the interval library, as in the docs
-from .exact import Mat, eye, fro2, is_psd, is_psd_int, lin, matmul, scaled, tr
+from .exact import Mat, eye, fro2, imul, is_psd, is_psd_int, lin, matmul, scaled, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
 PD_BITS = 64  # significant bits the PSD tests of the partition keep (see _psd_cut)
@@ -38,9 +38,7 @@ def _inorm(m: IMat) -> int:
     return math.isqrt(min(f, rc)) + 1
 
 
-def _imul(a: IMat, b: IMat) -> IMat:
-    bt = list(zip(*b, strict=True))
-    return [[sum(x * y for x, y in zip(r, c, strict=True)) for c in bt] for r in a]
+_imul = imul  # the name the generator's FLINT mirror and its tests cite
 
 
 def _mul(a: Enc, b: Enc) -> Enc:
