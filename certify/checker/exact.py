@@ -39,27 +39,31 @@ def scaled(m: Mat) -> tuple[list[list[int]], int]:
 
 
 def imul(a: list[list[int]], b: list[list[int]]) -> list[list[int]]:
-    """Product of integer matrices (sums over zipped rows and columns)."""
-    bt = list(zip(*b, strict=True))
-    return [[sum(map(int.__mul__, r, c)) for c in bt] for r in a]
+    """Product of integer matrices: sums over a row's non-zero entries zipped with columns."""
+    bt, out = list(zip(*b, strict=True)), []
+    for r in a:
+        ks = [k for k, x in enumerate(r) if x]
+        if len(ks) == len(r):
+            out.append([sum(map(int.__mul__, r, c)) for c in bt])
+        else:
+            xs = [r[k] for k in ks]
+            out.append([sum(map(int.__mul__, xs, map(c.__getitem__, ks))) for c in bt])
+    return out
 
 
 def is_psd(s: Mat) -> bool:
-    """True iff the symmetric rational matrix s is positive semidefinite: times its common
-    denominator (a positive factor, which keeps the answer and the symmetry) it is an integer
-    matrix for :func:`is_psd_int`."""
+    """True iff the symmetric rational matrix s is PSD: :func:`is_psd_int` of s times its common
+    denominator (a positive factor: the same answer, the same symmetry)."""
     return is_psd_int(scaled(s)[0])
 
 
 def is_psd_int(m: list[list[int]]) -> bool:
     """True iff the integer matrix m is symmetric and positive semidefinite, by fraction-free
-    (Bareiss) elimination on the upper triangle (a symmetric matrix stays symmetric): the Schur
-    complement of a positive pivot p, scaled by p (p a_ij - a_ik a_kj) and divided exactly by
-    the previous positive pivot, is a positive multiple of the exact one, so it is PSD iff m is;
-    a zero pivot of a PSD matrix has a zero row (its row and column are dropped, the rest is
-    unchanged); a negative one refutes.  A completed elimination writes m = L D L^T, D >= 0.
-    (Sylvester's identity: the entries after each step are minors of m, so the division is
-    exact.)"""
+    (Bareiss) elimination on the upper triangle: p a_ij - a_ik a_kj for a positive pivot p,
+    divided exactly (Sylvester's identity: the entries are minors of m) by the previous one, is
+    a positive multiple of the Schur complement, PSD iff m is; a zero pivot of a PSD matrix has
+    a zero row (row and column dropped); a negative one refutes.  Completed: m = L D L^T, D >= 0.
+    """
     n = len(m)
     if any(len(r) != n for r in m) or any(m[i][j] != m[j][i] for i in range(n) for j in range(i)):
         return False
@@ -81,8 +85,7 @@ def charpoly(a: Mat) -> list[Fraction]:
     """Monic characteristic polynomial, highest degree first (Faddeev-LeVerrier on ai = d a,
     d the common denominator: M_1 = I, M_k = ai M_(k-1) + e_(k-1) I, e_k = -tr(ai M_k) / k are
     the integer coefficients of ai's polynomial, so a's are e_k / d^k, the same rationals)."""
-    ai, d = scaled(a)
-    n = len(a)
+    (ai, d), n = scaled(a), len(a)
     e, m = [1], [[0] * n for _ in range(n)]
     for k in range(1, n + 1):
         m = imul(ai, m)
