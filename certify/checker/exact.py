@@ -52,8 +52,7 @@ def imul(a: list[list[int]], b: list[list[int]]) -> list[list[int]]:
 
 
 def is_psd(s: Mat) -> bool:
-    """True iff the symmetric rational matrix s is PSD: :func:`is_psd_int` of s times its common
-    denominator (a positive factor: the same answer, the same symmetry)."""
+    """True iff the rational s is symmetric and PSD: is_psd_int of s times its denominator."""
     return is_psd_int(scaled(s)[0])
 
 

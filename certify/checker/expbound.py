@@ -23,19 +23,20 @@ IMat = list[list[int]]
 Enc = tuple[IMat, int]
 
 
+def _sq(m: IMat) -> int:  # min(|m|_F^2, |m|_1 |m|_inf) >= |m|_2^2, m an integer matrix
+    rc = max(sum(map(abs, r)) for r in m) * max(sum(map(abs, c)) for c in zip(*m, strict=True))
+    return min(sum(x * x for r in m for x in r), rc)
+
+
 def norm_bound(m: Mat) -> Fraction:
-    """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf))."""
-    r = max(sum((abs(x) for x in row), Fraction(0)) for row in m)
-    c = max(sum((abs(x) for x in col), Fraction(0)) for col in zip(*m, strict=True))
-    return R.sqrt_up(min(fro2(m), r * c))
+    """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf)), on d m integer."""
+    mi, d = scaled(m)
+    return R.sqrt_up(Fraction(_sq(mi), d * d))
 
 
 def _inorm(m: IMat) -> int:
     """The same bound for an integer matrix, rounded up to an integer."""
-    f = sum(x * x for r in m for x in r)
-    cols = zip(*m, strict=True)
-    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c) for c in cols)
-    return math.isqrt(min(f, rc)) + 1
+    return math.isqrt(_sq(m)) + 1
 
 
 _imul = imul  # the name the generator's FLINT mirror and its tests cite

@@ -1,7 +1,7 @@
-"""The checker's integer kernels (certify/checker/exact.py) give exactly what the Fraction
-formulas they replaced give: the same rationals (matmul, charpoly, scaled) and the same PSD
-answer (Bareiss on the upper triangle against the full fraction-free elimination with gcd
-reduction).  The references below are the checker's previous code, kept verbatim in spirit:
+"""The checker's integer kernels (certify/checker/exact.py, expbound.py) give exactly what the
+Fraction formulas they replaced give: the same rationals (matmul, charpoly, scaled, norm_bound)
+and the same PSD answer (Bareiss on the upper triangle against the full fraction-free
+elimination with gcd reduction).  The references below are the checker's previous code:
 Fraction sums of products, Faddeev-LeVerrier on Fractions, elimination on the whole matrix."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from certify.checker import exact
 from certify.checker import expbound as checker
+from certify.checker import rational as R  # noqa: N812 - as in the checker
 from tests.reference.profile import examples
 
 Mat = list[list[Fraction]]
@@ -24,6 +25,12 @@ _q = st.builds(Fraction, st.integers(-60, 60), st.sampled_from([1, 2, 3, 7, 16, 
 def _ref_matmul(a: Mat, b: Mat) -> Mat:
     bt = list(zip(*b, strict=True))
     return [[sum((x * y for x, y in zip(r, c, strict=True)), Fraction(0)) for c in bt] for r in a]
+
+
+def _ref_norm_bound(m: Mat) -> Fraction:
+    r = max(sum((abs(x) for x in row), Fraction(0)) for row in m)
+    c = max(sum((abs(x) for x in col), Fraction(0)) for col in zip(*m, strict=True))
+    return R.sqrt_up(min(exact.fro2(m), r * c))
 
 
 def _ref_charpoly(a: Mat) -> list[Fraction]:
@@ -89,6 +96,7 @@ def symmetric_ints(draw: st.DrawFn) -> list[list[int]]:
 def test_matmul_and_scaling_are_the_fraction_formulas(ab: tuple[Mat, Mat]) -> None:
     a, b = ab
     assert exact.matmul(a, b) == _ref_matmul(a, b)
+    assert checker.norm_bound(a) == _ref_norm_bound(a)
     mi, d = exact.scaled(a)
     assert d == math.lcm(*(x.denominator for r in a for x in r))
     assert mi == [[int(x * d) for x in r] for r in a]
