@@ -58,17 +58,17 @@ def step(G: Mat, h: Fraction) -> Enc:
     if g > 1:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
     Gi, dG = scaled(G)
-    den, Xi = dG * h.denominator, [[x * h.numerator for x in r] for r in Gi]  # X = Xi / den
-    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]
-    total = [list(r) for r in term]
+    den, Xt = dG * h.denominator, [[x * h.numerator for x in c] for c in zip(*Gi, strict=True)]
+    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]  # T_j^T, X^T = Xt / den:
+    total = [list(r) for r in term]  # T_j^T = floor(X^T T_(j-1)^T / j), sparse rows of X^T
     fact, j, rem = 1, 0, Fraction(1)
     while rem * ONE > 1:
         j += 1
         fact *= j
-        term = [[x // (den * j) for x in r] for r in _imul(term, Xi)]
+        term = [[x // (den * j) for x in r] for r in _imul(Xt, term)]
         total = [list(map(int.__add__, r, q)) for r, q in zip(total, term, strict=True)]
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
-    return total, math.ceil(rem * ONE) + 3 * n * j + n
+    return [list(c) for c in zip(*total, strict=True)], math.ceil(rem * ONE) + 3 * n * j + n
 
 
 def expm(G: Mat, t: Fraction) -> Enc:

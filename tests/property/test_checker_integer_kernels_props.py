@@ -66,6 +66,41 @@ def _ref_is_psd_int(m: list[list[int]]) -> bool:
     return True
 
 
+def _ref_step(G: Mat, h: Fraction) -> tuple[list[list[int]], int]:
+    """The Taylor step on T_j (the checker now carries T_j^T, whose rows of X^T are sparse)."""
+    n, one = len(G), checker.ONE
+    g = checker.norm_bound(G) * h
+    Gi, dG = exact.scaled(G)
+    den, Xi = dG * h.denominator, [[x * h.numerator for x in r] for r in Gi]
+    term = [[one * int(i == k) for k in range(n)] for i in range(n)]
+    total = [list(r) for r in term]
+    fact, j, rem = 1, 0, Fraction(1)
+    while rem * one > 1:
+        j += 1
+        fact *= j
+        term = [[x // (den * j) for x in r] for r in _ref_imul(term, Xi)]
+        total = [[x + y for x, y in zip(r, q, strict=True)] for r, q in zip(total, term,
+                                                                              strict=True)]
+        rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
+    return total, math.ceil(rem * one) + 3 * n * j + n
+
+
+def _ref_expm(G: Mat, t: Fraction) -> tuple[list[list[int]], int]:
+    n, j, nb = len(G), 0, checker.norm_bound(G)
+    while nb * t / (1 << j) > Fraction(1, 2):
+        j += 1
+    e = _ref_step(G, t / (1 << j)) if t else ([[checker.ONE * int(i == k) for k in range(n)]
+                                               for i in range(n)], 0)
+    for _ in range(j):
+        e = checker._mul(e, e)
+    return e
+
+
+def _ref_imul(a: list[list[int]], b: list[list[int]]) -> list[list[int]]:
+    return [[sum(x * y for x, y in zip(r, c, strict=True)) for c in zip(*b, strict=True)]
+            for r in a]
+
+
 @st.composite
 def matrix_pairs(draw: st.DrawFn) -> tuple[Mat, Mat]:
     """a (r x k) and b (k x c), vectors (c = 1) included."""
@@ -100,9 +135,7 @@ def test_matmul_and_scaling_are_the_fraction_formulas(ab: tuple[Mat, Mat]) -> No
     mi, d = exact.scaled(a)
     assert d == math.lcm(*(x.denominator for r in a for x in r))
     assert mi == [[int(x * d) for x in r] for r in a]
-    assert checker._imul(mi, exact.scaled(b)[0]) == [
-        [sum(x * y for x, y in zip(r, c, strict=True)) for c in zip(*exact.scaled(b)[0],
-                                                                    strict=True)] for r in mi]
+    assert checker._imul(mi, exact.scaled(b)[0]) == _ref_imul(mi, exact.scaled(b)[0])
 
 
 @settings(max_examples=examples(60))
@@ -110,6 +143,17 @@ def test_matmul_and_scaling_are_the_fraction_formulas(ab: tuple[Mat, Mat]) -> No
                                                        min_size=n, max_size=n)))
 def test_charpoly_is_faddeev_leverrier_on_fractions(a: Mat) -> None:
     assert exact.charpoly(a) == _ref_charpoly(a)
+
+
+@settings(max_examples=examples(40))
+@given(st.integers(1, 5).flatmap(lambda n: st.lists(st.lists(_q, min_size=n, max_size=n),
+                                                       min_size=n, max_size=n)),
+       st.integers(0, 10))
+def test_the_taylor_step_gives_the_same_integers(G: Mat, k: int) -> None:
+    h = Fraction(1, 2**k)
+    if checker.norm_bound(G) * h <= 1:  # else the step refuses (expm scales t down first)
+        assert checker.step(G, h) == _ref_step(G, h)
+    assert checker.expm(G, Fraction(k, 3)) == _ref_expm(G, Fraction(k, 3))
 
 
 @settings(max_examples=examples(200))
