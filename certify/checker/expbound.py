@@ -14,7 +14,7 @@ import math
 from fractions import Fraction
 
 from . import rational as R  # noqa: N812 - R is the interval library, as in the docs
-from .exact import Mat, eye, fro2, is_psd, is_psd_int, lin, matmul, scaled, tr
+from .exact import Mat, eye, fro2, imul, is_psd, is_psd_int, lin, matmul, scaled, tr
 
 K_BITS = 128  # matrices are integers over 2^K: E = Em / 2^K, |E - true|_2 <= rad / 2^K
 PD_BITS = 64  # significant bits the PSD tests of the partition keep (see _psd_cut)
@@ -23,24 +23,23 @@ IMat = list[list[int]]
 Enc = tuple[IMat, int]
 
 
+def _sq(m: IMat) -> int:  # min(|m|_F^2, |m|_1 |m|_inf) >= |m|_2^2, m an integer matrix
+    rc = max(sum(map(abs, r)) for r in m) * max(sum(map(abs, c)) for c in zip(*m, strict=True))
+    return min(sum(x * x for r in m for x in r), rc)
+
+
 def norm_bound(m: Mat) -> Fraction:
-    """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf))."""
-    r = max(sum((abs(x) for x in row), Fraction(0)) for row in m)
-    c = max(sum((abs(x) for x in col), Fraction(0)) for col in zip(*m, strict=True))
-    return R.sqrt_up(min(fro2(m), r * c))
+    """An upper bound of the 2-norm: sqrt(min(Frobenius^2, |m|_1 |m|_inf)), on d m integer."""
+    mi, d = scaled(m)
+    return R.sqrt_up(Fraction(_sq(mi), d * d))
 
 
 def _inorm(m: IMat) -> int:
     """The same bound for an integer matrix, rounded up to an integer."""
-    f = sum(x * x for r in m for x in r)
-    cols = zip(*m, strict=True)
-    rc = max(sum(abs(x) for x in r) for r in m) * max(sum(abs(x) for x in c) for c in cols)
-    return math.isqrt(min(f, rc)) + 1
+    return math.isqrt(_sq(m)) + 1
 
 
-def _imul(a: IMat, b: IMat) -> IMat:
-    bt = list(zip(*b, strict=True))
-    return [[sum(x * y for x, y in zip(r, c, strict=True)) for c in bt] for r in a]
+_imul = imul  # the name the generator's FLINT mirror and its tests cite
 
 
 def _mul(a: Enc, b: Enc) -> Enc:
@@ -59,17 +58,17 @@ def step(G: Mat, h: Fraction) -> Enc:
     if g > 1:
         raise ValueError("time step too large for the Taylor step (|G h| > 1)")
     Gi, dG = scaled(G)
-    den, Xi = dG * h.denominator, [[x * h.numerator for x in r] for r in Gi]  # X = Xi / den
-    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]
-    total = [list(r) for r in term]
+    den, Xt = dG * h.denominator, [[x * h.numerator for x in c] for c in zip(*Gi, strict=True)]
+    term = [[ONE * int(i == k) for k in range(n)] for i in range(n)]  # T_j^T, X^T = Xt / den:
+    total = [list(r) for r in term]  # T_j^T = floor(X^T T_(j-1)^T / j), sparse rows of X^T
     fact, j, rem = 1, 0, Fraction(1)
     while rem * ONE > 1:
         j += 1
         fact *= j
-        term = [[x // (den * j) for x in r] for r in _imul(term, Xi)]
+        term = [[x // (den * j) for x in r] for r in _imul(Xt, term)]
         total = [list(map(int.__add__, r, q)) for r, q in zip(total, term, strict=True)]
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
-    return total, math.ceil(rem * ONE) + 3 * n * j + n
+    return [list(c) for c in zip(*total, strict=True)], math.ceil(rem * ONE) + 3 * n * j + n
 
 
 def expm(G: Mat, t: Fraction) -> Enc:
