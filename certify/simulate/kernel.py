@@ -31,7 +31,7 @@ from certify.laws.quantizer import estimate_q_mu_inv
 from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
-from certify.simulate.packed import close_batch, unpack
+from certify.simulate.packed import NO_PLANTS, close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import (
     Work,
@@ -71,7 +71,7 @@ from certify.simulate.window import (
 )
 from certify.simulate.workers import chunk_size, claim, new_counter
 
-__all__ = ["run_characteristics", "run_characteristics_serial"]
+__all__ = ["run_characteristics", "run_characteristics_serial", "run_characteristics_one"]
 
 
 # The time loop's helpers take arrays, never a tuple of arrays (numba would reference-count
@@ -284,3 +284,16 @@ def run_characteristics_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
     for b in range(rows[0], rows[1]):
         _trajectory(b, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, rows[0], rows[1])
+
+
+@njit(cache=True, error_model="numpy")
+def run_characteristics_one(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
+        out: np.ndarray, maxsw: int) -> int:
+    """:func:`run_characteristics_serial` of trajectory 0 on plant 0 (``run()`` of one
+    trajectory): its arguments less those this implies (no ``plant_of``, one worker, rows
+    (0, 1, R, maxsw) with R = n_rec + 1 read from ``cst``), so the boundary unboxes one array
+    and a tuple less."""
+    rows = (0, 1, int(cst[2]) + 1, maxsw)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
+    _trajectory(0, plan, mats, init, rec, scratch[0])
+    return close_batch(plan, rec, 0, 1)

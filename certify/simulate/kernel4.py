@@ -34,7 +34,7 @@ from numba import njit, prange
 
 from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
-from certify.simulate.packed import close_batch, unpack
+from certify.simulate.packed import NO_PLANTS, close_batch, unpack
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, full_sum, w_nodes, w_sup, work_in
 from certify.simulate.schedule import zoom_start
@@ -65,8 +65,8 @@ from certify.simulate.window import (
 )
 from certify.simulate.workers import chunk_size, claim, new_counter
 
-__all__ = ["run_characteristics4", "run_characteristics4_serial", "piece_weight", "SHORT_W",
-           "WINDOW4_W"]
+__all__ = ["run_characteristics4", "run_characteristics4_serial", "run_characteristics4_one",
+           "piece_weight", "SHORT_W", "WINDOW4_W"]
 
 # weights (in units of h) of the nodes of a piece of L = 1..4 cells (row L, entries 0..L)
 SHORT_W = np.array([
@@ -391,3 +391,16 @@ def run_characteristics4_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
     for b in range(rows[0], rows[1]):
         _trajectory4(b, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, rows[0], rows[1])
+
+
+@njit(cache=True, error_model="numpy")
+def run_characteristics4_one(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
+        out: np.ndarray, maxsw: int) -> int:
+    """:func:`run_characteristics4_serial` of trajectory 0 on plant 0 (``run()`` of one
+    trajectory): its arguments less those this implies (no ``plant_of``, one worker, rows
+    (0, 1, R, maxsw) with R = n_rec + 1 read from ``cst``), so the boundary unboxes one array
+    and a tuple less."""
+    rows = (0, 1, int(cst[2]) + 1, maxsw)
+    plan, mats, init, rec, scratch = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
+    _trajectory4(0, plan, mats, init, rec, scratch[0])
+    return close_batch(plan, rec, 0, 1)

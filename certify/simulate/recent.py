@@ -12,6 +12,7 @@ content-keyed path decides).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from typing import Any, Generic, NamedTuple, TypeVar
 
@@ -56,10 +57,9 @@ class IdentityMemo(Generic[T]):
     def put(self, key: tuple[object, ...], fps: Sequence[FloatPlant],
             pinned: tuple[object, ...], value: T) -> None:
         if len(self._d) >= self.size:
-            try:
+            # emptied or resized by another thread: nothing to drop
+            with contextlib.suppress(StopIteration, RuntimeError):
                 self._d.pop(next(iter(self._d)), None)
-            except (StopIteration, RuntimeError):  # emptied or resized by another thread
-                pass
         self._d[key] = _Entry(value, tuple(fps) + pinned, plant_contents(fps))
 
     def clear(self) -> None:

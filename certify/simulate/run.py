@@ -32,7 +32,14 @@ from certify.simulate.discretize import (
 from certify.simulate.packed import NO_PLANTS, pack_constants, rec_offsets, scratch_size
 from certify.simulate.recent import IdentityMemo, LastCall
 from certify.simulate.state import SAT_COLUMNS, W_DIRECT, Mats, Plan, Signal
-from certify.simulate.trajectories import Header, Scheme, Trajectories, packed_trajectories
+from certify.simulate.trajectories import (
+    TRUNCATED,
+    Header,
+    PackedTrajectories,
+    Scheme,
+    Trajectories,
+    packed_trajectories,
+)
 from certify.simulate.workers import n_workers
 
 __all__ = ["Scheme", "Trajectories", "Prepared", "prepare", "simulate", "Summary", "summarize",
@@ -97,23 +104,27 @@ def _params(fps: Sequence[FloatPlant], consts: Sequence[SwitchingConstants | Non
     return qpar, z
 
 
-_CALLS: dict[tuple[Scheme, bool], KernelCall] = {}
+_CALLS: dict[tuple[Scheme, bool | None], KernelCall] = {}
 
 
-def _kernel(scheme: Scheme, many: bool) -> KernelCall:
-    """The compiled entry point (the serial one for a single trajectory: no thread pool)."""
+def _kernel(scheme: Scheme, many: bool | None) -> KernelCall:
+    """The compiled entry point (the serial one for a single trajectory: no thread pool;
+    ``many`` None: the entry of one trajectory on plant 0, ``run_*_one``, 5 arguments)."""
     call = _CALLS.get((scheme, many))
     if call is not None:
         return call
     if scheme is Scheme.CHARACTERISTICS4:
         from certify.simulate import kernel4
-        disp = kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial
+        disp = (kernel4.run_characteristics4_one if many is None else
+                kernel4.run_characteristics4 if many else kernel4.run_characteristics4_serial)
     elif scheme is Scheme.CHARACTERISTICS:
         from certify.simulate import kernel
-        disp = kernel.run_characteristics if many else kernel.run_characteristics_serial
+        disp = (kernel.run_characteristics_one if many is None else
+                kernel.run_characteristics if many else kernel.run_characteristics_serial)
     else:
-        from certify.simulate.lax_friedrichs import run_lax_friedrichs
-        disp = run_lax_friedrichs
+        from certify.simulate import lax_friedrichs
+        disp = (lax_friedrichs.run_lax_friedrichs_one if many is None
+                else lax_friedrichs.run_lax_friedrichs)
     call = _CALLS[(scheme, many)] = KernelCall(disp)
     return call
 
@@ -207,24 +218,24 @@ class Prepared:
         return {}
 
     @cached_property
-    def _one(self) -> tuple[tuple[int, int], tuple[int, int], int, tuple[int, int, int, int],
-                            KernelCall, F64, Header, int]:
+    def _one(self) -> tuple[tuple[int, int], tuple[int, int], int, KernelCall, F64, Header,
+                            int]:
         """What a run of one trajectory on plant 0 passes and checks, formed once: the shapes
-        of X0 and u0, the output's length, the kernel's ``rows``, the serial kernel, ``cst``,
-        the header and the switch log's room."""
-        return ((1, self.n), (1, self.N + 1), self.out_size(1, 1),
-                (0, 1, self.samples_recorded, self.maxsw), self._kernels[0], self.cst,
-                self.header, self.maxsw)
+        of X0 and u0, the output's length, the kernel of one trajectory (``run_*_one``),
+        ``cst``, the header and the switch log's room."""
+        return ((1, self.n), (1, self.N + 1), self.out_size(1, 1), _kernel(self.scheme, None),
+                self.cst, self.header, self.maxsw)
 
     def run(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None = None,
             progress: bool = False, cpu_time: bool = False) -> Trajectories:
         """Trajectories from X0 (batch, n) and u0 at the nodes (batch, N + 1); ``plant_of[b]``
         is the plant (index into the prepared plants) of trajectory b (default all 0).
         ``cpu_time``: also measure ``kernel_cpu_seconds`` (for benchmarks)."""
-        xs, us, size, rows, kern, cst, head, maxsw = self._one
+        xs, us, size, kern, cst, head, maxsw = self._one
         if X0.shape == xs and u0_nodes.shape == us and plant_of is None and not cpu_time:
             # one trajectory, the common case written out (a short run's overhead): the checks
             # of as_input, then the one output array, the compiled call and the result
+            # (packed_trajectories inline)
             if not (X0.dtype is F64_DTYPE and X0.flags.num & INPUT_FLAGS == INPUT_FLAGS):
                 X0 = as_input(X0, np.float64)
             if not (u0_nodes.dtype is F64_DTYPE
@@ -233,8 +244,15 @@ class Prepared:
             out = np.empty(size)
             entry = kern.entry or kern
             w0 = perf_counter()
-            most = entry(cst, X0, u0_nodes, NO_PLANTS, 1, out, rows)
-            return packed_trajectories(head, out, 1, most, perf_counter() - w0)
+            most = entry(cst, X0, u0_nodes, out, maxsw)
+            w1 = perf_counter()
+            tr = _new(PackedTrajectories)
+            d = tr.__dict__
+            d["_run"] = (head, out, 1)
+            d["kernel_seconds"] = w1 - w0
+            if most > maxsw:
+                d["notes"] = TRUNCATED
+            return tr
         return self._run_batch(X0, u0_nodes, plant_of, progress, cpu_time)
 
     def _run_batch(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None,
@@ -507,6 +525,7 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     return pr.run(X0, u0_nodes, plant_of, progress)
 
 
+_new = object.__new__
 _RECENT: IdentityMemo[Prepared] = IdentityMemo(8)
 _LAST: LastCall[Prepared] = LastCall()
 

@@ -55,14 +55,17 @@ def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) ->
     for nb in (1, 3, big):
         X0, u0, po = _inputs(kind, nb)
         tr = pr.run(X0, u0, po)  # the first call resolves the entry point
-        call = pr.kernel_for(nb)
-        assert call is _kernel(scheme, nb == big)
+        one = nb == 1 and po is None  # run()'s path of one trajectory: the 5-argument entry
+        call = _kernel(scheme, None) if one else pr.kernel_for(nb)
+        assert one or call is _kernel(scheme, nb == big)
         assert isinstance(call, KernelCall) and call.key is not None
         workers = 2 if nb > 1 else 1
         out = np.empty(pr.out_size(nb, workers))
-        args = (pr.cst, as_input(X0, np.float64), as_input(u0, np.float64),
-                NO_PLANTS if po is None else pr._plant_of(nb, po), workers, out,
-                (0, nb, pr.samples_recorded, pr.maxsw))
+        X0c, u0c = as_input(X0, np.float64), as_input(u0, np.float64)
+        args: tuple[object, ...] = (
+            (pr.cst, X0c, u0c, out, pr.maxsw) if one else
+            (pr.cst, X0c, u0c, NO_PLANTS if po is None else pr._plant_of(nb, po), workers, out,
+             (0, nb, pr.samples_recorded, pr.maxsw)))
         assert call.arg_types(*args) == call.key
         # and through the entry point the same numbers as through numba's dispatcher
         call.dispatcher(*args)
@@ -70,6 +73,14 @@ def test_every_input_path_gives_the_compiled_types(scheme: Scheme, kind: str) ->
         np.testing.assert_array_equal(again.X, tr.X)
         np.testing.assert_array_equal(again.u_end, tr.u_end)
         np.testing.assert_array_equal(again.norm_max, tr.norm_max)
+        if one:  # and the serial kernel of a batch, run on this one trajectory, the same
+            ref = np.empty(pr.out_size(1, 1))
+            _kernel(scheme, False).dispatcher(pr.cst, X0c, u0c, NO_PLANTS, 1, ref,
+                                              (0, 1, pr.samples_recorded, pr.maxsw))
+            serial = packed_trajectories(pr.header, ref, 1, 0, 0.0)
+            for name in ("X", "U", "mu", "norm", "w_sup", "t0", "norm_max", "X_end", "u_end"):
+                np.testing.assert_array_equal(getattr(serial, name), getattr(tr, name))
+            np.testing.assert_array_equal(serial.saturated, tr.saturated)
 
 
 @pytest.mark.parametrize("scheme", list(Scheme))
