@@ -231,28 +231,10 @@ class Prepared:
         """Trajectories from X0 (batch, n) and u0 at the nodes (batch, N + 1); ``plant_of[b]``
         is the plant (index into the prepared plants) of trajectory b (default all 0).
         ``cpu_time``: also measure ``kernel_cpu_seconds`` (for benchmarks)."""
-        xs, us, size, kern, cst, head, maxsw = self._one
-        if X0.shape == xs and u0_nodes.shape == us and plant_of is None and not cpu_time:
-            # one trajectory, the common case written out (a short run's overhead): the checks
-            # of as_input, then the one output array, the compiled call and the result
-            # (packed_trajectories inline)
-            if not (X0.dtype is F64_DTYPE and X0.flags.num & INPUT_FLAGS == INPUT_FLAGS):
-                X0 = as_input(X0, np.float64)
-            if not (u0_nodes.dtype is F64_DTYPE
-                    and u0_nodes.flags.num & INPUT_FLAGS == INPUT_FLAGS):
-                u0_nodes = as_input(u0_nodes, np.float64)
-            out = np.empty(size)
-            entry = kern.entry or kern
-            w0 = perf_counter()
-            most = entry(cst, X0, u0_nodes, out, maxsw)
-            w1 = perf_counter()
-            tr = _new(PackedTrajectories)
-            d = tr.__dict__
-            d["_run"] = (head, out, 1)
-            d["kernel_seconds"] = w1 - w0
-            if most > maxsw:
-                d["notes"] = TRUNCATED
-            return tr
+        if plant_of is None and not cpu_time:
+            tr = _run_one(self._one, X0, u0_nodes)
+            if tr is not None:
+                return tr
         return self._run_batch(X0, u0_nodes, plant_of, progress, cpu_time)
 
     def _run_batch(self, X0: F64, u0_nodes: F64, plant_of: npt.NDArray[np.int64] | None,
@@ -317,6 +299,37 @@ class Prepared:
                 tc += dc
                 bar.update(hi - lo)
         return most, tk, tc
+
+
+_new = object.__new__
+
+
+def _run_one(one: tuple[tuple[int, int], tuple[int, int], int, KernelCall, F64, Header, int],
+             X0: F64, u0_nodes: F64) -> PackedTrajectories | None:
+    """:meth:`Prepared.run` of one trajectory on plant 0 (``one``: :attr:`Prepared._one`),
+    the common case written out (a short run's overhead: :func:`simulate` calls it directly
+    on its last-call path); None when X0 and u0 are not of one trajectory's shapes."""
+    xs, us, size, kern, cst, head, maxsw = one
+    if X0.shape != xs or u0_nodes.shape != us:
+        return None
+    # the checks of as_input, then the one output array, the compiled call and the result
+    # (packed_trajectories inline)
+    if not (X0.dtype is F64_DTYPE and X0.flags.num & INPUT_FLAGS == INPUT_FLAGS):
+        X0 = as_input(X0, np.float64)
+    if not (u0_nodes.dtype is F64_DTYPE and u0_nodes.flags.num & INPUT_FLAGS == INPUT_FLAGS):
+        u0_nodes = as_input(u0_nodes, np.float64)
+    out = np.empty(size)
+    entry = kern.entry or kern
+    w0 = perf_counter()
+    most = entry(cst, X0, u0_nodes, out, maxsw)
+    w1 = perf_counter()
+    tr = _new(PackedTrajectories)
+    d = tr.__dict__
+    d["_run"] = (head, out, 1)
+    d["kernel_seconds"] = w1 - w0
+    if most > maxsw:
+        d["notes"] = TRUNCATED
+    return tr
 
 
 class _Args(NamedTuple):
@@ -506,6 +519,10 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
         fp = fps[0]
         if (fp is fp1 and settings == settings1 and fp.A.tobytes() == A1
                 and fp.B.tobytes() == B1 and fp.K.tobytes() == K1):
+            if plant_of is None:
+                tr = _run_one(pr._one, X0, u0_nodes)
+                if tr is not None:
+                    return tr
             return pr.run(X0, u0_nodes, plant_of, progress)
     # law and scheme are enum members (singletons; an enum's hash is a Python-level call),
     # the plants and constants are kept alive by the entry
@@ -525,7 +542,6 @@ def simulate(fps: Sequence[FloatPlant], law: Law, *, N: int, horizon: float,
     return pr.run(X0, u0_nodes, plant_of, progress)
 
 
-_new = object.__new__
 _RECENT: IdentityMemo[Prepared] = IdentityMemo(8)
 _LAST: LastCall[Prepared] = LastCall()
 
