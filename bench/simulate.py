@@ -250,25 +250,11 @@ JIT_BUDGET = 0.1
 NB = 1000
 
 
-def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
-                           quick: bool) -> None:
-    """Unquantized law, X0 = (10, 5), compatible u0 = U_nom(0): exact solution known.
-
-    (With the paper's X0 = (10, 0) the compatible u0 is 0 and X2 stays 0: too easy.)
-    Like for like: jitcdde's DDE is built and compiled once outside its timing, so ours is
-    timed as ``prepare()`` once, then ``run()`` (also reported: the whole ``simulate()`` call,
-    set-up included, and the cost per trajectory in a batch of 1000 identical ones)."""
-    fp = FloatPlant(A=Am, B=B, K=K, D=D, M=2.0, step=0.02, paper_floor=False, layer=0.0)
-    X0u = np.array([10.0, 5.0])
-    c = float(K @ scipy.linalg.expm(Am * D) @ X0u / (1.0 - K @ _int_expA_B(D, Am)))
-    XD = scipy.linalg.expm(Am * D) @ X0u + _int_expA_B(D, Am) * c
-    exact = scipy.linalg.expm((Am + np.outer(B, K)) * (H - D)) @ XD
-    print(f"\n== unquantized law (eq. nominalU), {label}: exact solution known ==")
-    print("relative error |X(20) - exact| / |exact| (the state has decayed to"
-          f" {np.linalg.norm(exact):.1e}); times are best of several runs")
-    print(f"{'scheme':>17} {'N':>5} {'rel. error':>10} {'run()':>9} {'simulate()':>11}"
-          f" {'per traj. in batch':>19}")
-    rows = []  # (error, run seconds, whole-call seconds, per-trajectory seconds, scheme, N)
+def _our_rows(fp: FloatPlant, X0u: np.ndarray, c: float, exact: np.ndarray,
+              quick: bool) -> list[tuple]:
+    """(error, run s, whole-call s, per-trajectory s, scheme, N, per-trajectory CPU s) for
+    every scheme and N of NS."""
+    rows = []
     for scheme, Ns in NS.items():
         for N in Ns:
             u0 = np.full((1, N + 1), c)
@@ -284,16 +270,61 @@ def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
             nb = 100 if quick else NB
             Xb = np.tile(X0u, (nb, 1))
             ub = np.full((nb, N + 1), c)
-            t_b = timed(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2) / nb
+            t_b = timed(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2, JIT_BUDGET) / nb
             # CPU seconds per trajectory (all threads): what a loaded machine cannot distort
             c_b = min(pr.run(Xb, ub, cpu_time=True).kernel_cpu_seconds for _ in range(2)) / nb
             rows.append((err, t_run, t_sim, t_b, scheme, N, c_b))
-            print(f"{scheme.value:>17} {N:>5} {err:>10.2e} {t_run * 1e6:>7.1f}us"
-                  f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us {c_b * 1e6:>9.2f}us CPU")
+    return rows
+
+
+def _best_rows(old: list[tuple], new: list[tuple]) -> list[tuple]:
+    """Entrywise best time of two rounds (the errors are the same floats in every round)."""
+    if not old:
+        return new
+    return [(a[0], min(a[1], b[1]), min(a[2], b[2]), min(a[3], b[3]), a[4], a[5], min(a[6], b[6]))
+            for a, b in zip(old, new, strict=True)]
+
+
+def _best_runs(old: list[dict] | str, new: list[dict] | str) -> list[dict] | str:
+    """jitcdde's best seconds and CPU per tolerance over two rounds (the same X(20))."""
+    if isinstance(new, str) or not old:
+        return new if not old or isinstance(old, str) else old
+    by = {d["rtol"]: d for d in new}
+    return [{**d, "seconds": min(d["seconds"], by[d["rtol"]]["seconds"]),
+             "cpu": min(d["cpu"], by[d["rtol"]]["cpu"])} if d["rtol"] in by else d for d in old]
+
+
+def unquantized_vs_jitcdde(Am: np.ndarray, label: str, use_jitcdde: bool,
+                           quick: bool, rounds: int = 1) -> None:
+    """Unquantized law, X0 = (10, 5), compatible u0 = U_nom(0): exact solution known.
+
+    (With the paper's X0 = (10, 0) the compatible u0 is 0 and X2 stays 0: too easy.)
+    Like for like: jitcdde's DDE is built and compiled once outside its timing, so ours is
+    timed as ``prepare()`` once, then ``run()`` (also reported: the whole ``simulate()`` call,
+    set-up included, and the cost per trajectory in a batch of 1000 identical ones)."""
+    fp = FloatPlant(A=Am, B=B, K=K, D=D, M=2.0, step=0.02, paper_floor=False, layer=0.0)
+    X0u = np.array([10.0, 5.0])
+    c = float(K @ scipy.linalg.expm(Am * D) @ X0u / (1.0 - K @ _int_expA_B(D, Am)))
+    XD = scipy.linalg.expm(Am * D) @ X0u + _int_expA_B(D, Am) * c
+    exact = scipy.linalg.expm((Am + np.outer(B, K)) * (H - D)) @ XD
+    print(f"\n== unquantized law (eq. nominalU), {label}: exact solution known ==")
+    print("relative error |X(20) - exact| / |exact| (the state has decayed to"
+          f" {np.linalg.norm(exact):.1e}); times are best of several runs, over {rounds}"
+          " interleaved round(s) of ours and jitcdde's")
+    rows: list[tuple] = []
+    jr: list[dict] | str = []
+    for _ in range(rounds):  # this VM's speed drifts for seconds at a time: each side's best
+        rows = _best_rows(rows, _our_rows(fp, X0u, c, exact, quick))  # over the same rounds
+        if use_jitcdde:
+            jr = _best_runs(jr, jitcdde_run(c, JIT_RTOLS, Am, SAMPLES))
+    print(f"{'scheme':>17} {'N':>5} {'rel. error':>10} {'run()':>9} {'simulate()':>11}"
+          f" {'per traj. in batch':>19}")
+    for err, t_run, t_sim, t_b, scheme, N, c_b in rows:
+        print(f"{scheme.value:>17} {N:>5} {err:>10.2e} {t_run * 1e6:>7.1f}us"
+              f" {t_sim * 1e6:>9.1f}us {t_b * 1e6:>17.2f}us {c_b * 1e6:>9.2f}us CPU")
     if not use_jitcdde:
         print("jitcdde skipped (--no-jitcdde)")
         return
-    jr = jitcdde_run(c, JIT_RTOLS, Am, SAMPLES)
     if isinstance(jr, str):
         print(jr)
         return
@@ -333,6 +364,9 @@ def main() -> None:
     ap.add_argument("--no-jitcdde", action="store_true")
     ap.add_argument("--only", choices=("quantized", "unquantized"), default=None,
                     help="run one of the two sections")
+    ap.add_argument("--rounds", type=int, default=None,
+                    help="interleaved rounds of ours and jitcdde on the Hurwitz variant, each"
+                         " side's best kept (default 3; 1 with --quick)")
     a = ap.parse_args()
     nb_batch = 100 if a.quick else 1000
     load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
@@ -351,9 +385,10 @@ def main() -> None:
               " - e^{AD} B U(t-D),\nwhose hidden modes are the eigenvalues of A (Mondie &"
               " Michiels 2003): unstable for the paper's A.")
         unquantized_vs_jitcdde(A, "paper's A (unstable)", not a.no_jitcdde, a.quick)
+        rounds = a.rounds if a.rounds is not None else (1 if a.quick else 3)
         unquantized_vs_jitcdde(np.array([[-1.0, 1.0], [0.0, -0.5]]),
                                "Hurwitz variant A = [[-1, 1], [0, -0.5]]", not a.no_jitcdde,
-                               a.quick)
+                               a.quick, rounds)
 
 
 def quantized_section(quick: bool, nb_batch: int) -> None:
