@@ -31,7 +31,7 @@ from certify.laws.quantizer import estimate_q_mu_inv
 from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
-from certify.simulate.packed import NO_PLANTS, close_batch, unpack
+from certify.simulate.packed import close_batch, unpack, unpack_one
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import (
     Work,
@@ -289,11 +289,8 @@ def run_characteristics_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
 @njit(cache=True, error_model="numpy")
 def run_characteristics_one(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
         out: np.ndarray, maxsw: int) -> int:
-    """:func:`run_characteristics_serial` of trajectory 0 on plant 0 (``run()`` of one
-    trajectory): its arguments less those this implies (no ``plant_of``, one worker, rows
-    (0, 1, R, maxsw) with R = n_rec + 1 read from ``cst``), so the boundary unboxes one array
-    and a tuple less."""
-    rows = (0, 1, int(cst[2]) + 1, maxsw)
-    plan, mats, init, rec, scratch = unpack(cst, X0, U0, NO_PLANTS, 1, out, rows)
+    """:func:`run_characteristics_serial` of trajectory 0 on plant 0 (``run()`` of one trajectory,
+    :func:`~certify.simulate.packed.unpack_one`)."""
+    plan, mats, init, rec, scratch = unpack_one(cst, X0, U0, out, maxsw)
     _trajectory(0, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, 0, 1)

@@ -31,7 +31,7 @@ from certify.simulate.schedule import is_switched
 from certify.simulate.state import SATURATION, U_SUP, W_SUP, X_NORM, Init, Mats, Plan, Rec
 
 __all__ = ["HEAD", "pack_constants", "rec_offsets", "rec_offsets_c", "unpack", "close_batch",
-           "NO_PLANTS", "mats_size", "scratch_size"]
+           "NO_PLANTS", "unpack_one", "mats_size", "scratch_size"]
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
@@ -173,6 +173,15 @@ def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
     rec.sw_mu[lo:hi] = 0.0
     rec.sw_n[lo:hi] = 0
     return plan, _mats(cst), init, rec, scratch
+
+
+@njit(cache=True, inline="always")
+def unpack_one(cst: F64, X0: F64, U0: F64, out: F64,
+               maxsw: int) -> tuple[Plan, Mats, Init, Rec, F64]:
+    """:func:`unpack` of trajectory 0 on plant 0 alone (``run()`` of one trajectory): no
+    ``plant_of``, one worker, rows (0, 1, R, maxsw) with R = n_rec + 1 read from ``cst``, so
+    the one-trajectory entry points unbox one array and a tuple less."""
+    return unpack(cst, X0, U0, NO_PLANTS, 1, out, (0, 1, int(cst[2]) + 1, maxsw))
 
 
 @njit(cache=True, inline="always")
