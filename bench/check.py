@@ -110,7 +110,8 @@ def float_constants(plant) -> float:
                norm_K=np.linalg.norm(K), norm_Acl=np.linalg.norm(Acl, 2), D=float(plant.D),
                lam=100.0, sigma=sigma, M_sigma=Ms, epsilon=0.1, nu=0.1, mu0=1.0, tau=1.0,
                M=float(plant.quantizer.M), Delta_P=float(plant.quantizer.Delta), norm_initial=1.0)
-    theorem_constants(FloatContext(), x)
+    with np.errstate(all="ignore"):  # as certify's own float callers: nonsense constants of a
+        theorem_constants(FloatContext(), x)  # failed hypothesis are inf/nan, not warnings
     return time.perf_counter() - t
 
 
