@@ -19,7 +19,6 @@ from certify.constants.exp_bound import (
     EVIDENCE_FORMAT,
     ExpBoundCheck,
     ExpSup,
-    ExpSupKind,
     enclose_exp_sup,
     prove_exp_bound,
     witness_above,
@@ -99,8 +98,7 @@ def _upper(F: fmpq_mat, sup: ExpSup, targets: list[Fraction],
     if sup.tail is None or sup.horizon is None:
         return None
     for target in targets:
-        proof = partition_proof(F, sup.tail, target, sup.lower, float(sup.horizon), budget,
-                                asymptotic=sup.kind is ExpSupKind.ASYMPTOTIC, memo=sup.memo)
+        proof = partition_proof(F, sup.tail, target, budget, memo=sup.memo)
         if proof is not None:
             return proof, target
     return None

@@ -159,15 +159,13 @@ def _segments(hs: list[int]) -> tuple[tuple[Fraction, int], ...]:
     return tuple((Fraction(2) ** -j, c) for j, c in segs)
 
 
-def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, S_lower: Fraction,
-                    horizon: float, budget: int = MAX_PIECES,
-                    asymptotic: bool = False,
+def partition_proof(F: fmpq_mat, tail: Tail, M: Fraction, budget: int = MAX_PIECES,
                     memo: dict[object, object] | None = None) -> PartitionProof | None:
     """A partition proof of S <= M accepted by the checker's test, or None.
 
-    ``S_lower``, ``horizon`` and ``asymptotic`` (S only approached as t -> oo) are kept for the
-    callers; the chord test's remainder |G^2 E| decays with e^{Ft} - Pi, so the pieces grow
-    like log(1 / (M - S)) in every case and no estimate is needed to give up early.
+    The chord test's remainder |G^2 E| decays with e^{Ft} - Pi, so the pieces grow like
+    log(1 / (M - S)) in every case (S attained or only approached as t -> oo): no estimate
+    of S or of the horizon is needed to size them or to give up early.
     ``memo`` (one run's, for this F): the tail proposal and the checker's answers already
     computed, keyed by their exact inputs.
     """

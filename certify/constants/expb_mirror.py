@@ -35,7 +35,7 @@ from flint import fmpq_mat, fmpz, fmpz_mat
 
 from certify.checker import expbound as chk
 from certify.checker import rational as R  # noqa: N812 - the checker's interval library
-from certify.checker.exact import Mat, eye, is_psd_int, lin, tr
+from certify.checker.exact import Mat, eye, is_psd_int, lin, scaled, tr
 from certify.numeric.exact import qmat, to_fmpq
 
 __all__ = ["IMat", "Enc", "up64", "psd_int", "psd_cut", "norm_bound", "inorm", "scaled", "imul",
@@ -148,12 +148,6 @@ def _psd_z(m: fmpz_mat, entries: Sequence[fmpz] | None = None) -> bool:
 def psd_int(m: IMat) -> bool:
     """Exactly ``checker.exact.is_psd_int(m)`` (a non-symmetric m: that function itself)."""
     return _psd_z(_z(m)) if m else is_psd_int(m)
-
-
-def scaled(m: Mat) -> tuple[IMat, int]:
-    """``expbound._scaled``: m = mi / d, d the lcm of the denominators."""
-    d = math.lcm(*(x.denominator for r in m for x in r))
-    return [[x.numerator * (d // x.denominator) for x in r] for r in m], d
 
 
 def is_psd(s: Mat) -> bool:

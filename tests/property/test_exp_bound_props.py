@@ -215,8 +215,7 @@ def test_checker_partition_is_sound_against_the_reference(c: Case) -> None:
         R = Fraction(mpmath.nstr(reference_sup(c), 28, min_fixed=-40, max_fixed=40))
     F = shifted(c.Acl, c.sigma)
     M = sup.upper * (1 + Fraction(1, 10**8))
-    proof = partition_proof(F, sup.tail, M, sup.lower, float(sup.horizon),
-                            asymptotic=sup.kind is ExpSupKind.ASYMPTOTIC)
+    proof = partition_proof(F, sup.tail, M)
     assert proof is not None
     ev = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
           "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi,

@@ -84,8 +84,7 @@ def test_long_partition_of_a_non_normal_slow_loop() -> None:
     Gm = tuple(tuple(r) for r in G)
     sup = enclose_exp_sup(Gm, F(0))
     assert sup.tail is not None and sup.horizon is not None
-    proof = partition_proof(shifted(Gm, F(0)), sup.tail, F(27, 10), sup.lower,
-                            float(sup.horizon))
+    proof = partition_proof(shifted(Gm, F(0)), sup.tail, F(27, 10))
     assert proof is not None
     segs = list(proof.segments)
     parts = {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
@@ -113,7 +112,7 @@ def test_long_steps_beyond_one_over_norm_g() -> None:
     sup = enclose_exp_sup(Gm, F(0))
     assert sup.tail is not None and sup.horizon is not None and sup.upper is not None
     M = sup.upper * (1 + F(1, 10**6))
-    proof = partition_proof(shifted(Gm, F(0)), sup.tail, M, sup.lower, float(sup.horizon))
+    proof = partition_proof(shifted(Gm, F(0)), sup.tail, M)
     assert proof is not None
     segs = list(proof.segments)
     assert max(h for h, _ in segs) * 100 > 1

@@ -59,7 +59,7 @@ def _evidence(G: list[list[F]], M: F) -> dict[str, object]:
     Gm = tuple(tuple(r) for r in G)
     sup = enclose_exp_sup(Gm, F(0))
     assert sup.tail is not None and sup.horizon is not None
-    proof = partition_proof(shifted(Gm, F(0)), sup.tail, M, sup.lower, float(sup.horizon))
+    proof = partition_proof(shifted(Gm, F(0)), sup.tail, M)
     assert proof is not None
     return {"Pi": [list(r) for r in proof.Pi], "P": [list(r) for r in proof.P],
             "pi_norm": proof.pi_norm, "c_lo": proof.c_lo, "c_hi": proof.c_hi,
@@ -113,14 +113,12 @@ def test_one_runs_memo_tests_the_same_evidence_once(monkeypatch: pytest.MonkeyPa
     sup = enclose_exp_sup(Gm, F(0))
     assert sup.tail is not None and sup.horizon is not None
     F0 = shifted(Gm, F(0))
-    first = partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon),
-                            memo=sup.memo)
+    first = partition_proof(F0, sup.tail, F(27, 10), memo=sup.memo)
     n = len(calls)
-    again = partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon),
-                            memo=sup.memo)
+    again = partition_proof(F0, sup.tail, F(27, 10), memo=sup.memo)
     assert first is not None and again == first and n >= 1 and len(calls) == n
     # without the memo (another run) the checker's test runs again
-    partition_proof(F0, sup.tail, F(27, 10), sup.lower, float(sup.horizon))
+    partition_proof(F0, sup.tail, F(27, 10))
     assert len(calls) > n
 
 
