@@ -75,14 +75,13 @@ def _validate(o: SimOptions) -> None:
 def _cells(plant: Plant, N: int | None, scheme: Scheme) -> int:
     """The grid: a given N of at least ``min_cells(scheme)`` (ValueError otherwise), else the
     file's (:func:`certify.simulate.from_plant.file_cells`, SpecError naming simulation.dt)."""
-    from certify.simulate.from_plant import MIN_CELLS, file_cells, min_cells
+    from certify.simulate.from_plant import file_cells, too_few_cells
 
     if N is None:
         return file_cells(plant, scheme)
-    need = min_cells(scheme)
-    if need > N:
-        raise ValueError(f"N = {N}: at least {need} cells with the {scheme.value} "
-                         f"scheme (the second-order one is unstable below {MIN_CELLS})")
+    why = too_few_cells(N, scheme)
+    if why is not None:
+        raise ValueError(f"N = {N}: {why}")
     return N
 
 

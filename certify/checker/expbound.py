@@ -39,13 +39,10 @@ def _inorm(m: IMat) -> int:
     return math.isqrt(_sq(m)) + 1
 
 
-_imul = imul  # the name the generator's FLINT mirror and its tests cite
-
-
 def _mul(a: Enc, b: Enc) -> Enc:
     """Product of enclosures; flooring each entry costs < 1 ulp, so < n ulps in 2-norm."""
     (A, ra), (B, rb) = a, b
-    C = [[x >> K_BITS for x in r] for r in _imul(A, B)]
+    C = [[x >> K_BITS for x in r] for r in imul(A, B)]
     return C, -(-(_inorm(A) * rb + ra * _inorm(B) + ra * rb) // ONE) + len(A)
 
 
@@ -65,7 +62,7 @@ def step(G: Mat, h: Fraction) -> Enc:
     while rem * ONE > 1:
         j += 1
         fact *= j
-        term = [[x // (den * j) for x in r] for r in _imul(Xt, term)]
+        term = [[x // (den * j) for x in r] for r in imul(Xt, term)]
         total = [list(map(int.__add__, r, q)) for r, q in zip(total, term, strict=True)]
         rem = g ** (j + 1) / (fact * (j + 1)) / (1 - g / (j + 2))
     return [list(c) for c in zip(*total, strict=True)], math.ceil(rem * ONE) + 3 * n * j + n
@@ -150,7 +147,7 @@ def _tail_p(Em: IMat, rad: int, Pi: Mat, P: Mat, c: tuple[Fraction, ...], M: Fra
         return False
     (Ps, dP), (Qs, dQ) = scaled(Pi), scaled(P)
     X = [[Em[i][j] * dP - Ps[i][j] * ONE for j in range(len(Em))] for i in range(len(Em))]
-    xpx = _imul([list(c) for c in zip(*X, strict=True)], _imul(Qs, X))  # / (ONE dP)^2 dQ
+    xpx = imul([list(c) for c in zip(*X, strict=True)], imul(Qs, X))  # / (ONE dP)^2 dQ
     d = math.floor(mu * mu * (ONE * dP) ** 2 * dQ)
     return _psd_cut(d, xpx)
 
@@ -188,7 +185,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
     kappa = _up64(R.sqrt_up(c_hi / c_lo))
     K_up = _up64(pi_norm + kappa * norm_bound(lin(eye(n), Pi, Fraction(-1))))
     Gi, dG = scaled(G)
-    G2i = _imul(Gi, Gi)  # G^2 = G2i / dG^2
+    G2i = imul(Gi, Gi)  # G^2 = G2i / dG^2
     Ps, dP = scaled(Pi)
     g = _up64(norm_bound(G))
     Em, acc = [[one * int(i == j) for j in range(n)] for i in range(n)], 0
@@ -198,7 +195,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
         return -(-K_up.numerator * a // K_up.denominator)
 
     def below(m: Fraction) -> bool:  # |Em / 2^K|_2 <= m: m^2 I - E^T E >= 0
-        ete = _imul([list(c) for c in zip(*Em, strict=True)], Em)
+        ete = imul([list(c) for c in zip(*Em, strict=True)], Em)
         d = math.floor(m * m * one * one)
         return m > 0 and _psd_cut(d, ete)
 
@@ -217,7 +214,7 @@ def proved(G: Mat, M: Fraction, ev: dict[str, object]) -> bool:
             rad = rad_of(acc)
             if tail(rad):  # the previous piece's bound on this end point, then done
                 return need is None or below(need)
-            r = h * h / 8 * egh * (Fraction(_inorm(_imul(G2i, Em)), dG * dG * one)
+            r = h * h / 8 * egh * (Fraction(_inorm(imul(G2i, Em)), dG * dG * one)
                                    + g * g * Fraction(rad, one))
             En, local = _mul(S, (Em, 0))  # local >= |(e^{Gh} - S) E| + rounding, over 2^K
             acc += local

@@ -89,16 +89,13 @@ def run(args: argparse.Namespace) -> int:
     from certify.simulate.output import figure_png, npz_bytes, summary_json
     from certify.spec.reader import read_plant
 
-    if args.N is not None and args.N < 2:
-        return _fail(f"--N = {args.N}: needs at least 2 cells")
-    if args.N is not None:
-        from certify.simulate.from_plant import MIN_CELLS, min_cells
+    if args.N is not None:  # before reading the plant: the option alone is wrong
+        from certify.simulate.from_plant import too_few_cells
         from certify.simulate.run import Scheme
 
-        need = min_cells(Scheme(args.scheme))
-        if need > args.N:
-            return _fail(f"--N = {args.N}: at least {need} cells with --scheme {args.scheme} "
-                         f"(the second-order scheme is unstable below {MIN_CELLS})")
+        why = too_few_cells(args.N, Scheme(args.scheme))
+        if why is not None:
+            return _fail(f"--N = {args.N}: {why}")
     if args.horizon is not None and not (args.horizon > 0 and math.isfinite(args.horizon)):
         return _fail(f"--horizon = {args.horizon}: must be a positive number")
     if args.tau is not None and not (args.tau > 0 and math.isfinite(args.tau)):

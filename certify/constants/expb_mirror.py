@@ -80,7 +80,7 @@ def _ident(n: int, s: int) -> fmpz_mat:
 
 
 def imul(a: IMat, b: IMat) -> IMat:
-    """The checker's integer product (``expbound._imul``), in C."""
+    """The checker's integer product (``checker.exact.imul``), in C."""
     return _ints(_z(a) * _z(b))
 
 

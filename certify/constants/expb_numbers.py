@@ -3,7 +3,6 @@ rounding, short upper bounds, norm bounds of ball matrices, matrices as text."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from fractions import Fraction
 from typing import TYPE_CHECKING, TypeAlias
 
@@ -17,7 +16,7 @@ from certify.numeric.norms import frobenius_upper, holder_upper, sum_squares
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
-__all__ = ["FloatMat", "frac", "float_matrix", "float_rows", "identity", "dyadic", "short_up",
+__all__ = ["FloatMat", "frac", "float_matrix", "identity", "dyadic", "short_up",
            "mat_str", "frob_up", "holder_up", "split_ball"]
 
 #: a float matrix (estimates); a string, so that numpy.typing is imported only by type checkers
@@ -42,15 +41,6 @@ def float_matrix(F: fmpq_mat) -> FloatMat:
     except OverflowError:
         values = [safe_float(frac(x)) for x in e]
     return np.array(values, dtype=float).reshape(n, n)
-
-
-def float_rows(m: Sequence[Sequence[Fraction]]) -> FloatMat:
-    """A rational matrix in floats, ``safe_float`` of each entry (estimates only)."""
-    try:
-        values = [[x.numerator / x.denominator for x in r] for r in m]
-    except OverflowError:
-        values = [[safe_float(x) for x in r] for r in m]
-    return np.array(values, dtype=float)
 
 
 def identity(n: int) -> fmpq_mat:

@@ -8,8 +8,9 @@ from fractions import Fraction
 import numpy as np
 from flint import fmpq, fmpq_mat, fmpq_poly
 
-from certify.constants.expb_numbers import FloatMat, float_rows, frac, identity
+from certify.constants.expb_numbers import FloatMat, frac, identity
 from certify.numeric.exact import qmat
+from certify.numeric.float_view import float_matrix, float_vector
 from certify.record import Record
 from certify.spec.plant import Matrix
 
@@ -31,8 +32,8 @@ def float_shifted(Acl: Matrix, sigma: Fraction) -> FloatMat:
     n = len(Acl)
     if n == 0 or any(len(r) != n for r in Acl):
         raise ValueError(f"A+BK must be a non-empty square matrix, got {len(Acl)} rows")
-    F = float_rows(Acl)
-    F[np.diag_indices(n)] = float_rows([[Acl[i][i] + sigma for i in range(n)]])[0]
+    F = float_matrix(Acl)
+    F[np.diag_indices(n)] = float_vector([Acl[i][i] + sigma for i in range(n)])
     return F
 
 

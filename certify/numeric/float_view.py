@@ -26,14 +26,19 @@ def safe_float(q: Fraction | int | float) -> float:
 
 
 def float_matrix(m: Sequence[Sequence[Fraction]]) -> np.ndarray:
-    """The exact matrix as float64 estimates (:func:`safe_float` of every entry)."""
+    """The exact matrix as float64 estimates (:func:`safe_float` of every entry): each entry
+    the correctly rounded quotient of its numerator and denominator, as ``float(Fraction)``
+    computes it, without a call per entry; +-inf beyond float range."""
     import numpy as np
 
-    return np.array([[safe_float(x) for x in row] for row in m], dtype=float)
+    try:
+        values = [[x.numerator / x.denominator for x in row] for row in m]
+    except OverflowError:
+        values = [[safe_float(x) for x in row] for row in m]
+    return np.array(values, dtype=float)
 
 
 def float_vector(v: Sequence[Fraction]) -> np.ndarray:
     """:func:`float_matrix` of a vector."""
-    import numpy as np
-
-    return np.array([safe_float(x) for x in v], dtype=float)
+    out: np.ndarray = float_matrix([v])[0]
+    return out

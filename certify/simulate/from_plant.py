@@ -23,7 +23,7 @@ from certify.spec.jsonload import show
 from certify.spec.plant import Plant, QuantMode
 
 __all__ = ["simulate_plant", "switched_law_for", "MIN_CELLS", "grid_cells", "min_cells",
-           "coarse_grid", "file_cells"]
+           "too_few_cells", "coarse_grid", "file_cells"]
 
 #: fewest cells a plant-file simulation accepts with a characteristics scheme (orders 2 and 4)
 MIN_CELLS = 4
@@ -39,6 +39,16 @@ def min_cells(scheme: Scheme) -> int:
     """:data:`MIN_CELLS` for the characteristics schemes; 2 for Lax-Friedrichs (stable under
     its CFL condition dt <= dx at any N)."""
     return 2 if scheme is Scheme.LAX_FRIEDRICHS else MIN_CELLS
+
+
+def too_few_cells(N: int, scheme: Scheme) -> str | None:
+    """None when a given grid of N cells is accepted with ``scheme``, else what is expected
+    (for a message naming the option that gave N)."""
+    need = min_cells(scheme)
+    if need <= N:
+        return None
+    return (f"at least {need} cells with the {scheme.value} scheme (the second-order one is "
+            f"unstable below {MIN_CELLS})")
 
 
 def coarse_grid(D: float, N: int, scheme: Scheme) -> str | None:

@@ -135,7 +135,7 @@ def test_matmul_and_scaling_are_the_fraction_formulas(ab: tuple[Mat, Mat]) -> No
     mi, d = exact.scaled(a)
     assert d == math.lcm(*(x.denominator for r in a for x in r))
     assert mi == [[int(x * d) for x in r] for r in a]
-    assert checker._imul(mi, exact.scaled(b)[0]) == _ref_imul(mi, exact.scaled(b)[0])
+    assert exact.imul(mi, exact.scaled(b)[0]) == _ref_imul(mi, exact.scaled(b)[0])
 
 
 @settings(max_examples=examples(60))

@@ -59,7 +59,7 @@ def test_norms_and_scaling_are_the_checkers(G: Mat) -> None:
     assert mirror.scaled(G) == exact.scaled(G)
     mi, _ = mirror.scaled(G)
     assert mirror.inorm(mi) == checker._inorm(mi)
-    assert mirror.imul(mi, mi) == checker._imul(mi, mi)
+    assert mirror.imul(mi, mi) == exact.imul(mi, mi)
     for q in (G[0][0], abs(G[-1][0]) + Fraction(1, 3)):
         assert mirror.up64(abs(q)) == checker._up64(abs(q))
 
