@@ -34,7 +34,7 @@ from numba import njit, prange
 
 from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
-from certify.simulate.packed import close_batch, unpack, unpack_one
+from certify.simulate.packed import Call, close_batch, unpack, unpack_one, views_of
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, full_sum, w_nodes, w_sup, work_in
 from certify.simulate.schedule import zoom_start
@@ -344,27 +344,31 @@ def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Windo
 
 
 @njit(cache=True, error_model="numpy")
-def _trajectory4_call(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
-                      scratch: np.ndarray) -> None:
-    """:func:`_trajectory4` as one compiled function, called by a batch's workers (the serial
-    entry inlines _trajectory4 itself: a call taking the four tuples costs ~0.4 us, as much as
-    20 steps of a short run)."""
-    _trajectory4(b, plan, mats, init, rec, scratch)
+def _worker(call: Call, w: int, counter: np.ndarray) -> None:
+    """Worker w of a parallel batch: its own views of the call's arrays, then runs of
+    trajectories claimed from ``counter`` (:mod:`certify.simulate.workers`), each with
+    _trajectory4 inlined.  (Over tuples passed in instead, a trajectory cost ~0.4 us more as a
+    call and ran ~0.5 us slower inlined: ~1.7 against 0.72 us a trajectory at N = 3 on 2
+    threads, docs/simulation.md.)"""
+    plan, mats, init, rec, scratch = views_of(call)
+    lo, hi = call[6][0], call[6][1]
+    chunk = chunk_size(hi - lo, init.workers)
+    first = lo + chunk * claim(counter)
+    while first < hi:
+        for b in range(first, min(first + chunk, hi)):
+            _trajectory4(b, plan, mats, init, rec, scratch[w])
+        first = lo + chunk * claim(counter)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
-           hi: int) -> None:
-    """Trajectories lo..hi-1 on numba's threads, shared out dynamically
-    (:mod:`certify.simulate.workers`)."""
+def _batch(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of: np.ndarray,
+           workers: int, out: np.ndarray, rows: tuple[int, int, int, int]) -> None:
+    """Trajectories rows[0]..rows[1]-1 on numba's threads, shared out dynamically
+    (:mod:`certify.simulate.workers`; a parfor takes the call's arguments one by one, not as
+    one tuple)."""
     counter = new_counter()
-    chunk = chunk_size(hi - lo, init.workers)
-    for w in prange(init.workers):
-        first = lo + chunk * claim(counter)
-        while first < hi:
-            for b in range(first, min(first + chunk, hi)):
-                _trajectory4_call(b, plan, mats, init, rec, scratch[w])
-            first = lo + chunk * claim(counter)
+    for w in prange(workers):
+        _worker((cst, X0, U0, plant_of, workers, out, rows), w, counter)
 
 
 @njit(cache=True, error_model="numpy")
@@ -377,8 +381,7 @@ def run_characteristics4(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_
     Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
     largest switch count."""
     plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
-    # (a parfor cannot take unpack's tuples: they are _batch's arguments)
-    _batch(plan, mats, init, rec, scratch, rows[0], rows[1])
+    _batch(cst, X0, U0, plant_of, workers, out, rows)
     return close_batch(plan, rec, rows[0], rows[1])
 
 

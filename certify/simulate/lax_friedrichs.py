@@ -20,7 +20,7 @@ from numba import njit, prange
 from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.law_step import control, saturation_bits, state_term
-from certify.simulate.packed import close_batch, unpack, unpack_one
+from certify.simulate.packed import Call, close_batch, unpack, unpack_one, views_of
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import Work, borrow_work, w_sup, work_in
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
@@ -141,19 +141,32 @@ def _record_lf(cx: Ctx, wk: Work, pv: PlantView, r: int, s: Sample, rec: Rec) ->
            Sample(s.U, s.mu, s.norm, s.nx, s.sup_u, w, s.sat))
 
 
-@njit(cache=True, parallel=True)
-def _batch(plan: Plan, mats: Mats, init: Init, rec: Rec, scratch: np.ndarray, lo: int,
-           hi: int) -> None:
-    """Trajectories lo..hi-1 on numba's threads, shared out dynamically
-    (:mod:`certify.simulate.workers`)."""
-    counter = new_counter()
+@njit(cache=True)
+def _worker(call: Call, w: int, counter: np.ndarray) -> None:
+    """Worker w of a parallel batch: its own views of the call's arrays, then runs of
+    trajectories claimed from ``counter`` (:mod:`certify.simulate.workers`), each a call of
+    _trajectory_lf.  (Over tuples passed in instead, a trajectory cost ~0.4 us more as a
+    call and ran ~0.5 us slower inlined: ~1.7 against 0.72 us a trajectory at N = 3 on 2
+    threads, docs/simulation.md.)"""
+    plan, mats, init, rec, scratch = views_of(call)
+    lo, hi = call[6][0], call[6][1]
     chunk = chunk_size(hi - lo, init.workers)
-    for w in prange(init.workers):
+    first = lo + chunk * claim(counter)
+    while first < hi:
+        for b in range(first, min(first + chunk, hi)):
+            _trajectory_lf(b, plan, mats, init, rec, scratch[w])
         first = lo + chunk * claim(counter)
-        while first < hi:
-            for b in range(first, min(first + chunk, hi)):
-                _trajectory_lf(b, plan, mats, init, rec, scratch[w])
-            first = lo + chunk * claim(counter)
+
+
+@njit(cache=True, parallel=True)
+def _batch(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of: np.ndarray,
+           workers: int, out: np.ndarray, rows: tuple[int, int, int, int]) -> None:
+    """Trajectories rows[0]..rows[1]-1 on numba's threads, shared out dynamically
+    (:mod:`certify.simulate.workers`; a parfor takes the call's arguments one by one, not as
+    one tuple)."""
+    counter = new_counter()
+    for w in prange(workers):
+        _worker((cst, X0, U0, plant_of, workers, out, rows), w, counter)
 
 
 @njit(cache=True)
@@ -165,8 +178,7 @@ def run_lax_friedrichs(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, plant_of
     Arguments packed as :func:`certify.simulate.packed.unpack` reads them; returns the
     largest switch count."""
     plan, mats, init, rec, scratch = unpack(cst, X0, U0, plant_of, workers, out, rows)
-    # (a parfor cannot take unpack's tuples: they are _batch's arguments)
-    _batch(plan, mats, init, rec, scratch, rows[0], rows[1])
+    _batch(cst, X0, U0, plant_of, workers, out, rows)
     return close_batch(plan, rec, rows[0], rows[1])
 
 
@@ -176,5 +188,5 @@ def run_lax_friedrichs_one(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
     """:func:`run_lax_friedrichs` of trajectory 0 on plant 0 (``run()`` of one trajectory,
     :func:`~certify.simulate.packed.unpack_one`)."""
     plan, mats, init, rec, scratch = unpack_one(cst, X0, U0, out, maxsw)
-    _batch(plan, mats, init, rec, scratch, 0, 1)
+    _trajectory_lf(0, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, 0, 1)

@@ -31,7 +31,7 @@ from certify.simulate.schedule import is_switched
 from certify.simulate.state import SATURATION, U_SUP, W_SUP, X_NORM, Init, Mats, Plan, Rec
 
 __all__ = ["HEAD", "pack_constants", "rec_offsets", "rec_offsets_c", "unpack", "close_batch",
-           "NO_PLANTS", "unpack_one", "mats_size", "scratch_size"]
+           "NO_PLANTS", "unpack_one", "views", "views_of", "Call", "mats_size", "scratch_size"]
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
@@ -150,15 +150,17 @@ def _rec(out: F64, nb: int, R: int, n: int, N1: int, maxsw: int, flags: int) -> 
                carved(out, o[15], (nb, N1), f))
 
 
-# (the kernels' entry points are not parallel functions: they call one, with the tuples as
-# its arguments, which numba's parfor lowering needs)
+#: a kernel call's arguments, as a parallel batch hands them to each of its workers
+Call = tuple[F64, F64, F64, I64, int, F64, tuple[int, int, int, int]]
+
+
 @njit(cache=True, inline="always")
-def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
-           rows: tuple[int, int, int, int]) -> tuple[Plan, Mats, Init, Rec, F64]:
+def views(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
+          rows: tuple[int, int, int, int]) -> tuple[Plan, Mats, Init, Rec, F64]:
     """The four tuples of a call and the workers' scratch regions (workers, size); ``rows`` =
-    (first trajectory, end, recorded samples R, switch log length).  The outputs of
-    trajectories first..end-1 are initialised as the kernels expect (w_sup NaN, the
-    saturation bits, the switch logs and counts 0)."""
+    (first trajectory, end, recorded samples R, switch log length).  Views only: a parallel
+    batch's workers each form their own from the call's arrays (:data:`Call`), after
+    :func:`unpack` has initialised the outputs once."""
     plan = Plan(int(cst[0]), int(cst[1]), int(cst[2]), cst[4], cst[5], int(cst[3]))
     nb = X0.shape[0]
     init = Init(X0, U0, plant_of, workers)
@@ -166,13 +168,29 @@ def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
     rec = _rec(out, nb, rows[2], n, N1, rows[3], plan.flags)
     end = rec_offsets_c(nb, rows[2], n, N1, rows[3], plan.flags)[16]
     scratch = carved(out, end, (workers, scratch_size_c(n, N1)), np.float64)
+    return plan, _mats(cst), init, rec, scratch
+
+
+@njit(cache=True, inline="always")
+def views_of(call: Call) -> tuple[Plan, Mats, Init, Rec, F64]:
+    """:func:`views` of a parallel batch's :data:`Call`."""
+    cst, X0, U0, plant_of, workers, out, rows = call
+    return views(cst, X0, U0, plant_of, workers, out, rows)
+
+
+@njit(cache=True, inline="always")
+def unpack(cst: F64, X0: F64, U0: F64, plant_of: I64, workers: int, out: F64,
+           rows: tuple[int, int, int, int]) -> tuple[Plan, Mats, Init, Rec, F64]:
+    """:func:`views`, with the outputs of trajectories rows[0]..rows[1]-1 initialised as the
+    kernels expect (w_sup NaN, the saturation bits, the switch logs and counts 0)."""
+    plan, mats, init, rec, scratch = views(cst, X0, U0, plant_of, workers, out, rows)
     lo, hi = rows[0], rows[1]
     rec.w_sup[lo:hi] = math.nan
     rec.sat[lo:hi] = 0
     rec.sw_t[lo:hi] = 0.0
     rec.sw_mu[lo:hi] = 0.0
     rec.sw_n[lo:hi] = 0
-    return plan, _mats(cst), init, rec, scratch
+    return plan, mats, init, rec, scratch
 
 
 @njit(cache=True, inline="always")
