@@ -36,6 +36,7 @@ PLANTS = [FloatPlant(A=np.array(a), B=B, K=K, D=1.0, M=2.0, step=0.02, paper_flo
 C = SwitchingConstants(Mbar=0.6, Mbar1=2.0, Omega=0.63, T=2.0, norm_A=2.0, M3=30.26, M=2.0,
                        Delta=0.02, source="overrides")
 SKIP = {"kernel_seconds", "kernel_cpu_seconds"}
+ALL = Signal.X_NORM | Signal.U_SUP | Signal.W_SUP | Signal.SATURATION
 
 def digest(tr):
     h = {}
@@ -44,7 +45,8 @@ def digest(tr):
             continue
         v = getattr(tr, f.name)
         if isinstance(v, np.ndarray):
-            v = (v.dtype.str, v.shape, hashlib.sha256(np.ascontiguousarray(v).tobytes()).hexdigest())
+            raw = np.ascontiguousarray(v).tobytes()
+            v = (v.dtype.str, v.shape, hashlib.sha256(raw).hexdigest())
         h[f.name] = repr(v)
     return h
 
@@ -59,7 +61,7 @@ def cases():
                     continue
                 dt = 1.0 / N / 2 if scheme is Scheme.LAX_FRIEDRICHS else None
                 for nb in (1, 3, 400):
-                    for sig in (Signal(0), Signal.X_NORM | Signal.U_SUP | Signal.W_SUP | Signal.SATURATION):
+                    for sig in (Signal(0), ALL):
                         for two in (False, True):
                             if nb == 400 and (sig or two) and N != 7:
                                 continue
@@ -67,13 +69,13 @@ def cases():
                             u0 = np.full((nb, N + 1), -2.7) + rng.uniform(-0.5, 0.5, (nb, N + 1))
                             fps = PLANTS if two else PLANTS[:1]
                             po = np.arange(nb, dtype=np.int64) % 2 if two else None
-                            kw = dict(N=N, horizon=6.0, constants=[C] * len(fps),
-                                      mu0=[1.0] * len(fps), tau=[1.0] * len(fps),
-                                      event_rhs=[C.M * C.Mbar - C.Delta] * len(fps),
-                                      scheme=scheme, dt=dt, samples=50 if N == 60 else 200,
-                                      want_w=N != 60, signals=sig)
-                            yield (f"{scheme.value} {law.name} N={N} nb={nb} sig={int(sig)} two={two}",
-                                   fps, law, kw, X0, u0, po)
+                            p = len(fps)
+                            kw = dict(N=N, horizon=6.0, constants=[C] * p, mu0=[1.0] * p,
+                                      tau=[1.0] * p, event_rhs=[C.M * C.Mbar - C.Delta] * p,
+                                      scheme=scheme, dt=dt, want_w=N != 60, signals=sig,
+                                      samples=50 if N == 60 else 200)
+                            name = f"{scheme.value} {law.name} N={N} nb={nb} sig={int(sig)}"
+                            yield f"{name} two={two}", fps, law, kw, X0, u0, po
 
 out = {}
 for name, fps, law, kw, X0, u0, po in cases():
@@ -116,7 +118,8 @@ def main() -> int:
                             if (a or {}).get(k) != (b or {}).get(k))
             print(f"DIFFERENT  {name}: {', '.join(fields)}")
     nfields = sum(len(v) for v in here.values())
-    print(f"{len(here)} runs, {nfields} fields: {'all the same' if not differ else f'{differ} runs differ'}")
+    verdict = "all the same" if not differ else f"{differ} runs differ"
+    print(f"{len(here)} runs, {nfields} fields: {verdict}")
     return 1 if differ else 0
 
 
