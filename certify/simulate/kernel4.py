@@ -36,9 +36,9 @@ from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
 from certify.simulate.packed import Call, close_batch, unpack, unpack_one, views_of
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
-from certify.simulate.ring import Work, borrow_work, full_sum, w_nodes, w_sup, work_in
+from certify.simulate.ring import Work, borrow_work, full_sum, ring_sum2, w_nodes, w_sup, work_in
 from certify.simulate.schedule import zoom_start
-from certify.simulate.sliding import add_in, slide, w_entering
+from certify.simulate.sliding import add_in, add_in2, slide, slide2, w_entering
 from certify.simulate.state import (
     W_DIRECT,
     Init,
@@ -162,6 +162,16 @@ def _wrap(s: int, N1: int) -> int:
 
 
 @njit(cache=True, inline="always")
+def _ode2(x0: float, x1: float, u: tuple[float, float, float, float], Php: np.ndarray,
+          g1: np.ndarray) -> tuple[float, float]:
+    """:func:`_ode_steady` at n = 2 on scalars, u = (s_{a-1}, s_a, s_{a+1}, s_{a+2})."""
+    return ((g1[0, 0] * u[0] + g1[1, 0] * u[1] + g1[2, 0] * u[2] + g1[3, 0] * u[3]
+             + Php[0, 0] * x0 + Php[0, 1] * x1),
+            (g1[0, 1] * u[0] + g1[1, 1] * u[1] + g1[2, 1] * u[2] + g1[3, 1] * u[3]
+             + Php[1, 0] * x0 + Php[1, 1] * x1))
+
+
+@njit(cache=True, inline="always")
 def _ode_steady(X: np.ndarray, Xn: np.ndarray, R: np.ndarray, Php: np.ndarray,
                 g1: np.ndarray, old: int, hist1: float) -> None:
     """X+ for the centred cubic through s_{a-1} .. s_{a+2} (into Xn)."""
@@ -172,12 +182,9 @@ def _ode_steady(X: np.ndarray, Xn: np.ndarray, R: np.ndarray, Php: np.ndarray,
     u2 = R[s1]
     u3 = R[s2]
     if X.shape[0] == 2:  # the common case written out: a runtime n is not unrolled
-        x0 = X[0]
-        x1 = X[1]
-        Xn[0] = (g1[0, 0] * hist1 + g1[1, 0] * u1 + g1[2, 0] * u2 + g1[3, 0] * u3
-                 + Php[0, 0] * x0 + Php[0, 1] * x1)
-        Xn[1] = (g1[0, 1] * hist1 + g1[1, 1] * u1 + g1[2, 1] * u2 + g1[3, 1] * u3
-                 + Php[1, 0] * x0 + Php[1, 1] * x1)
+        y0, y1 = _ode2(X[0], X[1], (hist1, u1, u2, u3), Php, g1)
+        Xn[0] = y0
+        Xn[1] = y1
     else:
         for c in range(X.shape[0]):
             acc = g1[0, c] * hist1 + g1[1, c] * u1 + g1[2, c] * u2 + g1[3, c] * u3
@@ -217,14 +224,22 @@ def _ode_start(X: np.ndarray, Xn: np.ndarray, R: np.ndarray, Phi: np.ndarray,
 
 
 @njit(cache=True, inline="always")
+def _ring_terms(R: np.ndarray, st: Steady, head: int, u_last: float, three: bool) -> float:
+    """The steady rule's corrected nodes 0, 1, 2, N - 2, N - 1 of the ring, node N - 1 (the
+    previous U) given as u_last, which is node 2 too when ``three`` (N = 3)."""
+    N1 = R.shape[0]
+    i3 = _wrap(head + N1 - 3, N1)
+    i1 = _wrap(head + 1, N1)
+    u2 = u_last if three else R[_wrap(i1 + 1, N1)]
+    return float(st.ck0 * R[head] + st.ck1 * R[i1] + st.ck2 * u2 + st.ck3 * R[i3]
+                 + st.ck4 * u_last)
+
+
+@njit(cache=True, inline="always")
 def _control_steady(R: np.ndarray, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
                     KeAD: np.ndarray, st: Steady, head: int) -> float:
     N1 = R.shape[0]
-    i3 = _wrap(head + N1 - 3, N1)
-    i4 = _wrap(i3 + 1, N1)
-    i1 = _wrap(head + 1, N1)
-    i2 = _wrap(i1 + 1, N1)
-    rhs = st.ck0 * R[head] + st.ck1 * R[i1] + st.ck2 * R[i2] + st.ck3 * R[i3] + st.ck4 * R[i4]
+    rhs = _ring_terms(R, st, head, R[_wrap(head + N1 - 2, N1)], False)
     if X.shape[0] == 2:
         rhs += K[0] * Sp[0] + KeAD[0] * X[0] + K[1] * Sp[1] + KeAD[1] * X[1]
     else:
@@ -257,6 +272,58 @@ def _lin_terms(rhs: float, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
     return rhs
 
 
+class Traj(NamedTuple):
+    """A trajectory's invariants in its time loop: the plan, its constants, its plant's rows,
+    the steady rule, its buffers (borrowed), the outputs (borrowed) and mu (as given)."""
+
+    plan: Plan
+    cx: Ctx
+    pv: PlantView
+    st: Steady
+    w: Work
+    d: Suffixes
+    rb: Rec
+    mu: float
+
+
+class Carry(NamedTuple):
+    """The time loop's state after a step: the ring head, (s_{a-1}, s_{a-2}), U (node N),
+    the steps since the last full sum, the window."""
+
+    head: int
+    hist: tuple[float, float]
+    U: float
+    since_sync: int
+    win: Window
+
+
+class Progress(NamedTuple):
+    """The largest norm so far, the next recorded sample and its step."""
+
+    nm: float
+    r: int
+    next_rec: int
+
+
+@njit(cache=True, inline="always")
+def _observe(t: Traj, k: int, nx: float, c: Carry, o: Progress) -> Progress:
+    """The norm at step k (nx = |X|) and, at a recorded step, sample o.r (X from t.w.X)."""
+    d, win, cx, rb = t.d, c.win, t.cx, t.rb
+    sup_u = max(abs(u_max(d.smax, win)), abs(u_min(d.smin, win)))
+    norm = nx + sup_u
+    nm = o.nm
+    if norm > nm or k == 0:
+        nm = norm
+    if k != o.next_rec:
+        return Progress(nm, o.r, o.next_rec)
+    record(rb, cx.flags, cx.b, o.r, t.w.X, Sample(c.U, t.mu, norm, nx, sup_u,
+                                                   w_max(d.sw, win) if cx.with_w else math.nan,
+                                                   0))
+    if cx.flags & W_DIRECT:
+        rb.w_sup[cx.b, o.r] = w_sup(t.w, c.head, t.pv.E, t.pv.B, t.pv.K, cx.dx)
+    return Progress(nm, o.r + 1, rec_step(o.r + 1, t.plan.steps, t.plan.n_rec))
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
                  scratch: np.ndarray) -> None:
@@ -268,25 +335,23 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
     n = init.X0.shape[1]
     wk = work_in(scratch, n, N1)  # the worker's region of the outputs (certify.simulate.packed)
     dq = suffixes_in(scratch[3 * N1 + 9 * n:], N1)
-    mu = zoom_start(cx.zp).mu  # the unquantized law: recorded as given
     win = _start4(cx, wk, dq, pv, init)
     st = _steady(pv, N, cx.dx, mats.short)
     # borrowed views in the loop (certify.simulate.borrow): wk and dq are views of the
     # output array, a kernel argument
     w, d = borrow_work(wk), borrow_suffixes(dq)
+    t = Traj(plan, cx, pv, st, w, d, borrow_rec(rec), zoom_start(cx.zp).mu)
     R, X, Xn, S, Sp, tmp = w.R, w.X, w.Xn, w.S, w.Sp, w.tmp
-    smax, smin, sw, wr = d
     E, G, B, K, KeAD, kG = pv.E, pv.G, pv.B, pv.K, pv.KeAD, pv.kG
     G0, short, dx, with_w = borrowed(G[0]), borrowed(mats.short), cx.dx, cx.with_w
-    rb = borrow_rec(rec)
     hist = (0.0, 0.0)  # (s_{a-1}, s_{a-2})
     head = 0
     U = R[N]
-    nm = 0.0
     since_sync = 0
-    r = 0  # the next recorded sample, at step rec_step(r, ...)
-    next_rec = 0
-    for k in range(plan.steps + 1):
+    o = Progress(0.0, 0, 0)  # the next recorded sample r is at step rec_step(r, ...)
+    # at n = 2 the steady steps have their own loop (_steady2)
+    last = plan.steps if n != 2 else min(plan.steps, st.start - 1)
+    for k in range(last + 1):
         if k > 0:
             old = head  # slot of stream a_ = k - 1: the step covers stream [a_, a_ + 1]
             head = _wrap(old + 1, N1)
@@ -310,23 +375,61 @@ def _trajectory4(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
                 U = _lin_terms(dx * corr, Sp, X, K, KeAD) / (1.0 - dx * wN * kG[N])
             R[old] = U  # node N at t_k reuses the slot just freed
             add_in(S, Sp, B, dx * U)
-            win = window_push(R, smax, smin, win, U)
+            win = window_push(R, d.smax, d.smin, win, U)
             if with_w:
                 wD = w_entering(cx, X, Sp, K, KeAD, R[head], U)
-                win = push_w(wr, sw, win, abs(wD))
-        sup_u = max(abs(u_max(smax, win)), abs(u_min(smin, win)))
-        nx = norm2(X)
-        norm = nx + sup_u
-        if norm > nm or k == 0:
-            nm = norm
-        if k == next_rec:
-            record(rb, cx.flags, b, r, X, Sample(U, mu, norm, nx, sup_u,
-                                                  w_max(sw, win) if with_w else math.nan, 0))
-            if cx.flags & W_DIRECT:
-                rb.w_sup[b, r] = w_sup(w, head, E, B, K, dx)
-            r += 1
-            next_rec = rec_step(r, plan.steps, plan.n_rec)
-    finish(rb, b, X, R, head, nm, -1.0, 0)  # unquantized: no saturation, no event
+                win = push_w(d.wr, d.sw, win, abs(wD))
+        o = _observe(t, k, norm2(X), Carry(head, hist, U, since_sync, win), o)
+    if last < plan.steps:
+        head, o = _steady2(t, Carry(head, hist, U, since_sync, win), o)
+    finish(t.rb, b, X, R, head, o.nm, -1.0, 0)  # unquantized: no saturation, no event
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _steady2(t: Traj, c: Carry, o: Progress) -> tuple[int, Progress]:
+    """Steps t.st.start .. t.plan.steps at n = 2 with X, S, Sp and the previous U in
+    registers: the steady branch of :func:`_trajectory4`'s loop, the same operations in the
+    same order (every output bit-identical), without the round trips through the scratch
+    arrays, which the compiler must assume alias (a store-to-load forward per hop of the
+    step's loop-carried chain).  X is written back for the records; S, Sp at the end."""
+    pv, st, w, d, cx = t.pv, t.st, t.w, t.d, t.cx
+    R, X = w.R, w.X
+    N1 = R.shape[0]
+    N = N1 - 1
+    E, G, B, K, KeAD = pv.E, pv.G, pv.B, pv.K, pv.KeAD
+    G0, dx, three = borrowed(G[0]), cx.dx, N == 3
+    x0, x1, s0, s1, p0, p1 = X[0], X[1], w.S[0], w.S[1], w.Sp[0], w.Sp[1]
+    head, h1, U, since_sync, win = c.head, c.hist[0], c.U, c.since_sync, c.win
+    for k in range(st.start, t.plan.steps + 1):
+        old = head  # as in _trajectory4's loop
+        head = _wrap(old + 1, N1)
+        u_last = U  # node N - 1 at t_k
+        h0 = R[old]
+        x0, x1 = _ode2(x0, x1, (h1, h0, R[head], R[_wrap(head + 1, N1)]), pv.Phi, st.g1)
+        p0, p1 = slide2(s0, s1, E, G0, dx * h0)
+        h1 = h0
+        since_sync += 1
+        if since_sync >= N:  # full_sum, its last node N - 1 from u_last
+            p0, p1 = ring_sum2(G, R, head, N - 1, dx)
+            v = dx * u_last
+            p0 += G[N - 1, 0] * v
+            p1 += G[N - 1, 1] * v
+            since_sync = 0
+        rhs = _ring_terms(R, st, head, u_last, three)
+        rhs += K[0] * p0 + KeAD[0] * x0 + K[1] * p1 + KeAD[1] * x1
+        U = float(rhs * st.inv_den)
+        R[old] = U
+        s0, s1 = add_in2(p0, p1, B, dx * U)
+        win = window_push(R, d.smax, d.smin, win, U)
+        if cx.with_w:  # w_entering on the scalars
+            wD = (U - (KeAD[0] * x0 + KeAD[1] * x1) - (K[0] * p0 + K[1] * p1)
+                  + cx.kG02 * R[head] - cx.kB2 * U)
+            win = push_w(d.wr, d.sw, win, abs(wD))
+        X[0] = x0
+        X[1] = x1
+        o = _observe(t, k, math.sqrt(x0 * x0 + x1 * x1), Carry(head, (h1, 0.0), U, 0, win), o)
+    w.S[0], w.S[1], w.Sp[0], w.Sp[1] = s0, s1, p0, p1
+    return head, o
 
 
 @njit(cache=True, inline="always")

@@ -13,7 +13,7 @@ from numba import njit
 from certify.laws.quantizer import estimate_q_mu
 from certify.simulate.borrow import borrowed
 
-__all__ = ["Work", "work_in", "borrow_work", "full_sum", "requantize", "w_sup",
+__all__ = ["Work", "work_in", "borrow_work", "full_sum", "ring_sum2", "requantize", "w_sup",
            "w_nodes"]
 
 
@@ -65,28 +65,38 @@ def full_sum(S: np.ndarray, G: np.ndarray, Q: np.ndarray, head: int, count: int,
     The ring is read as its two contiguous runs (no integer division per node); n = 2 keeps
     the two sums in registers.  Same operations in the same order as the plain loop."""
     n = S.shape[0]
-    L = Q.shape[0]
-    first = min(count, L - head)  # nodes i < first sit at head + i, the others at i - first
     if n == 2:
-        s0 = 0.0
-        s1 = 0.0
-        for i in range(first):
-            v = dx * Q[head + i]
-            s0 += G[i, 0] * v
-            s1 += G[i, 1] * v
-        for i in range(first, count):
-            v = dx * Q[i - first]
-            s0 += G[i, 0] * v
-            s1 += G[i, 1] * v
+        s0, s1 = ring_sum2(G, Q, head, count, dx)
         S[0] = s0
         S[1] = s1
         return
+    L = Q.shape[0]
+    first = min(count, L - head)  # nodes i < first sit at head + i, the others at i - first
     for a in range(n):
         S[a] = 0.0
     for i in range(count):
         v = dx * Q[head + i if i < first else i - first]
         for a in range(n):
             S[a] += G[i, a] * v
+
+
+@njit(cache=True, inline="always")
+def ring_sum2(G: np.ndarray, Q: np.ndarray, head: int, count: int,
+              dx: float) -> tuple[float, float]:
+    """:func:`full_sum` at n = 2 as scalars: (S_0, S_1), the same operations in the same order."""
+    L = Q.shape[0]
+    first = min(count, L - head)  # nodes i < first sit at head + i, the others at i - first
+    s0 = 0.0
+    s1 = 0.0
+    for i in range(first):
+        v = dx * Q[head + i]
+        s0 += G[i, 0] * v
+        s1 += G[i, 1] * v
+    for i in range(first, count):
+        v = dx * Q[i - first]
+        s0 += G[i, 0] * v
+        s1 += G[i, 1] * v
+    return s0, s1
 
 
 @njit(cache=True)

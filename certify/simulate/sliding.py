@@ -14,7 +14,22 @@ from numba import njit
 from certify.simulate.context import Ctx
 from certify.simulate.law_step import dot
 
-__all__ = ["slide", "add_in", "w_entering"]
+__all__ = ["slide", "add_in", "w_entering", "slide2", "add_in2"]
+
+
+@njit(cache=True, inline="always")
+def slide2(s0: float, s1: float, E: np.ndarray, G0: np.ndarray,
+           qout: float) -> tuple[float, float]:
+    """:func:`slide` at n = 2 on scalars: (Sp_0, Sp_1) from (S_0, S_1)."""
+    t0 = s0 - G0[0] * qout
+    t1 = s1 - G0[1] * qout
+    return E[0, 0] * t0 + E[0, 1] * t1, E[1, 0] * t0 + E[1, 1] * t1
+
+
+@njit(cache=True, inline="always")
+def add_in2(p0: float, p1: float, B: np.ndarray, qin: float) -> tuple[float, float]:
+    """:func:`add_in` at n = 2 on scalars: (S_0, S_1) from (Sp_0, Sp_1)."""
+    return p0 + B[0] * qin, p1 + B[1] * qin
 
 
 @njit(cache=True, inline="always")
@@ -22,10 +37,9 @@ def slide(S: np.ndarray, Sp: np.ndarray, tmp: np.ndarray, E: np.ndarray, G0: np.
           qout: float) -> None:
     """Sp = e^{A dx} (S - G_0 qout): drop node 0 (qout = dx Q_0) and advance the sum."""
     if S.shape[0] == 2:
-        s0 = S[0] - G0[0] * qout
-        s1 = S[1] - G0[1] * qout
-        Sp[0] = E[0, 0] * s0 + E[0, 1] * s1
-        Sp[1] = E[1, 0] * s0 + E[1, 1] * s1
+        p0, p1 = slide2(S[0], S[1], E, G0, qout)
+        Sp[0] = p0
+        Sp[1] = p1
         return
     n = S.shape[0]
     for a in range(n):
@@ -41,8 +55,9 @@ def slide(S: np.ndarray, Sp: np.ndarray, tmp: np.ndarray, E: np.ndarray, G0: np.
 def add_in(S: np.ndarray, Sp: np.ndarray, B: np.ndarray, qin: float) -> None:
     """S = Sp + B qin: node N (qin = dx Q_N) joins the sum."""
     if S.shape[0] == 2:
-        S[0] = Sp[0] + B[0] * qin
-        S[1] = Sp[1] + B[1] * qin
+        s0, s1 = add_in2(Sp[0], Sp[1], B, qin)
+        S[0] = s0
+        S[1] = s1
         return
     for a in range(S.shape[0]):
         S[a] = Sp[a] + B[a] * qin
