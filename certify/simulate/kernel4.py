@@ -224,14 +224,14 @@ def _ode_start(X: np.ndarray, Xn: np.ndarray, R: np.ndarray, Phi: np.ndarray,
 
 
 @njit(cache=True, inline="always")
-def _ring_terms(R: np.ndarray, st: Steady, head: int, u_last: float, three: bool) -> float:
+def _ring_terms(R: np.ndarray, st: Steady, head: int, u_last: float) -> float:
     """The steady rule's corrected nodes 0, 1, 2, N - 2, N - 1 of the ring, node N - 1 (the
-    previous U) given as u_last, which is node 2 too when ``three`` (N = 3)."""
+    previous U) given as u_last."""
     N1 = R.shape[0]
     i3 = _wrap(head + N1 - 3, N1)
     i1 = _wrap(head + 1, N1)
-    u2 = u_last if three else R[_wrap(i1 + 1, N1)]
-    return float(st.ck0 * R[head] + st.ck1 * R[i1] + st.ck2 * u2 + st.ck3 * R[i3]
+    i2 = _wrap(i1 + 1, N1)
+    return float(st.ck0 * R[head] + st.ck1 * R[i1] + st.ck2 * R[i2] + st.ck3 * R[i3]
                  + st.ck4 * u_last)
 
 
@@ -239,7 +239,7 @@ def _ring_terms(R: np.ndarray, st: Steady, head: int, u_last: float, three: bool
 def _control_steady(R: np.ndarray, Sp: np.ndarray, X: np.ndarray, K: np.ndarray,
                     KeAD: np.ndarray, st: Steady, head: int) -> float:
     N1 = R.shape[0]
-    rhs = _ring_terms(R, st, head, R[_wrap(head + N1 - 2, N1)], False)
+    rhs = _ring_terms(R, st, head, R[_wrap(head + N1 - 2, N1)])
     if X.shape[0] == 2:
         rhs += K[0] * Sp[0] + KeAD[0] * X[0] + K[1] * Sp[1] + KeAD[1] * X[1]
     else:
@@ -397,7 +397,7 @@ def _steady2(t: Traj, c: Carry, o: Progress) -> tuple[int, Progress]:
     N1 = R.shape[0]
     N = N1 - 1
     E, G, B, K, KeAD = pv.E, pv.G, pv.B, pv.K, pv.KeAD
-    G0, dx, three = borrowed(G[0]), cx.dx, N == 3
+    G0, dx = borrowed(G[0]), cx.dx
     x0, x1, s0, s1, p0, p1 = X[0], X[1], w.S[0], w.S[1], w.Sp[0], w.Sp[1]
     head, h1, U, since_sync, win = c.head, c.hist[0], c.U, c.since_sync, c.win
     for k in range(st.start, t.plan.steps + 1):
@@ -415,7 +415,7 @@ def _steady2(t: Traj, c: Carry, o: Progress) -> tuple[int, Progress]:
             p0 += G[N - 1, 0] * v
             p1 += G[N - 1, 1] * v
             since_sync = 0
-        rhs = _ring_terms(R, st, head, u_last, three)
+        rhs = _ring_terms(R, st, head, u_last)
         rhs += K[0] * p0 + KeAD[0] * x0 + K[1] * p1 + KeAD[1] * x1
         U = float(rhs * st.inv_den)
         R[old] = U
