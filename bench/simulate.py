@@ -104,6 +104,19 @@ def timed_kernel(fn, repeat: int = 3) -> tuple[float, float]:
     return tot, ker
 
 
+def cpu_per_call(fn, budget: float) -> float:
+    """CPU seconds (all threads) per call, over as many calls as fit in ``budget`` wall seconds
+    (at least 3).  Not the best of single calls: Linux adds another thread's CPU time to the
+    process clock at scheduler ticks (4 ms here), so one short parallel call's reading misses
+    most of its workers' time (a batch of 0.8 ms read 0.3 ms of CPU on 2 threads)."""
+    done = 0
+    w0, c0 = time.perf_counter(), time.process_time()
+    while done < 3 or time.perf_counter() - w0 < budget:
+        fn()
+        done += 1
+    return (time.process_time() - c0) / done
+
+
 def cpu_kernel(fn, repeat: int = 2) -> float:
     """Best CPU seconds (all threads) of the compiled loop: independent of other jobs' load."""
     return min(fn().kernel_cpu_seconds for _ in range(repeat))
@@ -272,7 +285,7 @@ def _our_rows(fp: FloatPlant, X0u: np.ndarray, c: float, exact: np.ndarray,
             ub = np.full((nb, N + 1), c)
             t_b = timed(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), 2, JIT_BUDGET) / nb
             # CPU seconds per trajectory (all threads): what a loaded machine cannot distort
-            c_b = min(pr.run(Xb, ub, cpu_time=True).kernel_cpu_seconds for _ in range(2)) / nb
+            c_b = cpu_per_call(lambda pr=pr, Xb=Xb, ub=ub: pr.run(Xb, ub), JIT_BUDGET) / nb
             rows.append((err, t_run, t_sim, t_b, scheme, N, c_b))
     return rows
 
