@@ -477,7 +477,7 @@ def targets_section(quick: bool) -> None:
     nb = 100 if quick else 1000
     nthreads = numba.get_num_threads()
     walls = {1: math.inf, nthreads: math.inf}
-    for _ in range(2 if quick else 3):  # interleaved rounds: a burst of load hits both alike
+    for _ in range(2 if quick else 6):  # interleaved rounds: a burst of load hits both alike
         for th in (1, nthreads):
             numba.set_num_threads(th)
             walls[th] = min(walls[th], run_ours(1000, nb).kernel_seconds)
