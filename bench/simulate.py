@@ -457,6 +457,34 @@ def single_n1000(quick: bool) -> dict[str, float]:
             "total": min(tots), "reps": reps}
 
 
+@functools.lru_cache(maxsize=1)
+def _parallel_loop():  # compiled on first use (numba is imported lazily here, as below)
+    from numba import njit, prange
+
+    @njit(parallel=True)
+    def loop(n: int, m: int) -> np.ndarray:
+        """n independent tasks of m steps of eight independent multiply-adds: no memory
+        traffic, no shared data; what the machine gives a perfectly parallel batch."""
+        out = np.empty(n)
+        for i in prange(n):
+            a, b, c, d = 1.0 + i * 1e-9, 0.5, 0.25, 0.125
+            e, f, g, h = 1.5, 2.5, 3.5, 4.5
+            for _ in range(m):
+                a, b, c, d = a * 0.9999999 + 1e-7, b * 0.9999998 + 1e-7, c * 0.9999997 + 1e-7, \
+                    d * 0.9999996 + 1e-7
+                e, f, g, h = e * 0.9999999 + 2e-7, f * 0.9999998 + 2e-7, g * 0.9999997 + 2e-7, \
+                    h * 0.9999996 + 2e-7
+            out[i] = a + b + c + d + e + f + g + h
+        return out
+
+    return loop
+
+
+def parallel_loop(n: int, m: int) -> np.ndarray:
+    """The machine's baseline for the batch's thread scaling (:func:`_parallel_loop`)."""
+    return _parallel_loop()(n, m)
+
+
 def targets_section(quick: bool) -> None:
     """The speed targets, each a ratio or rate measured in this run (best of repeats)."""
     import numba
@@ -477,14 +505,21 @@ def targets_section(quick: bool) -> None:
     nb = 100 if quick else 1000
     nthreads = numba.get_num_threads()
     walls = {1: math.inf, nthreads: math.inf}
+    ideal = {1: math.inf, nthreads: math.inf}
+    parallel_loop(1, 10)  # compiled outside the rounds
     for _ in range(2 if quick else 6):  # interleaved rounds: a burst of load hits both alike
         for th in (1, nthreads):
             numba.set_num_threads(th)
             walls[th] = min(walls[th], run_ours(1000, nb).kernel_seconds)
+            t = time.perf_counter()
+            parallel_loop(nb, 60_000)
+            ideal[th] = min(ideal[th], time.perf_counter() - t)
     numba.set_num_threads(nthreads)
     print(f"N = 1000, batch of {nb}: {steps * nb / walls[1]:.3e} steps/s on 1 thread,"
           f" {steps * nb / walls[nthreads]:.3e} on {nthreads}: x{walls[1] / walls[nthreads]:.2f}"
-          f" (target >= 1.8 on 2 cores; other jobs on the machine take their share)")
+          f" (target >= 1.8 on 2 cores; other jobs on the machine take their share); in the"
+          f" same rounds a perfectly parallel loop x{ideal[1] / ideal[nthreads]:.2f} (what this"
+          " machine gave then)")
     load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
     print(f"load average after: {load}")
 
