@@ -448,11 +448,8 @@ def _start4(cx: Ctx, wk: Work, dq: Suffixes, pv: PlantView, init: Init) -> Windo
 
 @njit(cache=True, error_model="numpy")
 def _worker(call: Call, w: int, counter: np.ndarray) -> None:
-    """Worker w of a parallel batch: its own views of the call's arrays, then runs of
-    trajectories claimed from ``counter`` (:mod:`certify.simulate.workers`), each with
-    _trajectory4 inlined.  (Over tuples passed in instead, a trajectory cost ~0.4 us more as a
-    call and ran ~0.5 us slower inlined: ~1.7 against 0.72 us a trajectory at N = 3 on 2
-    threads, docs/simulation.md.)"""
+    """Worker w of a parallel batch (:mod:`certify.simulate.workers`), with _trajectory4
+    inlined."""
     plan, mats, init, rec, scratch = views_of(call)
     lo, hi = call[6][0], call[6][1]
     chunk = chunk_size(hi - lo, init.workers)

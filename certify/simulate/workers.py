@@ -8,6 +8,13 @@ read in a cached compiled function), and each worker takes the next run of :func
 consecutive trajectories from a shared counter (:func:`claim`, an atomic fetch-and-add) until
 none is left: a faster thread simply takes more.
 Each index is taken exactly once, so the outputs are those of the serial loop.
+
+Each worker (``_worker`` in each kernel module) is one compiled call: it forms its own views of
+the call's arrays (:func:`certify.simulate.packed.views_of`, the outputs initialised once before
+the threads start) and runs the trajectories it claims with the trajectory inlined.  Handing
+the workers the four tuples instead cost a compiled call over them per trajectory (~0.4 us: 32
+arrays passed by value) and, inlined over tuples that are arguments, ran ~0.5 us a trajectory
+slower still: at N = 3 a batch took ~1.5 against ~0.9 us a trajectory on 2 threads.
 """
 
 from __future__ import annotations
