@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg
+from numba import njit, prange
 
 from certify.laws.quantizer import estimate_q
 from certify.laws.registry import Law
@@ -457,32 +458,21 @@ def single_n1000(quick: bool) -> dict[str, float]:
             "total": min(tots), "reps": reps}
 
 
-@functools.lru_cache(maxsize=1)
-def _parallel_loop():  # compiled on first use (numba is imported lazily here, as below)
-    from numba import njit, prange
-
-    @njit(parallel=True)
-    def loop(n: int, m: int) -> np.ndarray:
-        """n independent tasks of m steps of eight independent multiply-adds: no memory
-        traffic, no shared data; what the machine gives a perfectly parallel batch."""
-        out = np.empty(n)
-        for i in prange(n):
-            a, b, c, d = 1.0 + i * 1e-9, 0.5, 0.25, 0.125
-            e, f, g, h = 1.5, 2.5, 3.5, 4.5
-            for _ in range(m):
-                a, b, c, d = a * 0.9999999 + 1e-7, b * 0.9999998 + 1e-7, c * 0.9999997 + 1e-7, \
-                    d * 0.9999996 + 1e-7
-                e, f, g, h = e * 0.9999999 + 2e-7, f * 0.9999998 + 2e-7, g * 0.9999997 + 2e-7, \
-                    h * 0.9999996 + 2e-7
-            out[i] = a + b + c + d + e + f + g + h
-        return out
-
-    return loop
-
-
+@njit(parallel=True)
 def parallel_loop(n: int, m: int) -> np.ndarray:
-    """The machine's baseline for the batch's thread scaling (:func:`_parallel_loop`)."""
-    return _parallel_loop()(n, m)
+    """The machine's baseline for the batch's thread scaling: n independent tasks of m steps
+    of eight independent multiply-adds (no memory traffic, no shared data)."""
+    out = np.empty(n)
+    for i in prange(n):
+        a, b, c, d = 1.0 + i * 1e-9, 0.5, 0.25, 0.125
+        e, f, g, h = 1.5, 2.5, 3.5, 4.5
+        for _ in range(m):
+            a, b, c, d = (a * 0.9999999 + 1e-7, b * 0.9999998 + 1e-7, c * 0.9999997 + 1e-7,
+                          d * 0.9999996 + 1e-7)
+            e, f, g, h = (e * 0.9999999 + 2e-7, f * 0.9999998 + 2e-7, g * 0.9999997 + 2e-7,
+                          h * 0.9999996 + 2e-7)
+        out[i] = a + b + c + d + e + f + g + h
+    return out
 
 
 def targets_section(quick: bool) -> None:

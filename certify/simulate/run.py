@@ -33,7 +33,6 @@ from certify.simulate.packed import NO_PLANTS, pack_constants, rec_offsets, scra
 from certify.simulate.recent import IdentityMemo, LastCall
 from certify.simulate.state import SAT_COLUMNS, W_DIRECT, Mats, Plan, Signal
 from certify.simulate.trajectories import (
-    TRUNCATED,
     Header,
     PackedTrajectories,
     Scheme,
@@ -301,9 +300,6 @@ class Prepared:
         return most, tk, tc
 
 
-_new = object.__new__
-
-
 def _run_one(one: tuple[tuple[int, int], tuple[int, int], int, KernelCall, F64, Header, int],
              X0: F64, u0_nodes: F64) -> PackedTrajectories | None:
     """:meth:`Prepared.run` of one trajectory on plant 0 (``one``: :attr:`Prepared._one`),
@@ -312,8 +308,7 @@ def _run_one(one: tuple[tuple[int, int], tuple[int, int], int, KernelCall, F64, 
     xs, us, size, kern, cst, head, maxsw = one
     if X0.shape != xs or u0_nodes.shape != us:
         return None
-    # the checks of as_input, then the one output array, the compiled call and the result
-    # (packed_trajectories inline)
+    # the checks of as_input inline, then the one output array, the compiled call, the result
     if not (X0.dtype is F64_DTYPE and X0.flags.num & INPUT_FLAGS == INPUT_FLAGS):
         X0 = as_input(X0, np.float64)
     if not (u0_nodes.dtype is F64_DTYPE and u0_nodes.flags.num & INPUT_FLAGS == INPUT_FLAGS):
@@ -322,14 +317,7 @@ def _run_one(one: tuple[tuple[int, int], tuple[int, int], int, KernelCall, F64, 
     entry = kern.entry or kern
     w0 = perf_counter()
     most = entry(cst, X0, u0_nodes, out, maxsw)
-    w1 = perf_counter()
-    tr = _new(PackedTrajectories)
-    d = tr.__dict__
-    d["_run"] = (head, out, 1)
-    d["kernel_seconds"] = w1 - w0
-    if most > maxsw:
-        d["notes"] = TRUNCATED
-    return tr
+    return packed_trajectories(head, out, 1, most, perf_counter() - w0)
 
 
 class _Args(NamedTuple):

@@ -22,8 +22,7 @@ from certify.simulate.constants import SwitchingConstants
 from certify.simulate.packed import rec_offsets
 from certify.simulate.state import SATURATION, U_SUP, W_SUP, X_NORM
 
-__all__ = ["Scheme", "Trajectories", "Header", "PackedTrajectories", "packed_trajectories",
-           "TRUNCATED"]
+__all__ = ["Scheme", "Trajectories", "Header", "PackedTrajectories", "packed_trajectories"]
 
 F64 = npt.NDArray[np.float64]
 
@@ -193,10 +192,10 @@ def packed_trajectories(head: Header, out: F64, nb: int, most_switches: int,
     if cpu_seconds:
         d["kernel_cpu_seconds"] = cpu_seconds
     if most_switches > head.maxsw:
-        d["notes"] = TRUNCATED
+        d["notes"] = _TRUNCATED
     return tr
 
 
 _new = object.__new__
 #: the ``notes`` of a run whose switch log overflowed
-TRUNCATED = ("switch log truncated",)
+_TRUNCATED = ("switch log truncated",)
