@@ -24,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 import textwrap
+import threading
 import time
 from pathlib import Path
 
@@ -35,6 +36,8 @@ from certify.laws.quantizer import estimate_q
 from certify.laws.registry import Law
 from certify.simulate.constants import SwitchingConstants
 from certify.simulate.discretize import FloatPlant, exact_steps
+from certify.simulate.kernel import run_characteristics_serial
+from certify.simulate.packed import NO_PLANTS
 from certify.simulate.run import Scheme, prepare, simulate
 
 HERE = Path(__file__).resolve().parent
@@ -475,6 +478,59 @@ def parallel_loop(n: int, m: int) -> np.ndarray:
     return out
 
 
+@njit(nogil=True)
+def _serial_rows(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray, out: np.ndarray,
+                 rows: tuple[int, int, int, int]) -> int:
+    """The serial kernel over trajectories rows[0]..rows[1]-1, without the GIL (one worker)."""
+    return run_characteristics_serial(cst, X0, U0, NO_PLANTS, 1, out, rows)
+
+
+def plain_threads(N: int, nb: int, parts: int) -> float:
+    """Wall seconds of the batch run_ours(N, nb) as ``parts`` static shares on as many plain
+    Python threads, each the serial kernel into its own output array: the same compiled
+    trajectories with nothing shared but the read-only inputs (no thread pool, no claims).
+    The machine's own scaling for this code, the baseline of the batch's."""
+    pr = prepare([FP], Law.SWITCHED_STATE, N=N, horizon=H, constants=[C], mu0=[1.0],
+                 tau=[1.0], event_rhs=[RHS], samples=100, want_w=False)
+    X0, U0 = _inputs(N, nb, 10.0)
+    outs = [np.empty(pr.out_size(nb, 1)) for _ in range(parts)]
+
+    def share(i: int) -> None:
+        rows = (nb * i // parts, nb * (i + 1) // parts, pr.samples_recorded, pr.maxsw)
+        _serial_rows(pr.cst, X0, U0, outs[i], rows)
+
+    threads = [threading.Thread(target=share, args=(i,)) for i in range(parts)]
+    t = time.perf_counter()
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    return time.perf_counter() - t
+
+
+def scaling_rounds(nb: int, rounds: int) -> dict[str, dict[int, float]]:
+    """Best wall seconds on 1 and on all of numba's threads, over interleaved rounds (a burst
+    of load hits every column alike): the batch at N = 1000, the same trajectories as static
+    shares on plain threads (:func:`plain_threads`), and a register-only loop."""
+    import numba
+
+    nthreads = numba.get_num_threads()
+    best: dict[str, dict[int, float]] = {k: {1: math.inf, nthreads: math.inf}
+                                         for k in ("batch", "plain", "loop")}
+    parallel_loop(1, 10)  # compiled outside the rounds
+    plain_threads(1000, 2, 1)
+    for _ in range(rounds):
+        for th in (1, nthreads):
+            numba.set_num_threads(th)
+            best["batch"][th] = min(best["batch"][th], run_ours(1000, nb).kernel_seconds)
+            best["plain"][th] = min(best["plain"][th], plain_threads(1000, nb, th))
+            t = time.perf_counter()
+            parallel_loop(nb, 60_000)
+            best["loop"][th] = min(best["loop"][th], time.perf_counter() - t)
+    numba.set_num_threads(nthreads)
+    return best
+
+
 def targets_section(quick: bool) -> None:
     """The speed targets, each a ratio or rate measured in this run (best of repeats)."""
     import numba
@@ -493,23 +549,15 @@ def targets_section(quick: bool) -> None:
           " CPU-second (target >= 3e7 on an idle core; the table below prints this same"
           " measurement)")
     nb = 100 if quick else 1000
-    nthreads = numba.get_num_threads()
-    walls = {1: math.inf, nthreads: math.inf}
-    ideal = {1: math.inf, nthreads: math.inf}
-    parallel_loop(1, 10)  # compiled outside the rounds
-    for _ in range(2 if quick else 6):  # interleaved rounds: a burst of load hits both alike
-        for th in (1, nthreads):
-            numba.set_num_threads(th)
-            walls[th] = min(walls[th], run_ours(1000, nb).kernel_seconds)
-            t = time.perf_counter()
-            parallel_loop(nb, 60_000)
-            ideal[th] = min(ideal[th], time.perf_counter() - t)
-    numba.set_num_threads(nthreads)
-    print(f"N = 1000, batch of {nb}: {steps * nb / walls[1]:.3e} steps/s on 1 thread,"
-          f" {steps * nb / walls[nthreads]:.3e} on {nthreads}: x{walls[1] / walls[nthreads]:.2f}"
-          f" (target >= 1.8 on 2 cores; other jobs on the machine take their share); in the"
-          f" same rounds a perfectly parallel loop x{ideal[1] / ideal[nthreads]:.2f} (what this"
-          " machine gave then)")
+    th = numba.get_num_threads()
+    best = scaling_rounds(nb, 2 if quick else 6)
+    x = {k: v[1] / v[th] for k, v in best.items()}
+    b = best["batch"]
+    print(f"N = 1000, batch of {nb}: {steps * nb / b[1]:.3e} steps/s on 1 thread,"
+          f" {steps * nb / b[th]:.3e} on {th}: x{x['batch']:.2f} (target >= 1.8 on 2 cores;"
+          " other jobs on the machine take their share); in the same rounds, what this machine"
+          f" gave then: the same trajectories as static shares on plain threads x{x['plain']:.2f},"
+          f" a register-only loop x{x['loop']:.2f}")
     load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
     print(f"load average after: {load}")
 
