@@ -23,7 +23,6 @@ recording) is shared with the other schemes: :mod:`certify.simulate.schedule`,
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -31,13 +30,7 @@ from numba import njit, prange
 from certify.laws.quantizer import estimate_q_mu_inv
 from certify.simulate.borrow import borrowed
 from certify.simulate.context import Ctx, make_context
-from certify.simulate.law_step import (
-    control,
-    dot_acc,
-    saturation_bits,
-    state_term,
-    state_term2,
-)
+from certify.simulate.law_step import control, dot_acc, saturation_bits, state_term
 from certify.simulate.packed import Call, close_batch, unpack, unpack_one, views_of
 from certify.simulate.recording import Sample, finish, norm2, rec_step, record
 from certify.simulate.ring import (
@@ -45,13 +38,12 @@ from certify.simulate.ring import (
     borrow_work,
     full_sum,
     requantize,
-    ring_sum2,
     w_nodes,
     w_sup,
     work_in,
 )
 from certify.simulate.schedule import Zoom, event_hit, zoom_advance, zoom_close, zoom_start
-from certify.simulate.sliding import add_in, add_in2, slide, slide2, w_entering, w_entering2
+from certify.simulate.sliding import add_in, slide, w_entering
 from certify.simulate.state import (
     SATURATION,
     W_DIRECT,
@@ -87,20 +79,14 @@ __all__ = ["run_characteristics", "run_characteristics_serial", "run_characteris
 
 
 @njit(cache=True, inline="always")
-def _ode2(x: tuple[float, float], Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray,
-          u_a: float, u_b: float) -> tuple[float, float]:
-    """:func:`_ode` at n = 2 on scalars."""
-    x0, x1 = x
-    return (Gam0[0] * u_a + Gam1[0] * u_b + Phi[0, 0] * x0 + Phi[0, 1] * x1,
-            Gam0[1] * u_a + Gam1[1] * u_b + Phi[1, 0] * x0 + Phi[1, 1] * x1)
-
-
-@njit(cache=True, inline="always")
 def _ode(X: np.ndarray, Xn: np.ndarray, Phi: np.ndarray, Gam0: np.ndarray, Gam1: np.ndarray,
          u_a: float, u_b: float) -> None:
     """Exact ODE step with u(0, .) linear between s_{k-1} = u_a and s_k = u_b."""
     if X.shape[0] == 2:  # the common case written out: the compiler cannot unroll a runtime n
-        X[0], X[1] = _ode2((X[0], X[1]), Phi, Gam0, Gam1, u_a, u_b)
+        x0 = X[0]
+        x1 = X[1]
+        X[0] = Gam0[0] * u_a + Gam1[0] * u_b + Phi[0, 0] * x0 + Phi[0, 1] * x1
+        X[1] = Gam0[1] * u_a + Gam1[1] * u_b + Phi[1, 0] * x0 + Phi[1, 1] * x1
         return
     n = X.shape[0]
     for a in range(n):
@@ -211,8 +197,7 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
     r = 0  # the next recorded sample, at step rec_step(r, ...)
     next_rec = 0
     sat = 0
-    last = plan.steps if n != 2 else 0  # at n = 2 the steps k > 0 have their own loop
-    for k in range(last + 1):
+    for k in range(plan.steps + 1):
         unom = math.nan
         if k > 0:
             old = head  # slot of stream k-1 (leaving); node N at t_k reuses it
@@ -250,134 +235,7 @@ def _trajectory(b: int, plan: Plan, mats: Mats, init: Init, rec: Rec,
             r += 1
             next_rec = rec_step(r, plan.steps, plan.n_rec)
             sat = 0
-    if last < plan.steps:
-        c = Regs(head, since_sync, U, Q[N], z, win, (X[0], X[1]), (S[0], S[1]), (Sp[0], Sp[1]))
-        head, z, nm = _steps2(Loop(plan, cx, pv, w, d, rb), c, Progress(nm, r, next_rec, sat))
     finish(rb, b, X, R, head, nm, z.t0, z.nsw)
-
-
-class Loop(NamedTuple):
-    """A trajectory's invariants in :func:`_steps2`: the plan, its constants, its plant's rows,
-    its buffers and the outputs (all borrowed)."""
-
-    plan: Plan
-    cx: Ctx
-    pv: PlantView
-    w: Work
-    d: Suffixes
-    rb: Rec
-
-
-class Regs(NamedTuple):
-    """:func:`_steps2`'s state after a step: the ring head, the steps since the last full sum,
-    U (node N) and its Q (node N - 1 of the next step), the zoom, the window, X, S and Sp."""
-
-    head: int
-    since_sync: int
-    U: float
-    q_last: float
-    z: Zoom
-    win: Window
-    x: tuple[float, float]
-    s: tuple[float, float]
-    p: tuple[float, float]
-
-
-class Progress(NamedTuple):
-    """The largest norm so far, the next recorded sample and its step, the saturation bits
-    since the previous sample."""
-
-    nm: float
-    r: int
-    next_rec: int
-    sat: int
-
-
-@njit(cache=True, inline="always")
-def _control2(cx: Ctx, z: Zoom, x: tuple[float, float], p: tuple[float, float], pv: PlantView,
-              q_prev: float, q_head: float) -> tuple[float, float]:
-    """:func:`_control` at n = 2 on scalars (X = x, Sp = p)."""
-    K = pv.K
-    KJ = float(cx.kB2 * q_prev - cx.kG02 * q_head + K[0] * p[0] + K[1] * p[1])
-    KeX = state_term2(cx.law, pv.KeAD, x[0], x[1], z, cx.qp)
-    return control(cx.law, z.closed, KeX, KJ, z.mu, cx.qp), KeX + KJ
-
-
-@njit(cache=True, inline="always")
-def _step2(t: Loop, k: int, c: Regs) -> tuple[Regs, float]:
-    """Step k > 0 of :func:`_trajectory`'s loop at n = 2 with X, S, Sp and the previous Q in
-    registers, the same operations in the same order; SR, SRp (sep_w) stay arrays.  Returns
-    (the state after the step, U_nom)."""
-    cx, pv, w, d = t.cx, t.pv, t.w, t.d
-    R, Q, G, N, dx = w.R, w.Q, pv.G, cx.N, cx.dx
-    old = c.head  # slot of stream k-1 (leaving); node N at t_k reuses it
-    head = old + 1 if old + 1 <= N else 0
-    x = _ode2(c.x, pv.Phi, pv.Gam0, pv.Gam1, R[old], R[head])
-    p = slide2(c.s[0], c.s[1], pv.E, borrowed(G[0]), dx * Q[old])
-    if cx.sep_w:
-        slide(w.SR, w.SRp, w.tmp, pv.E, borrowed(G[0]), dx * R[old])
-    z, changed = zoom_advance(c.z, cx.zp, k * dx, t.rb.sw_t, t.rb.sw_mu, cx.b)
-    since_sync = c.since_sync + 1
-    q_prev = c.q_last  # Q of node N - 1, re-read after a re-quantization
-    if (changed and cx.qbuf) or since_sync >= N:  # _resync
-        if changed and cx.qbuf:
-            qp = cx.qp
-            requantize(R, Q, z.mu, qp.M, qp.step, qp.pf, qp.layer)
-            q_prev = Q[old - 1 if old > 0 else N]
-        p = ring_sum2(G, Q, head, N, dx)
-        if cx.sep_w:
-            full_sum(w.SRp, G, R, head, N, dx)
-        since_sync = 0
-    U, unom = _control2(cx, z, x, p, pv, q_prev, Q[head])
-    R[old] = U
-    q = _quantized_in(cx, z, U)
-    Q[old] = q
-    s = add_in2(p[0], p[1], pv.B, dx * q)
-    win = window_push(R, d.smax, d.smin, c.win, U)
-    if cx.with_w:
-        W = (w.SRp[0], w.SRp[1]) if cx.sep_w else p
-        win = push_w(d.wr, d.sw, win, abs(w_entering2(cx, x, W, pv.K, pv.KeAD, R[head], U)))
-        if cx.sep_w:
-            add_in(w.SR, w.SRp, pv.B, dx * U)
-    return Regs(head, since_sync, U, q, z, win, x, s, p), unom
-
-
-@njit(cache=True, inline="always")
-def _observe2(t: Loop, k: int, c: Regs, o: Progress, unom: float) -> tuple[Zoom, Progress]:
-    """The grid time of step k > 0 (X from t.w.X): the event, the norm and, at a recorded
-    step, sample o.r; (the zoom state, the progress)."""
-    cx, d, win, rb, X = t.cx, t.d, c.win, t.rb, t.w.X
-    z, nx, sup_u, bits = grid_time(cx, X, u_max(d.smax, win), u_min(d.smin, win), c.z, k * cx.dx,
-                                   unom)
-    sat = o.sat | bits
-    norm = nx + sup_u
-    nm = norm if norm > o.nm else o.nm
-    if k != o.next_rec:
-        return z, Progress(nm, o.r, o.next_rec, sat)
-    record(rb, cx.flags, cx.b, o.r, X, Sample(c.U, z.mu, norm, nx, sup_u,
-                                              w_max(d.sw, win) if cx.with_w else math.nan, sat))
-    if cx.flags & W_DIRECT:
-        rb.w_sup[cx.b, o.r] = w_sup(t.w, c.head, t.pv.E, t.pv.B, t.pv.K, cx.dx)
-    return z, Progress(nm, o.r + 1, rec_step(o.r + 1, t.plan.steps, t.plan.n_rec), 0)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _steps2(t: Loop, c: Regs, o: Progress) -> tuple[int, Zoom, float]:
-    """Steps 1 .. t.plan.steps of :func:`_trajectory` at n = 2, X, S, Sp and the previous Q
-    carried in registers (:class:`Regs`) instead of round trips through the scratch arrays,
-    which the compiler must assume alias (a store-to-load forward per hop of the step's
-    loop-carried chain); every output bit-identical.  X is written back at each step for its
-    readers (the event, the saturation bits, the records, w_sup, finish), S and Sp at the end.
-    Returns (the ring head, the zoom state, the largest norm)."""
-    X = t.w.X
-    for k in range(1, t.plan.steps + 1):
-        c, unom = _step2(t, k, c)
-        X[0], X[1] = c.x
-        z, o = _observe2(t, k, c, o, unom)
-        c = Regs(c.head, c.since_sync, c.U, c.q_last, z, c.win, c.x, c.s, c.p)
-    t.w.S[0], t.w.S[1] = c.s
-    t.w.Sp[0], t.w.Sp[1] = c.p
-    return c.head, c.z, o.nm
 
 
 @njit(cache=True, error_model="numpy")
@@ -431,11 +289,7 @@ def run_characteristics_serial(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
 def run_characteristics_one(cst: np.ndarray, X0: np.ndarray, U0: np.ndarray,
         out: np.ndarray, maxsw: int) -> int:
     """:func:`run_characteristics_serial` of trajectory 0 on plant 0 (``run()`` of one trajectory,
-    :func:`~certify.simulate.packed.unpack_one`; X0 of one row, as ``run._run_one`` checks)."""
+    :func:`~certify.simulate.packed.unpack_one`)."""
     plan, mats, init, rec, scratch = unpack_one(cst, X0, U0, out, maxsw)
-    # b from X0's rows, not the constant 0: with b a compile-time constant LLVM builds
-    # _steps2's loop some 30% slower (measured at N = 100 and 1000, the quantized switched
-    # law: 22 against 16.6 ns a step), the same loop the batch entries run at 16.6
-    for b in range(X0.shape[0]):
-        _trajectory(b, plan, mats, init, rec, scratch[0])
+    _trajectory(0, plan, mats, init, rec, scratch[0])
     return close_batch(plan, rec, 0, 1)

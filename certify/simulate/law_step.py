@@ -14,7 +14,7 @@ from certify.laws import fixed, switched_input, switched_state, unquantized
 from certify.laws.quantizer import estimate_q_mu_inv
 from certify.simulate.schedule import QPar, Zoom, quantizes_measurements
 
-__all__ = ["state_term", "state_term2", "control", "saturation_bits", "dot", "dot_acc"]
+__all__ = ["state_term", "control", "saturation_bits", "dot", "dot_acc"]
 
 _UNQ = unquantized.CODE
 _FIX = fixed.CODE
@@ -53,16 +53,6 @@ def state_term(law: int, KeAD: np.ndarray, X: np.ndarray, z: Zoom, qp: QPar) -> 
                                              qp.layer)
         return s
     return dot(KeAD, X)
-
-
-@njit(cache=True, inline="always")
-def state_term2(law: int, KeAD: np.ndarray, x0: float, x1: float, z: Zoom, qp: QPar) -> float:
-    """:func:`state_term` at n = 2 on scalars (the same operations in the same order)."""
-    if quantizes_measurements(law):
-        s = 0.0 + KeAD[0] * estimate_q_mu_inv(x0, z.mu, z.imu, qp.M, qp.step, qp.pf, qp.layer)
-        return float(s + KeAD[1] * estimate_q_mu_inv(x1, z.mu, z.imu, qp.M, qp.step, qp.pf,
-                                                  qp.layer))
-    return float(KeAD[0] * x0 + KeAD[1] * x1)
 
 
 @njit(cache=True, inline="always")

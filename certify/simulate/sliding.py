@@ -14,7 +14,7 @@ from numba import njit
 from certify.simulate.context import Ctx
 from certify.simulate.law_step import dot
 
-__all__ = ["slide", "add_in", "w_entering", "w_entering2", "slide2", "add_in2"]
+__all__ = ["slide", "add_in", "w_entering", "slide2", "add_in2"]
 
 
 @njit(cache=True, inline="always")
@@ -69,11 +69,3 @@ def w_entering(cx: Ctx, X: np.ndarray, W: np.ndarray, K: np.ndarray, KeAD: np.nd
     """w(D, t_k) = U - K e^{AD} X - K (trapezoid of e^{A(D-y)} B u over [0, D], u(D) = U),
     W the unit-weight sum over nodes 0..N-1 of the unquantized values."""
     return float(U - dot(KeAD, X) - dot(K, W) + cx.kG02 * u_head - cx.kB2 * U)
-
-
-@njit(cache=True, inline="always")
-def w_entering2(cx: Ctx, x: tuple[float, float], W: tuple[float, float], K: np.ndarray,
-                KeAD: np.ndarray, u_head: float, U: float) -> float:
-    """:func:`w_entering` at n = 2 on scalars (the same operations in the same order)."""
-    return float(U - (KeAD[0] * x[0] + KeAD[1] * x[1]) - (K[0] * W[0] + K[1] * W[1])
-                 + cx.kG02 * u_head - cx.kB2 * U)
