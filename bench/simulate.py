@@ -67,15 +67,21 @@ def batch_X0(nb: int) -> np.ndarray:
     return X
 
 
+@functools.lru_cache(maxsize=8)
+def prepared(N: int, law: Law = Law.SWITCHED_STATE, horizon: float = H):
+    """The prepared simulation run_ours' simulate() call makes (built once per N, law and
+    horizon), for the measurements that call the prepared run or its kernel directly."""
+    return prepare([FP], law, N=N, horizon=horizon, constants=[C], mu0=[1.0], tau=[1.0],
+                   event_rhs=[RHS], samples=100, want_w=False)
+
+
 def run_ours(N: int, nb: int, law: Law = Law.SWITCHED_STATE, horizon: float = H,
              u0: float = 10.0, X0: np.ndarray | None = None, cpu_time: bool = False):
     """The whole simulate() call (its set-up is memoised after the first call)."""
     Xd, ud = _inputs(N, nb, u0)
     X = Xd if X0 is None else X0
     if cpu_time:
-        pr = prepare([FP], law, N=N, horizon=horizon, constants=[C], mu0=[1.0], tau=[1.0],
-                     event_rhs=[RHS], samples=100, want_w=False)
-        return pr.run(X, ud, cpu_time=True)
+        return prepared(N, law, horizon).run(X, ud, cpu_time=True)
     return simulate([FP], law, N=N, horizon=horizon, X0=X, u0_nodes=ud, constants=[C],
                     mu0=[1.0], tau=[1.0], event_rhs=[RHS], samples=100, want_w=False)
 
@@ -490,8 +496,7 @@ def plain_threads(N: int, nb: int, parts: int) -> float:
     Python threads, each the serial kernel into its own output array: the same compiled
     trajectories with nothing shared but the read-only inputs (no thread pool, no claims).
     The machine's own scaling for this code, the baseline of the batch's."""
-    pr = prepare([FP], Law.SWITCHED_STATE, N=N, horizon=H, constants=[C], mu0=[1.0],
-                 tau=[1.0], event_rhs=[RHS], samples=100, want_w=False)
+    pr = prepared(N)
     X0, U0 = _inputs(N, nb, 10.0)
     outs = [np.empty(pr.out_size(nb, 1)) for _ in range(parts)]
 
